@@ -1,0 +1,77 @@
+# libgrasp — vision-guided parallel-jaw grasping of unknown objects
+# (M. Irvine, "A New Approach for Robotic Grasping of Unknown Three Dimensional
+# Objects", McMaster 2012). See docs/architecture.md for the module map.
+cmake_minimum_required(VERSION 3.25)
+project(grasp VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Parallel-jaw grasp planning for unknown objects")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(BUILD_SHARED_LIBS "Build the grasp libraries as shared libraries" ON)
+option(GRASP_BUILD_APPS "Build the grasp command-line tool" ON)
+option(GRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GRASP_BUILD_CAMERA "Build grasp::camera (needs OpenCV)" ON)
+option(GRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GRASP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(GraspHelpers)
+
+find_program(GRASP_CCACHE ccache)
+if(GRASP_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${GRASP_CCACHE}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${GRASP_CCACHE}")
+endif()
+
+if(GRASP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Installed libraries find their siblings next to themselves.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}:$ORIGIN")
+
+# ---- dependencies (all from Debian 12 packages; see docs/dependencies.md) ----
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt 9 REQUIRED)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(CGAL 5.5 REQUIRED)
+find_package(Qhull 8 REQUIRED CONFIG)
+if(GRASP_BUILD_CAMERA)
+  find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
+endif()
+if(GRASP_BUILD_APPS)
+  find_package(CLI11 2 REQUIRED CONFIG)
+  find_package(nlohmann_json 3.11 REQUIRED)
+endif()
+
+add_subdirectory(libgrasp)
+if(GRASP_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(GRASP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest 1.12 REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+# ---- installed package: find_package(grasp CONFIG) -> grasp::core, grasp::hull, ... ----
+include(CMakePackageConfigHelpers)
+set(GRASP_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/grasp")
+install(DIRECTORY include/grasp DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+install(EXPORT graspTargets NAMESPACE grasp:: DESTINATION "${GRASP_CMAKE_DIR}")
+configure_package_config_file(cmake/graspConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/graspConfig.cmake" INSTALL_DESTINATION "${GRASP_CMAKE_DIR}")
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/graspConfigVersion.cmake"
+  VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/graspConfig.cmake" "${PROJECT_BINARY_DIR}/graspConfigVersion.cmake"
+  DESTINATION "${GRASP_CMAKE_DIR}")

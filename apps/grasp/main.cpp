@@ -1,0 +1,55 @@
+// grasp — the libgrasp command-line tool. A command table: each sub-command
+// lives in its own cmd_*.cpp, parses its options and calls the library.
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "grasp/core/error.hpp"
+
+namespace grasp::cli {
+Command PlanCommand();
+Command HullCommand();
+#ifdef GRASP_HAVE_CAMERA
+Command CalibrateCommand();
+#endif
+}  // namespace grasp::cli
+
+int main(int argc, char** argv) {
+  using namespace grasp::cli;
+  const std::vector<Command> commands = {
+      PlanCommand(),
+      HullCommand(),
+#ifdef GRASP_HAVE_CAMERA
+      CalibrateCommand(),
+#endif
+  };
+
+  CLI::App app{"grasp: plan parallel-jaw grasps for unknown objects (libgrasp)"};
+  app.require_subcommand(1);
+  std::function<int()> run;
+  for (const auto& command : commands) {
+    CLI::App* sub = app.add_subcommand(command.name, command.summary);
+    auto runner = command.setup(*sub);
+    sub->callback([&run, runner] { run = runner; });
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "grasp: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  }
+  try {
+    return run();
+  } catch (const grasp::Error& e) {
+    std::cerr << "grasp: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "grasp: internal error: " << e.what() << '\n';
+    return kExitInternal;
+  }
+}
