@@ -48,3 +48,14 @@ function(grasp_add_test)
     GRASP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
+
+# grasp_add_benchmark(NAME <name> SRCS ... LIBS ...)
+# A Google Benchmark program under tests/bench/. Benchmarks are built with the
+# tests but never run by ctest: docs/performance.md records their numbers.
+function(grasp_add_benchmark)
+  cmake_parse_arguments(ARG "" "NAME" "SRCS;LIBS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SRCS})
+  grasp_set_warnings(${ARG_NAME})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} benchmark::benchmark_main)
+  target_compile_definitions(${ARG_NAME} PRIVATE GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()

@@ -1,0 +1,11 @@
+find_package(benchmark 1.7 REQUIRED)
+# DEV-GUARD: each benchmark joins once its source exists; removed once all exist.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_hull.cpp)
+  grasp_add_benchmark(NAME bench_hull SRCS bench_hull.cpp LIBS grasp::hull grasp::core)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_planner.cpp)
+  grasp_add_benchmark(NAME bench_planner SRCS bench_planner.cpp LIBS grasp::planner grasp::hull grasp::core)
+endif()
+if(GRASP_BUILD_CAMERA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_camera.cpp)
+  grasp_add_benchmark(NAME bench_camera SRCS bench_camera.cpp LIBS grasp::camera grasp::core)
+endif()
