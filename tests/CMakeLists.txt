@@ -4,6 +4,12 @@
 # DEV-GUARD: the EXISTS checks let suites land one at a time; removed once all exist.
 include(GoogleTest)
 foreach(suite core camera hull planner apps install bench)
+  if(suite STREQUAL "camera" AND NOT GRASP_BUILD_CAMERA)
+    continue()
+  endif()
+  if(suite STREQUAL "bench" AND NOT GRASP_BUILD_BENCHMARKS)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

@@ -36,3 +36,48 @@ void WriteOutput(const std::string& path, const std::string& text) {
 }
 
 }  // namespace grasp::cli
+
+#include <filesystem>
+
+#include "grasp/planner/grasp_planner.hpp"
+
+namespace grasp::cli {
+
+PlanningConfig LoadPlanningConfig(const std::string& path) {
+  PlanningConfig config;
+  if (path.empty()) return config;
+  std::string backend_name;
+  std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull, backend_name)};
+  for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
+  LoadOptionsYamlFile(path, groups);
+  config.hull.backend = HullBackendFromName(backend_name);
+  ValidatePlannerOptions(config.planner);
+  return config;
+}
+
+nlohmann::json HullSummaryJson(const ConvexHull& hull) {
+  return {
+      {"points_in", hull.points_in},
+      {"points_used", hull.points.cols()},
+      {"vertices", hull.vertex_indices.size()},
+      {"facets", hull.facets.size()},
+      {"area_m2", hull.area},
+      {"volume_m3", hull.volume},
+      {"com", ToJson(hull.solid_centroid)},
+      {"surface_centroid", ToJson(hull.surface_centroid)},
+  };
+}
+
+void CheckNotSameFile(const std::string& input, const std::string& output, const char* option) {
+  if (output.empty()) return;
+  std::error_code ec;
+  if (std::filesystem::exists(output, ec) && std::filesystem::equivalent(input, output, ec)) {
+    throw InvalidArgumentError(fmt::format("{} {}: is the input file; refusing to overwrite it", option, output));
+  }
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace grasp::cli

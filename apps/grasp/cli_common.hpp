@@ -5,6 +5,7 @@
 // Exit codes (docs/cli.md): 0 success (also for an outcome such as "no_grasp"),
 // 2 bad arguments or bad input (one line on stderr naming the file and the
 // problem), 1 internal error.
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -34,5 +35,33 @@ nlohmann::json ToJsonRowMajor(const Eigen::Matrix3d& R);
 
 /// Writes text to `path`, or to stdout when `path` is empty. Throws FileError.
 void WriteOutput(const std::string& path, const std::string& text);
+
+}  // namespace grasp::cli
+
+#include "grasp/hull/convex_hull.hpp"
+#include "grasp/planner/planner_options.hpp"
+
+namespace grasp::cli {
+
+/// Options of the hull and planner stages, as one YAML file holds them
+/// (groups "hull", "gripper", "weights", "planner"; docs/cli.md).
+struct PlanningConfig {
+  HullOptions hull;
+  PlannerOptions planner;
+};
+
+/// Defaults, overridden by the file when `path` is not empty. Throws FileError
+/// or InvalidArgumentError naming the file and key.
+PlanningConfig LoadPlanningConfig(const std::string& path);
+
+/// The "hull" object of `grasp plan` / `grasp hull` output.
+nlohmann::json HullSummaryJson(const ConvexHull& hull);
+
+/// Throws InvalidArgumentError when `output` names the same file as `input`:
+/// no command overwrites its own input.
+void CheckNotSameFile(const std::string& input, const std::string& output, const char* option);
+
+/// Seconds since `start` on the steady clock.
+double SecondsSince(std::chrono::steady_clock::time_point start);
 
 }  // namespace grasp::cli

@@ -59,6 +59,16 @@ void ApplyScalar(const std::string& where, const OptionField& field, const YAML:
       **b = node.as<bool>();
     } else if (auto* s = std::get_if<std::string*>(&field.value)) {
       **s = text;
+    } else if (const auto* c = std::get_if<ChoiceRef>(&field.value)) {
+      for (std::size_t index = 0; index < c->names.size(); ++index) {
+        if (c->names[index] == text) {
+          c->set(static_cast<int>(index));
+          return;
+        }
+      }
+      std::string names;
+      for (const auto& n : c->names) names += (names.empty() ? "" : ", ") + n;
+      throw InvalidArgumentError(fmt::format("{} = '{}': expected one of: {}", key, text, names));
     }
   } catch (const YAML::Exception&) {
     const char* expected = std::holds_alternative<double*>(field.value) ? "a number"
@@ -158,6 +168,10 @@ std::string SaveOptionsYamlString(std::span<const OptionGroup> groups) {
         value = fmt::format("{}", **i);
       } else if (const auto* b = std::get_if<bool*>(&field.value)) {
         value = **b ? "true" : "false";
+      } else if (const auto* c = std::get_if<ChoiceRef>(&field.value)) {
+        const int index = c->get();
+        GRASP_CHECK(index >= 0 && index < static_cast<int>(c->names.size()), "enum value has no name");
+        value = c->names[static_cast<std::size_t>(index)];
       } else if (const auto* s = std::get_if<std::string*>(&field.value)) {
         YAML::Emitter emitter;
         emitter << YAML::DoubleQuoted << **s;

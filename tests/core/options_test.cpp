@@ -118,3 +118,27 @@ TEST(Options, ValidateNamesTheField) {
 
 }  // namespace
 }  // namespace grasp
+
+namespace grasp {
+namespace {
+
+enum class Colour { kRed, kGreen, kBlue };
+
+TEST(Options, ChoiceFieldLoadsSavesAndRejects) {
+  Colour colour = Colour::kRed;
+  std::vector<OptionGroup> groups = {
+      OptionGroup{"paint", {ChoiceField("colour", colour, {"red", "green", "blue"}, "which colour")}}};
+  LoadOptionsYamlString("paint:\n  colour: blue\n", "c", groups);
+  EXPECT_EQ(colour, Colour::kBlue);
+  EXPECT_THAT(SaveOptionsYamlString(groups), ::testing::HasSubstr("colour: blue"));
+  try {
+    LoadOptionsYamlString("paint:\n  colour: purple\n", "c", groups);
+    FAIL();
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("paint.colour = 'purple': expected one of: red, green, blue"));
+  }
+  EXPECT_EQ(colour, Colour::kBlue);
+}
+
+}  // namespace
+}  // namespace grasp

@@ -18,6 +18,7 @@
 //
 // Groups and fields that the file leaves out keep their current values.
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <span>
 #include <string>
@@ -26,11 +27,19 @@
 
 namespace grasp {
 
+/// An enumeration seen through its names: YAML holds one of `names`, the
+/// member holds the matching enumerator (get/set convert by index).
+struct ChoiceRef {
+  std::vector<std::string> names;
+  std::function<int()> get;
+  std::function<void(int)> set;
+};
+
 struct OptionField {
   std::string name;  ///< YAML key, snake_case with a unit suffix (_m, _rad, _n, …)
   std::string unit;  ///< SI unit for the docs ("m", "rad", "N", "" for counts/flags)
   std::string doc;   ///< one line: what it is and where the thesis sets it
-  std::variant<double*, int*, bool*, std::string*> value;
+  std::variant<double*, int*, bool*, std::string*, ChoiceRef> value;
   double min = -std::numeric_limits<double>::infinity();  ///< inclusive, numbers only
   double max = std::numeric_limits<double>::infinity();   ///< inclusive, numbers only
 };
@@ -46,6 +55,14 @@ OptionField NumberField(std::string name, double& value, double min, double max,
 OptionField IntegerField(std::string name, int& value, int min, int max, std::string doc);
 OptionField FlagField(std::string name, bool& value, std::string doc);
 OptionField TextField(std::string name, std::string& value, std::string doc);
+
+/// An enum field: `names[i]` is the YAML name of the enumerator with value i.
+template <typename Enum>
+OptionField ChoiceField(std::string name, Enum& value, std::vector<std::string> names, std::string doc) {
+  ChoiceRef ref{std::move(names), [&value] { return static_cast<int>(value); },
+                [&value](int index) { value = static_cast<Enum>(index); }};
+  return OptionField{std::move(name), "", std::move(doc), std::move(ref)};
+}
 
 /// Throws InvalidArgumentError "group.field = value: expected a value in [min, max] unit"
 /// for the first field that is NaN or out of range.

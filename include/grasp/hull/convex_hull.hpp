@@ -52,7 +52,9 @@ struct HullOptions {
 
 /// The YAML group "hull" of HullOptions (see grasp/core/options.hpp). The
 /// backend is the text field `backend` ("cgal" or "qhull"), written through
-/// `backend_name`, which must outlive the group.
+/// `backend_name`, which must outlive the group. DescribeHullOptions sets
+/// backend_name to HullBackendName(options.backend), so saving writes the
+/// current backend; after loading, call HullBackendFromName(backend_name).
 OptionGroup DescribeHullOptions(HullOptions& options, std::string& backend_name);
 /// Sets options.backend from its name; throws InvalidArgumentError naming the value otherwise.
 HullBackend HullBackendFromName(const std::string& name);
@@ -76,6 +78,20 @@ struct HullFacet {
   /// inside its polygon); the planner skips them as opposite points.
   std::vector<int> member_points;
 };
+
+/// Area and centroid of one polygon by the thesis's fan triangles.
+struct PolygonAreaCentroid {
+  double area = 0.0;                                   ///< A_f (6-9) [m²]
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< c_f (6-10, 6-11) [m]
+};
+
+/// Splits the polygon p_1 … p_n (n >= 3, in order around its boundary) into
+/// the n − 2 fan triangles (p_1, p_{i+1}, p_{i+2}) and sums their areas
+/// |v_1 × v_2| / 2 (6-4 … 6-6, 6-9) and area-weighted centroids (6-7, 6-10),
+/// exactly as §6.4.2 writes it; the vertices may lie slightly off one plane.
+/// A polygon of zero area gets area 0 and the mean of its vertices as
+/// centroid. Throws InvalidArgumentError for fewer than 3 vertices.
+PolygonAreaCentroid FanAreaCentroid(const std::vector<Eigen::Vector3d>& vertices);
 
 /// Which centre the planner's d_com term (6-39 … 6-41) measures against.
 enum class CentreOfMass {

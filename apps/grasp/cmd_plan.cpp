@@ -1,0 +1,103 @@
+// grasp plan CLOUD [--config FILE.yaml] [--top N] [--output FILE] [--planner thesis|antipodal]
+// Point cloud → merged convex hull → ranked grasps, as one JSON object (docs/cli.md).
+#include <map>
+
+#include "cli_common.hpp"
+#include "grasp/core/cloud_io.hpp"
+#include "grasp/planner/grasp_planner.hpp"
+
+namespace grasp::cli {
+namespace {
+
+struct PlanArgs {
+  std::string cloud;
+  std::string config;
+  std::string output;
+  std::string planner = "thesis";
+  int top = 5;
+};
+
+nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
+  const auto& c = g.candidate;
+  const auto& p = g.pose;
+  nlohmann::json terms = nullptr;
+  if (thesis) terms = {{"area", c.terms.area}, {"com", c.terms.com}, {"centre", c.terms.centre}};
+  return {
+      {"grip_val", c.grip_val},
+      {"terms", terms},
+      {"width_m", c.width_m},
+      {"normal", ToJson(c.normal)},
+      {"facet_area_m2", c.facet_area_m2},
+      {"p_facet", ToJson(c.p_facet)},
+      {"p_opposite", ToJson(c.p_opposite)},
+      {"tip_centre", ToJson(c.tip_centre)},
+      {"approach", ToJson(p.approach)},
+      {"approach_point", ToJson(p.approach_point)},
+      {"X_WG", ToJson(p.X_WG)},
+      {"angles_rad", {{"theta_x", p.theta_x}, {"theta_y", p.theta_y}, {"theta_z", p.theta_z}}},
+      {"class", c.class_id >= 0 ? nlohmann::json(c.class_id) : nlohmann::json(nullptr)},
+      {"d_com_m", c.d_com_m},
+      {"dist_b_minus_dist_a_m", c.dist_b_minus_dist_a_m},
+  };
+}
+
+int RunPlan(const PlanArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckNotSameFile(args.cloud, args.output, "--output");
+  PlanningConfig config = LoadPlanningConfig(args.config);
+  config.planner.max_grasps = args.top;
+  const PointCloud cloud = ReadPointCloud(args.cloud);
+
+  const auto hull_start = std::chrono::steady_clock::now();
+  const ConvexHull hull = ComputeConvexHull(cloud.points, config.hull);
+  const double hull_s = SecondsSince(hull_start);
+
+  const bool thesis = args.planner == "thesis";
+  const auto plan_start = std::chrono::steady_clock::now();
+  const PlanResult result = thesis ? PlanGrasps(hull, config.planner) : PlanAntipodalGrasps(hull, config.planner);
+  const double plan_s = SecondsSince(plan_start);
+
+  nlohmann::json out;
+  out["status"] = result.status == PlanStatus::kOk ? "ok" : "no_grasp";
+  out["planner"] = args.planner;
+  out["summary"] = result.Summary();
+  out["grasps"] = nlohmann::json::array();
+  for (const auto& g : result.grasps) out["grasps"].push_back(GraspJson(g, thesis));
+  out["classes"] = nlohmann::json::array();
+  for (const auto& c : result.classes) {
+    out["classes"].push_back({{"id", c.id},
+                              {"normal", ToJson(c.normal)},
+                              {"width_m", c.width_m},
+                              {"count", c.count},
+                              {"feasible", c.feasible},
+                              {"best_grip_val", c.best_grip_val ? nlohmann::json(*c.best_grip_val) : nlohmann::json(nullptr)}});
+  }
+  nlohmann::json rejected = nlohmann::json::object();
+  for (std::size_t i = 0; i < kConstraintCount; ++i) rejected[ConstraintName(static_cast<Constraint>(i))] = result.rejected[i];
+  out["rejected"] = rejected;
+  out["candidates"] = result.candidates;
+  out["feasible"] = result.feasible;
+  out["hull"] = HullSummaryJson(hull);
+  out["timing_s"] = {{"hull", hull_s}, {"plan", plan_s}, {"total", SecondsSince(start)}};
+  WriteOutput(args.output, out.dump(2));
+  return kExitOk;
+}
+
+}  // namespace
+
+Command PlanCommand() {
+  return {"plan", "plan grasps for a point cloud (thesis ch. 6): prints one JSON object",
+          [](CLI::App& sub) -> std::function<int()> {
+            auto args = std::make_shared<PlanArgs>();
+            sub.add_option("CLOUD", args->cloud, "point cloud (.ply, .pcd, .xyz), metres, world frame: z up, table at z = 0")
+                ->required();
+            sub.add_option("--config", args->config, "YAML options (groups hull, gripper, weights, planner; docs/cli.md)");
+            sub.add_option("--top", args->top, "how many of the best grasps to print")->check(CLI::Range(1, 1000000));
+            sub.add_option("--output", args->output, "write the JSON here instead of stdout");
+            sub.add_option("--planner", args->planner, "thesis (facet/opposite point, §6.4) or antipodal (baseline)")
+                ->check(CLI::IsMember({"thesis", "antipodal"}));
+            return [args] { return RunPlan(*args); };
+          }};
+}
+
+}  // namespace grasp::cli

@@ -1,0 +1,163 @@
+#pragma once
+// The facet / opposite-point grasp planner of the thesis (§6.3–6.5), and the
+// antipodal baseline that most peers use, behind one result type.
+//
+// Thesis planner, in the order PlanGrasps runs it:
+//  1. pre-planner data (§6.4.2): for every facet of the merged convex hull the
+//     largest distance dist_b from its plane to any cloud point (6-16 … 6-18);
+//  2. for every candidate grasp facet (CGF) and every cloud point p_opposite not
+//     on it (§6.4.3): its projection p_facet onto the facet plane (6-19 … 6-30),
+//     the jaw separation dist_a = |p_opposite − p_facet| (6-31), whether p_facet
+//     lies inside the facet polygon (6-32 … 6-38), the distance d_com from the
+//     centre of mass to the grasp line (6-39 … 6-41, with the norm the thesis
+//     drops), the distance from the facet centroid to p_facet (6-42), the
+//     quality grip_val (6-43) and the tip centre tc (6-44 … 6-47);
+//  3. the reductions of §6.4.4 — the object's own constraints (facet area, jaw
+//     separation, contact band, interior test) and those of the current pose
+//     (grasp-angle window (6-48, 6-49), modelling-error band, table collision
+//     (6-50 … 6-56), tip height);
+//  4. selection of the best grip_val (6-57), or, when nothing survives, the
+//     reasons counted per constraint (§6.4.6) — an outcome, not an exception;
+//  5. execution geometry (§6.5): approach vector (6-58 … 6-63), gripper angles
+//     θx = 0, θy, θz (6-64 … 6-68, folded into [0, π) plus the laser-bracket
+//     rule), approach point (6-69) and the full gripper pose X_WG.
+// It also groups the candidates into unique grasp classes (§8.1) — one per
+// pair of opposing contact facets — and says which classes the current pose
+// leaves open, which tells a caller whether tumbling the object could help.
+//
+// Frames: the hull and every result are in the world frame w (z up, table at
+// z = 0). The gripper frame G has its origin at the tip centre tc, x_G along
+// the jaw-closing axis (the chosen facet's outward normal, up to the sign the
+// θz fold picks), z_G along the approach vector (from the gripper into the
+// object), y_G = z_G × x_G. Units: metres and radians.
+//
+// Embeddable: this header needs only Eigen and grasp::hull.
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "grasp/hull/convex_hull.hpp"
+#include "grasp/planner/planner_options.hpp"
+
+namespace grasp {
+
+/// The §6.4.4 reductions, in the order a candidate meets them. The first four
+/// belong to the object (they do not change when it is moved), the rest to its
+/// pose on the table.
+enum class Constraint {
+  kFacetArea,          ///< "facet_area": A_f below min_facet_area_m2 (§6.4.4.2)
+  kTooNarrow,          ///< "too_narrow": dist_a below min_separation_m (§6.4.4.1a)
+  kTooWide,            ///< "too_wide": dist_a, or dist_b less the contact band, above max_separation_m (§6.4.4.1b, c)
+  kContactBand,        ///< "contact_band": dist_b − dist_a above contact_band_m (§6.4.4.1c, Figure 6-34)
+  kOutsideFacet,       ///< "outside_facet": p_facet not inside the facet (6-32 … 6-38)
+  kGraspAngle,         ///< "grasp_angle": normal inside the no-grasp cone about z_w (6-48, 6-49)
+  kModellingErrorBand, ///< "modelling_error_band": α < γ < α + β (§6.4.4.4)
+  kTableCollision,     ///< "table_collision": z_tc − d1 sin θ ≤ 0 (6-50 … 6-56)
+  kTipHeight,          ///< "tip_height": z_tc below min_tip_height_m (§6.4.4.6)
+};
+inline constexpr std::size_t kConstraintCount = 9;
+/// The snake_case name used in JSON output and docs.
+const char* ConstraintName(Constraint constraint);
+/// True for the constraints that belong to the object, not its pose.
+bool IsObjectConstraint(Constraint constraint);
+
+/// The three weighted terms of grip_val (6-43), each before its weight.
+struct GripTerms {
+  double area = 0.0;    ///< A_f / A_ob, in (0, 1/2)
+  double com = 0.0;     ///< 1 − d_com / d_com_max, in [0, 1]
+  double centre = 0.0;  ///< 1 − dist(c_f, p_facet) / dist_max, in [0, 1]
+};
+
+/// One facet / opposite-point candidate (thesis set S, §6.4.3).
+struct GraspCandidate {
+  int facet = -1;            ///< index into ConvexHull::facets (the CGF); -1 for antipodal grasps
+  int opposite_point = -1;   ///< index into ConvexHull::points of p_opposite
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< outward unit normal N of the CGF
+  Eigen::Vector3d p_facet = Eigen::Vector3d::Zero();     ///< (6-30) [m]
+  Eigen::Vector3d p_opposite = Eigen::Vector3d::Zero();  ///< [m]
+  double width_m = 0.0;               ///< jaw separation dist_a (6-31) [m]
+  double dist_b_minus_dist_a_m = 0.0; ///< contact-band measure (Figure 6-34) [m]
+  double facet_area_m2 = 0.0;         ///< A_f [m²]
+  double d_com_m = 0.0;               ///< (6-41) [m]
+  double dist_centre_m = 0.0;         ///< (6-42) [m]
+  GripTerms terms;
+  double grip_val = 0.0;              ///< (6-43); for antipodal grasps, its own quality
+  Eigen::Vector3d tip_centre = Eigen::Vector3d::Zero();  ///< tc (6-44 … 6-47) [m]
+  int class_id = -1;                  ///< index into PlanResult::classes, -1 if none
+};
+
+/// Where and how the gripper goes (§6.5).
+struct GraspPose {
+  Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();  ///< unit approach vector a (6-58 … 6-63)
+  Eigen::Vector3d approach_point = Eigen::Vector3d::Zero();  ///< (6-69) [m]
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();    ///< gripper frame at tc
+  double theta_x = 0.0;  ///< always 0 (§6.5.1, Figure 6-46) [rad]
+  double theta_y = 0.0;  ///< tilt of the approach from vertical [rad]
+  double theta_z = 0.0;  ///< rotation about z_w, folded by the jaw symmetry [rad]
+};
+
+struct PlannedGrasp {
+  GraspCandidate candidate;
+  GraspPose pose;
+};
+
+/// A unique grasp (§8.1): the candidates that squeeze the same pair of
+/// opposing facets.
+struct GraspClass {
+  int id = -1;
+  std::array<int, 2> facets = {-1, -1};  ///< the CGF and the facet of its opposite points
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();  ///< outward normal of facets[0]
+  double width_m = 0.0;   ///< mean jaw separation of its candidates [m]
+  std::size_t count = 0;  ///< its candidates that pass the object's own constraints
+  bool feasible = false;  ///< some candidate also passes the pose constraints
+  std::optional<double> best_grip_val;  ///< best grip_val among the feasible ones
+};
+
+enum class PlanStatus { kOk, kNoGrasp };
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoGrasp;
+  /// The best grasps, best first (at most PlannerOptions::max_grasps).
+  std::vector<PlannedGrasp> grasps;
+  /// Unique grasp classes, best first (thesis planner only).
+  std::vector<GraspClass> classes;
+  /// How many candidates each constraint removed; a candidate counts under the
+  /// first constraint (in Constraint order) that it fails.
+  std::array<std::size_t, kConstraintCount> rejected{};
+  /// Candidates considered (feasible + rejected).
+  std::size_t candidates = 0;
+  /// Candidates that passed every constraint.
+  std::size_t feasible = 0;
+
+  /// "ok: 412 feasible of 9731" or "no grasp: 8122 too_wide, 1609 grasp_angle".
+  [[nodiscard]] std::string Summary() const;
+};
+
+/// The thesis planner (§6.4, §6.5) on a merged hull. Throws InvalidArgumentError
+/// for invalid options; "no grasp" is a result, not an error.
+PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options = {});
+
+/// The antipodal baseline: samples a first contact p1 on the cloud, casts the
+/// closing line along −n1 and pairs p1 with a second contact p2 whose normal
+/// opposes it, both inside the friction cone (half-angle atan μ); scores by the
+/// larger cone angle used (grip_val = 1 − angle / cone). `normals` (unit, one
+/// per column of hull.points, outward) are used when given (3 x N), else they
+/// are estimated by a local plane fit oriented away from the hull's interior.
+/// The same pose constraints and execution geometry as the thesis planner
+/// apply. Seeded by options.antipodal_seed: same inputs, same result.
+PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& options = {},
+                               const Eigen::Matrix3Xd& normals = Eigen::Matrix3Xd());
+
+/// Execution geometry (§6.5) for a grasp line with outward normal `normal`
+/// through tip centre `tip_centre`: approach vector (6-63), the θz fold and
+/// laser-bracket rule, θy, approach point (6-69) and X_WG. Requires a normal
+/// that is not vertical (|n_z| < 1).
+GraspPose ComputeGraspPose(const Eigen::Vector3d& normal, const Eigen::Vector3d& tip_centre,
+                           const PlannerOptions& options = {});
+
+}  // namespace grasp

@@ -1,0 +1,112 @@
+#pragma once
+// Options of the grasp planners (thesis §6.3–6.5).
+//
+// A default-constructed PlannerOptions reproduces the thesis: jaws 102 × 60 mm
+// opening to 70 mm with ~26 N (§3.1), minimum facet area 250 mm² (§6.4.4.2),
+// minimum tip height 5 mm (§6.4.4.6), approach distance 45 mm (§6.5.2). Where
+// the thesis gives no number (minimum separation, finger width, contact-band
+// threshold, modelling-error band, the grip_val weights) the default is ours
+// and docs/planner.md says why. Every field is in SI units.
+#include <numbers>
+#include <string>
+
+#include "grasp/core/options.hpp"
+
+namespace grasp {
+
+/// The parallel-jaw gripper (§3.1: Robohand RPL-4 with two 102 × 60 mm jaws).
+struct GripperOptions {
+  /// Widest jaw opening, "max gripper separation" (§6.4.4.1b). [m]
+  double max_separation_m = 0.070;
+  /// Narrowest width the jaws still squeeze firmly, "min gripper separation"
+  /// (§6.4.4.1a; the thesis gives no value). 5 mm: thinner features are within
+  /// the 2 mm modelling allowance of vanishing. [m]
+  double min_separation_m = 0.005;
+  /// Thickness of one jaw plate along the closing axis, "gripper finger width"
+  /// of (6-50) (not given in the thesis; 10 mm, an aluminium jaw plate). [m]
+  double finger_width_m = 0.010;
+  /// Jaw extent along the approach direction (§3.1: 60 mm). [m]
+  double jaw_depth_m = 0.060;
+  /// Jaw extent across, perpendicular to approach and closing (§3.1: 102 mm). [m]
+  double jaw_width_m = 0.102;
+  /// Closing force (§3.1: ~26 N at 40 psi). Used by simulators, not by the planner. [N]
+  double grip_force_n = 26.0;
+};
+
+/// Weights of the grasp quality metric grip_val (6-43). §6.3.3 asks that it be
+/// "heavily weighted on the facet area": the area term A_f/A_ob is below 1/2
+/// (typically 0.1–0.3) while the other two terms lie in (0, 1], so the area
+/// weight is 5 to make a larger facet win unless the smaller one is much
+/// better centred.
+struct GripWeights {
+  /// Weight_area on A_f / A_ob (6-43).
+  double area = 5.0;
+  /// Weight_DCM on 1 − d_com / d_com_max (6-43).
+  double com = 1.0;
+  /// Weight_dist on 1 − dist(c_f, p_facet) / dist_max (6-43).
+  double centre = 1.0;
+};
+
+struct PlannerOptions {
+  GripperOptions gripper;
+  GripWeights weights;
+  /// Which centre the d_com term measures against (see grasp/hull/convex_hull.hpp):
+  /// the solid's centre of mass (default) or the thesis's surface centroid (6-13).
+  bool use_surface_centroid = false;
+
+  /// Minimum facet area A_f (§6.4.4.2: 250 mm²). [m²]
+  double min_facet_area_m2 = 250e-6;
+  /// Contact band: a candidate is dropped when dist_b − dist_a exceeds this,
+  /// i.e. when some cloud point lies this much farther from the facet than
+  /// p_opposite, so the closing jaw would touch it first (§6.4.4.1c, Figure
+  /// 6-34; the thesis gives no value). 2 mm, the off-plane allowance: points
+  /// of the opposite face of a box scanned with ±0.5 mm noise stay within it. [m]
+  double contact_band_m = 0.002;
+  /// Grasp-angle window (6-48, 6-49): θ = acos(n_z), the angle of the facet
+  /// normal from z_w, must lie in [min, π − min]. The thesis's "±20° from the z
+  /// plane … the 20° no grasping zone" (Figure 6-36) is read as a 20° cone
+  /// about the vertical in which no normal may lie (docs/planner.md discusses
+  /// the other reading, 70°, which keeps only near-horizontal normals). [rad]
+  double grasp_angle_min_rad = 20.0 * std::numbers::pi / 180.0;
+  /// Modelling-error band (§6.4.4.4, Figure 6-38): a normal whose angle γ from
+  /// the z_w axis (either direction) satisfies α < γ < α + β is dropped. The
+  /// slanted views look 30° off vertical (§5.2.2: h_c = h cos θ_im with
+  /// θ_im = π/6), so the carving's false facets contain rays 30° off vertical
+  /// and their normals lie near 60° from z_w: α = 55°, β = 10° brackets them.
+  /// β = 0 disables the band. [rad]
+  double error_band_alpha_rad = 55.0 * std::numbers::pi / 180.0;
+  double error_band_beta_rad = 10.0 * std::numbers::pi / 180.0;
+  /// Minimum tip-centre height z_tc (§6.4.4.6: 5 mm). [m]
+  double min_tip_height_m = 0.005;
+  /// Table-collision check (6-50 … 6-56) on or off.
+  bool check_table_collision = true;
+
+  /// Distance of the approach point from the tip centre, d_approach (6-69: 45 mm). [m]
+  double approach_distance_m = 0.045;
+  /// Laser-bracket rule (§6.5.1, Figures 6-50/6-51): when the tip centre's y_w
+  /// is below this, θ_z is folded into [−13π/36, 23π/36) instead of [0, π). [m]
+  double laser_bracket_y_m = -0.050;
+  /// Lower end of that θ_z window (§6.5.1: −13π/36). [rad]
+  double laser_bracket_theta_z_min_rad = -13.0 * std::numbers::pi / 36.0;
+
+  /// How many of the best grasps PlanGrasps returns (best first).
+  int max_grasps = 10;
+
+  /// Antipodal baseline only: friction coefficient μ of the jaw pads; the
+  /// friction-cone half-angle is atan μ (§6.3.1, Figure 6-9).
+  double friction_coefficient = 0.5;
+  /// Antipodal baseline only: number of sampled first contacts.
+  int antipodal_samples = 2000;
+  /// Antipodal baseline only: seed of its sampler.
+  int antipodal_seed = 1;
+};
+
+/// The YAML groups "gripper", "weights" and "planner" of PlannerOptions (see
+/// grasp/core/options.hpp); the fields point into `options`.
+std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& options);
+
+/// Throws InvalidArgumentError naming the first out-of-range field, or a
+/// combination that cannot work (min_separation_m >= max_separation_m).
+void ValidatePlannerOptions(const PlannerOptions& options);
+
+}  // namespace grasp

@@ -1,0 +1,384 @@
+// The facet / opposite-point grasp planner (thesis §6.4), see grasp_planner.hpp.
+#include "grasp/planner/grasp_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "grasp/core/error.hpp"
+#include "pose_constraints.hpp"
+
+namespace grasp {
+namespace internal {
+
+std::optional<Constraint> NormalRejection(const Eigen::Vector3d& n, const PlannerOptions& options) {
+  constexpr double kPi = std::numbers::pi;
+  const double theta = std::acos(std::clamp(n.z(), -1.0, 1.0));  // (6-49)
+  if (theta < options.grasp_angle_min_rad || theta > kPi - options.grasp_angle_min_rad) {
+    return Constraint::kGraspAngle;
+  }
+  const double gamma = std::min(theta, kPi - theta);  // from the z_w axis, either direction
+  const double alpha = options.error_band_alpha_rad;
+  if (options.error_band_beta_rad > 0.0 && gamma > alpha && gamma < alpha + options.error_band_beta_rad) {
+    return Constraint::kModellingErrorBand;
+  }
+  return std::nullopt;
+}
+
+std::optional<Constraint> TipRejection(const Eigen::Vector3d& closing_axis, const Eigen::Vector3d& tip_centre,
+                                       const PlannerOptions& options) {
+  if (options.check_table_collision) {
+    // (6-50): d1 = ½ max separation + finger width, the reach of the lower jaw's
+    // outer edge from tc along the closing axis; (6-51): its drop below tc is
+    // d1 sin θx, where θx here is the elevation of the closing axis above the
+    // horizontal (not the gripper angle θx of §6.5.1), so sin θx = |n_z|.
+    const double d1 = 0.5 * options.gripper.max_separation_m + options.gripper.finger_width_m;
+    const double d2 = d1 * std::abs(closing_axis.normalized().z());
+    if (!(tip_centre.z() - d2 > 0.0)) return Constraint::kTableCollision;  // (6-52), (6-56)
+  }
+  if (tip_centre.z() < options.min_tip_height_m) return Constraint::kTipHeight;  // §6.4.4.6
+  return std::nullopt;
+}
+
+}  // namespace internal
+
+namespace {
+using internal::NormalRejection;
+using internal::TipRejection;
+
+
+// One edge of a CGF, prepared for the interior test (6-32 … 6-38).
+struct PreparedEdge {
+  Eigen::Vector3d start;   // p_x
+  Eigen::Vector3d inward;  // a × v_x1, see InsideFacet
+};
+
+// Everything PlanGrasps needs to know about one facet, computed once.
+struct PreparedFacet {
+  std::vector<PreparedEdge> edges;
+  double dist_b = 0.0;         // (6-16 … 6-18): farthest cloud point from the plane
+  double dist_centre_max = 0.0;  // normaliser of the centre term of (6-43)
+  Eigen::Vector3d fa_tc = Eigen::Vector3d::Zero();  // (6-44 … 6-46), on the plane
+  std::optional<Constraint> pose_rejection;  // grasp angle / error band: the same for all its candidates
+};
+
+// A candidate that passed the object's own constraints.
+struct ObjectCandidate {
+  int facet;
+  int point;
+  double width;
+  double d_com;
+  double dist_centre;
+  Eigen::Vector3d p_facet;
+};
+
+// Interior test (6-32 … 6-38). For each edge x: result = ((p_{x+1} − p_x) × (p_{x+2} − p_x)) ·
+// ((p_{x+1} − p_x) × (p_facet − p_x)). With a = v_x1 × v_x2 this is a · (v_x1 × v_f) =
+// (a × v_x1) · v_f, so the per-edge vector a × v_x1 is computed once per facet.
+// The thesis loops x = 1 … n − 1; the closing edge p_n → p_1 must be tested as
+// well (a point beyond it would pass otherwise), so every edge is prepared.
+std::vector<PreparedEdge> PrepareEdges(const HullFacet& facet) {
+  const auto& v = facet.vertices;
+  const std::size_t n = v.size();
+  std::vector<PreparedEdge> edges;
+  edges.reserve(n);
+  for (std::size_t x = 0; x < n; ++x) {
+    const Eigen::Vector3d& p0 = v[x];
+    const Eigen::Vector3d v1 = v[(x + 1) % n] - p0;  // (6-32)
+    const Eigen::Vector3d v2 = v[(x + 2) % n] - p0;  // (6-33)
+    const Eigen::Vector3d a = v1.cross(v2);          // (6-35)
+    edges.push_back({p0, a.cross(v1)});
+  }
+  return edges;
+}
+
+bool InsideFacet(const std::vector<PreparedEdge>& edges, const Eigen::Vector3d& p_facet) {
+  for (const auto& edge : edges) {
+    // (6-36 … 6-38): result ≤ 0 means p_facet is on or beyond this edge.
+    if (edge.inward.dot(p_facet - edge.start) <= 0.0) return false;
+  }
+  return true;
+}
+
+// (6-44 … 6-46): x, y at the middle of the facet's x/y extent, z at its lowest
+// vertex. That point lies on the facet plane only when the facet is vertical;
+// it is projected onto the plane so that the jaw placed there touches the facet.
+Eigen::Vector3d FacetTipCentre(const HullFacet& facet) {
+  Eigen::Vector3d lo = facet.vertices.front();
+  Eigen::Vector3d hi = lo;
+  for (const auto& v : facet.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector3d fa_tc((lo.x() + hi.x()) / 2.0, (lo.y() + hi.y()) / 2.0, lo.z());
+  return fa_tc - facet.normal * (facet.normal.dot(fa_tc) + facet.offset);
+}
+
+// Opposite contact facet of a candidate, for the grasp classes (§8.1): among the
+// facets facing against the CGF (normals more than 120° apart: n_j · n_i < −1/2)
+// whose plane passes within `tolerance` of p_opposite, the most antiparallel one;
+// if none is that close, the one whose plane is nearest. -1 if no facet faces against it.
+int OppositeFacet(const ConvexHull& hull, int cgf, const Eigen::Vector3d& p, double tolerance) {
+  const Eigen::Vector3d& n_i = hull.facets[static_cast<std::size_t>(cgf)].normal;
+  int best_close = -1;
+  double best_close_dot = 0.0;
+  int best_near = -1;
+  double best_near_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < hull.facets.size(); ++j) {
+    const auto& f = hull.facets[j];
+    const double dot = f.normal.dot(n_i);
+    if (dot >= -0.5) continue;
+    const double distance = std::abs(f.normal.dot(p) + f.offset);
+    if (distance <= tolerance && (best_close < 0 || dot < best_close_dot)) {
+      best_close = static_cast<int>(j);
+      best_close_dot = dot;
+    }
+    if (distance < best_near_distance) {
+      best_near = static_cast<int>(j);
+      best_near_distance = distance;
+    }
+  }
+  return best_close >= 0 ? best_close : best_near;
+}
+
+}  // namespace
+
+const char* ConstraintName(Constraint constraint) {
+  switch (constraint) {
+    case Constraint::kFacetArea: return "facet_area";
+    case Constraint::kTooNarrow: return "too_narrow";
+    case Constraint::kTooWide: return "too_wide";
+    case Constraint::kContactBand: return "contact_band";
+    case Constraint::kOutsideFacet: return "outside_facet";
+    case Constraint::kGraspAngle: return "grasp_angle";
+    case Constraint::kModellingErrorBand: return "modelling_error_band";
+    case Constraint::kTableCollision: return "table_collision";
+    case Constraint::kTipHeight: return "tip_height";
+  }
+  return "unknown";
+}
+
+bool IsObjectConstraint(Constraint constraint) {
+  return static_cast<int>(constraint) <= static_cast<int>(Constraint::kOutsideFacet);
+}
+
+std::string PlanResult::Summary() const {
+  if (status == PlanStatus::kOk) {
+    return fmt::format("ok: {} feasible of {} candidates", feasible, candidates);
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> order;  // (count, constraint)
+  for (std::size_t c = 0; c < kConstraintCount; ++c) {
+    if (rejected[c] > 0) order.emplace_back(rejected[c], c);
+  }
+  std::stable_sort(order.begin(), order.end(), [](auto a, auto b) { return a.first > b.first; });
+  std::string text = fmt::format("no grasp among {} candidates", candidates);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    text += fmt::format("{} {} {}", i == 0 ? ":" : ",", order[i].first,
+                        ConstraintName(static_cast<Constraint>(order[i].second)));
+  }
+  return text;
+}
+
+PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
+  ValidatePlannerOptions(options);
+  PlanResult result;
+  const Eigen::Matrix3Xd& points = hull.points;
+  const auto& facets = hull.facets;
+  const Eigen::Vector3d& com = hull.centre(options.use_surface_centroid ? CentreOfMass::kSurface
+                                                                        : CentreOfMass::kSolid);
+  const auto& gripper = options.gripper;
+  auto reject = [&result](Constraint c, std::size_t count = 1) {
+    result.rejected[static_cast<std::size_t>(c)] += count;
+  };
+
+  // p_opposite ranges over every cloud point not on the CGF (§6.4.3). (Hull
+  // vertices alone would not do: on a box they all project onto the boundary
+  // of the opposite facet, which the interior test (6-38) excludes.)
+  std::vector<int> opposite(static_cast<std::size_t>(points.cols()));
+  for (std::size_t j = 0; j < opposite.size(); ++j) opposite[j] = static_cast<int>(j);
+
+  // ---- Pre-planner data (§6.4.2) and the object's own constraints (§6.4.3, §6.4.4) ----
+  std::vector<PreparedFacet> prepared(facets.size());
+  std::vector<ObjectCandidate> object_candidates;
+  std::vector<char> on_facet(static_cast<std::size_t>(points.cols()), 0);
+  for (std::size_t i = 0; i < facets.size(); ++i) {
+    const HullFacet& facet = facets[i];
+    const Eigen::Vector3d& n = facet.normal;  // unit, so N·N = 1 in (6-28) and (6-18)
+    const double d = facet.offset;
+    for (int m : facet.member_points) on_facet[static_cast<std::size_t>(m)] = 1;
+    std::size_t count = 0;  // the CGF's candidates: opposite points not on it
+    for (int j : opposite) count += on_facet[static_cast<std::size_t>(j)] ? 0 : 1;
+    result.candidates += count;
+
+    if (facet.area < options.min_facet_area_m2) {  // §6.4.4.2
+      reject(Constraint::kFacetArea, count);
+      for (int m : facet.member_points) on_facet[static_cast<std::size_t>(m)] = 0;
+      continue;
+    }
+    PreparedFacet& pf = prepared[i];
+    // (6-16 … 6-18): d = |A x + B y + C z + D| / |N| over every cloud point; keep the largest.
+    pf.dist_b = ((n.transpose() * points).array() + d).abs().maxCoeff();
+    pf.edges = PrepareEdges(facet);
+    for (const auto& v : facet.vertices) pf.dist_centre_max = std::max(pf.dist_centre_max, (v - facet.centroid).norm());
+    pf.fa_tc = FacetTipCentre(facet);
+    pf.pose_rejection = NormalRejection(n, options);
+
+    for (int j : opposite) {
+      if (on_facet[static_cast<std::size_t>(j)]) continue;
+      const Eigen::Vector3d p_opposite = points.col(j);
+      const double signed_distance = n.dot(p_opposite) + d;
+      // (6-28 … 6-30): t* = −(p_opposite·N + D) / (N·N); p_facet = p_opposite + N t*.
+      const Eigen::Vector3d p_facet = p_opposite - n * signed_distance;
+      // (6-31): dist_a = |p_opposite − p_facet| (the thesis drops the squares under the root).
+      const double width = std::abs(signed_distance);
+      if (width < gripper.min_separation_m) {  // §6.4.4.1a
+        reject(Constraint::kTooNarrow);
+      } else if (width > gripper.max_separation_m ||
+                 pf.dist_b - options.contact_band_m > gripper.max_separation_m) {  // §6.4.4.1b, c
+        reject(Constraint::kTooWide);
+      } else if (pf.dist_b - width > options.contact_band_m) {  // §6.4.4.1c, Figure 6-34
+        reject(Constraint::kContactBand);
+      } else if (!InsideFacet(pf.edges, p_facet)) {  // (6-32 … 6-38)
+        reject(Constraint::kOutsideFacet);
+      } else {
+        // (6-39 … 6-41): d_com = |(p_COM − p_facet) × (p_COM − p_opposite)| / |p_opposite − p_facet|;
+        // the thesis's (6-41) omits the norm of the cross product.
+        const double d_com = (com - p_facet).cross(com - p_opposite).norm() / width;
+        const double dist_centre = (facet.centroid - p_facet).norm();  // (6-42)
+        object_candidates.push_back({static_cast<int>(i), j, width, d_com, dist_centre, p_facet});
+      }
+    }
+    for (int m : facet.member_points) on_facet[static_cast<std::size_t>(m)] = 0;
+  }
+
+  // ---- grip_val (6-43) over the set that passed the object's constraints ----
+  // d_com_max is the largest d_com in that set (so the term spans [0, 1]); the
+  // centre term's maximum is per facet: the farthest vertex from its centroid,
+  // the largest distance any interior p_facet can have.
+  double d_com_max = 0.0;
+  for (const auto& c : object_candidates) d_com_max = std::max(d_com_max, c.d_com);
+  const auto& w = options.weights;
+  std::vector<GraspCandidate> scored;
+  scored.reserve(object_candidates.size());
+  for (const auto& c : object_candidates) {
+    const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
+    const PreparedFacet& pf = prepared[static_cast<std::size_t>(c.facet)];
+    GraspCandidate g;
+    g.facet = c.facet;
+    g.opposite_point = c.point;
+    g.normal = facet.normal;
+    g.p_facet = c.p_facet;
+    g.p_opposite = points.col(c.point);
+    g.width_m = c.width;
+    g.dist_b_minus_dist_a_m = pf.dist_b - c.width;
+    g.facet_area_m2 = facet.area;
+    g.d_com_m = c.d_com;
+    g.dist_centre_m = c.dist_centre;
+    g.terms.area = facet.area / hull.area;
+    g.terms.com = d_com_max > 0.0 ? 1.0 - c.d_com / d_com_max : 1.0;
+    g.terms.centre = pf.dist_centre_max > 0.0 ? 1.0 - c.dist_centre / pf.dist_centre_max : 1.0;
+    g.grip_val = w.area * g.terms.area + w.com * g.terms.com + w.centre * g.terms.centre;
+    // (6-47): tc = fa_tc + ½ dist N, taken into the object (−N: N points outward),
+    // halfway across the jaw separation.
+    g.tip_centre = pf.fa_tc - 0.5 * c.width * facet.normal;
+    scored.push_back(g);
+  }
+
+  // ---- unique grasp classes (§8.1) ----
+  const double class_tolerance = std::max(options.contact_band_m, 1e-6);
+  std::map<std::pair<int, int>, std::size_t> class_of_pair;
+  struct ClassAccumulator {
+    std::array<int, 2> facets;
+    std::size_t count = 0;
+    double width_sum = 0.0;
+    double best_any = -std::numeric_limits<double>::infinity();
+    std::optional<double> best_feasible;
+  };
+  std::vector<ClassAccumulator> accumulators;
+  std::vector<std::size_t> class_index(scored.size());
+  for (std::size_t s = 0; s < scored.size(); ++s) {
+    const auto& g = scored[s];
+    const int j = OppositeFacet(hull, g.facet, g.p_opposite, class_tolerance);
+    std::array<int, 2> pair = {g.facet, j};
+    if (j >= 0) {
+      const auto area = [&](int f) { return facets[static_cast<std::size_t>(f)].area; };
+      // facets[0]: the larger facet of the pair (ties: the lower index), so both
+      // orders of one pair give one class.
+      if (area(j) > area(g.facet) || (area(j) == area(g.facet) && j < g.facet)) std::swap(pair[0], pair[1]);
+    }
+    const auto key = std::make_pair(pair[0], pair[1]);
+    auto [it, inserted] = class_of_pair.try_emplace(key, accumulators.size());
+    if (inserted) {
+      accumulators.emplace_back();
+      accumulators.back().facets = pair;
+    }
+    class_index[s] = it->second;
+    auto& acc = accumulators[it->second];
+    ++acc.count;
+    acc.width_sum += g.width_m;
+    acc.best_any = std::max(acc.best_any, g.grip_val);
+  }
+
+  // ---- pose constraints (§6.4.4.3 … 6) ----
+  std::vector<std::size_t> feasible;
+  for (std::size_t s = 0; s < scored.size(); ++s) {
+    const auto& g = scored[s];
+    const PreparedFacet& pf = prepared[static_cast<std::size_t>(g.facet)];
+    std::optional<Constraint> why = pf.pose_rejection;
+    if (!why) why = TipRejection(g.normal, g.tip_centre, options);
+    if (why) {
+      reject(*why);
+      continue;
+    }
+    feasible.push_back(s);
+    auto& acc = accumulators[class_index[s]];
+    acc.best_feasible = std::max(acc.best_feasible.value_or(g.grip_val), g.grip_val);
+  }
+  result.feasible = feasible.size();
+
+  // Classes best first (by the best grip_val of any of their candidates), ids in that order.
+  std::vector<std::size_t> class_order(accumulators.size());
+  for (std::size_t c = 0; c < class_order.size(); ++c) class_order[c] = c;
+  std::stable_sort(class_order.begin(), class_order.end(), [&](std::size_t a, std::size_t b) {
+    return accumulators[a].best_any > accumulators[b].best_any;
+  });
+  std::vector<int> class_id(accumulators.size());
+  for (std::size_t rank = 0; rank < class_order.size(); ++rank) {
+    const auto& acc = accumulators[class_order[rank]];
+    class_id[class_order[rank]] = static_cast<int>(rank);
+    GraspClass gc;
+    gc.id = static_cast<int>(rank);
+    gc.facets = acc.facets;
+    gc.normal = facets[static_cast<std::size_t>(acc.facets[0])].normal;
+    gc.width_m = acc.width_sum / static_cast<double>(acc.count);
+    gc.count = acc.count;
+    gc.feasible = acc.best_feasible.has_value();
+    gc.best_grip_val = acc.best_feasible;
+    result.classes.push_back(gc);
+  }
+
+  // ---- final selection (6-57): the largest grip_val first; ties by facet, then point ----
+  std::sort(feasible.begin(), feasible.end(), [&](std::size_t a, std::size_t b) {
+    const auto& ga = scored[a];
+    const auto& gb = scored[b];
+    if (ga.grip_val != gb.grip_val) return ga.grip_val > gb.grip_val;
+    if (ga.facet != gb.facet) return ga.facet < gb.facet;
+    return ga.opposite_point < gb.opposite_point;
+  });
+  const std::size_t keep = std::min(feasible.size(), static_cast<std::size_t>(options.max_grasps));
+  for (std::size_t r = 0; r < keep; ++r) {
+    PlannedGrasp planned;
+    planned.candidate = scored[feasible[r]];
+    planned.candidate.class_id = class_id[class_index[feasible[r]]];
+    planned.pose = ComputeGraspPose(planned.candidate.normal, planned.candidate.tip_centre, options);
+    result.grasps.push_back(std::move(planned));
+  }
+  result.status = result.grasps.empty() ? PlanStatus::kNoGrasp : PlanStatus::kOk;
+  return result;
+}
+
+}  // namespace grasp

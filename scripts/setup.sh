@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Shared set-up of the README's commands: installs the Debian packages that are
+# missing (nothing when all are there), then configures and builds libgrasp.
+#   scripts/setup.sh BUILD_DIR [extra cmake arguments...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# The verified Debian 12 dependency line (docs/dependencies.md), plus the
+# OpenCV sample images the camera tests compare against, and ccache.
+packages=(
+  g++ cmake ninja-build libgl-dev libopengl-dev
+  libeigen3-dev libopencv-dev libcgal-dev libqhull-dev libmujoco-dev libembree-dev libtbb-dev
+  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev
+  libtinyobjloader-dev libgtest-dev libgmock-dev libbenchmark-dev
+  opencv-doc ccache
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing missing Debian packages: ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "setup: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo_cmd=(sudo)
+  fi
+  "${sudo_cmd[@]}" apt-get update -q
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+build_dir=$1
+shift
+cmake -S . -B "$build_dir" -G Ninja "$@" > "$build_dir.configure.log" 2>&1 || {
+  cat "$build_dir.configure.log" >&2; exit 1; }
+cmake --build "$build_dir" -j "$(nproc)"

@@ -1,0 +1,183 @@
+// The `grasp plan` and `grasp hull` contract (docs/cli.md): JSON fields, exit
+// codes, one-line errors naming the file and the problem.
+#include <cmath>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+namespace grasp {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::LineCount;
+using testing::RunCli;
+using testing::ScratchDir;
+
+const std::string kBlockFlat = std::string(GRASP_SOURCE_DIR) + "/data/clouds/block_flat.ply";
+const std::string kBlockTilted = std::string(GRASP_SOURCE_DIR) + "/data/clouds/block_tilted_noisy.ply";
+
+// A 100 mm cube: wider than the 70 mm jaws in every direction.
+std::string WriteWideCube(const std::filesystem::path& dir) {
+  const auto path = dir / "cube100.xyz";
+  std::ofstream out(path);
+  for (int i = 0; i <= 20; ++i) {
+    for (int j = 0; j <= 20; ++j) {
+      for (int k = 0; k <= 20; ++k) {
+        if (i == 0 || i == 20 || j == 0 || j == 20 || k == 0 || k == 20) {
+          out << 0.005 * i - 0.05 << ' ' << 0.005 * j - 0.05 << ' ' << 0.005 * k + 0.006 << '\n';
+        }
+      }
+    }
+  }
+  return path.string();
+}
+
+void ExpectUnit(const nlohmann::json& v) {
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_NEAR(std::hypot(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()), 1.0, 1e-9);
+}
+
+TEST(PlanCli, PrintsTheDocumentedJson) {
+  const auto r = RunCli({"plan", kBlockTilted, "--top", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "ok");
+  ASSERT_EQ(j["grasps"].size(), 3u);
+  for (const auto& g : j["grasps"]) {
+    for (const char* key : {"grip_val", "terms", "width_m", "normal", "facet_area_m2", "p_facet", "p_opposite",
+                            "tip_centre", "approach", "approach_point", "X_WG", "angles_rad", "class"}) {
+      EXPECT_TRUE(g.contains(key)) << key;
+    }
+    for (const char* key : {"area", "com", "centre"}) EXPECT_TRUE(g["terms"].contains(key)) << key;
+    for (const char* key : {"theta_x", "theta_y", "theta_z"}) EXPECT_TRUE(g["angles_rad"].contains(key)) << key;
+    ExpectUnit(g["normal"]);
+    ExpectUnit(g["approach"]);
+    ASSERT_EQ(g["X_WG"].size(), 4u);
+    EXPECT_EQ(g["X_WG"][3], nlohmann::json::array({0.0, 0.0, 0.0, 1.0}));
+    EXPECT_LE(g["width_m"].get<double>(), 0.070);
+  }
+  EXPECT_GE(j["grasps"][0]["grip_val"].get<double>(), j["grasps"][1]["grip_val"].get<double>());
+  ASSERT_FALSE(j["classes"].empty());
+  for (const auto& c : j["classes"]) {
+    for (const char* key : {"id", "normal", "width_m", "count", "feasible", "best_grip_val"}) {
+      EXPECT_TRUE(c.contains(key)) << key;
+    }
+  }
+  for (const char* key : {"facet_area", "too_narrow", "too_wide", "contact_band", "outside_facet", "grasp_angle",
+                          "modelling_error_band", "table_collision", "tip_height"}) {
+    EXPECT_TRUE(j["rejected"].contains(key)) << key;
+  }
+  for (const char* key : {"points_in", "points_used", "vertices", "facets", "area_m2", "volume_m3", "com",
+                          "surface_centroid"}) {
+    EXPECT_TRUE(j["hull"].contains(key)) << key;
+  }
+  for (const char* key : {"hull", "plan", "total"}) EXPECT_GE(j["timing_s"][key].get<double>(), 0.0);
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(PlanCli, FlatBlockIsGraspedAcross57mm) {
+  const auto r = RunCli({"plan", kBlockFlat, "--top", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["grasps"][0]["width_m"].get<double>(), 0.057, 0.001);
+  EXPECT_EQ(j["classes"].size(), 2u);  // 57 and 40 mm; 85 mm exceeds the jaws
+}
+
+TEST(PlanCli, NoGraspIsAnOutcomeWithReasons) {
+  const auto dir = ScratchDir();
+  const auto r = RunCli({"plan", WriteWideCube(dir)});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "no_grasp");
+  EXPECT_TRUE(j["grasps"].empty());
+  EXPECT_GT(j["rejected"]["too_wide"].get<int>(), 0);
+}
+
+TEST(PlanCli, AntipodalPlannerUsesTheSameContract) {
+  const auto r = RunCli({"plan", kBlockFlat, "--planner", "antipodal", "--top", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["planner"], "antipodal");
+  EXPECT_TRUE(j["grasps"][0].contains("X_WG"));
+}
+
+TEST(PlanCli, OutputFileAndConfig) {
+  const auto dir = ScratchDir();
+  const auto config = dir / "cfg.yaml";
+  std::ofstream(config) << "gripper:\n  max_separation_m: 0.050\n";  // 57 mm no longer fits
+  const auto out = dir / "plan.json";
+  const auto r = RunCli({"plan", kBlockFlat, "--config", config.string(), "--output", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  const auto j = nlohmann::json::parse(testing::ReadFile(out));
+  ASSERT_EQ(j["status"], "ok");
+  EXPECT_NEAR(j["grasps"][0]["width_m"].get<double>(), 0.040, 0.001);
+}
+
+TEST(PlanCli, BadInputIsOneLineNamingTheProblem) {
+  const auto dir = ScratchDir();
+  struct Case {
+    std::vector<std::string> args;
+    std::string expected;
+  };
+  const auto bad_ply = dir / "bad.ply";
+  std::ofstream(bad_ply) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n2\n";
+  const auto three = dir / "three.xyz";
+  std::ofstream(three) << "0 0 0.01\n0.01 0 0.01\n0 0.01 0.01\n";
+  const auto bad_key = dir / "bad.yaml";
+  std::ofstream(bad_key) << "planner:\n  min_facet_area: 1\n";
+  const auto bad_value = dir / "range.yaml";
+  std::ofstream(bad_value) << "gripper:\n  max_separation_m: -1\n";
+  const std::vector<Case> cases = {
+      {{"plan", (dir / "missing.ply").string()}, "missing.ply"},
+      {{"plan", (dir / "cloud.stl").string()}, "cloud.stl"},
+      {{"plan", bad_ply.string()}, "bad.ply"},
+      {{"plan", three.string()}, "4"},
+      {{"plan", kBlockFlat, "--config", bad_key.string()}, "planner.min_facet_area"},
+      {{"plan", kBlockFlat, "--config", bad_value.string()}, "gripper.max_separation_m"},
+      {{"plan", kBlockFlat, "--top", "0"}, "--top"},
+      {{"plan", kBlockFlat, "--planner", "magic"}, "--planner"},
+      {{"plan"}, "CLOUD"},
+      {{"plan", kBlockFlat, "--output", kBlockFlat}, "refusing to overwrite"},
+      {{"frobnicate"}, "frobnicate"},
+  };
+  for (const auto& c : cases) {
+    const auto r = RunCli(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args.back() << ": " << r.err;
+    EXPECT_EQ(LineCount(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.expected));
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
+TEST(PlanCli, HelpOnEveryCommand) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--help"}, {"plan", "--help"}, {"hull", "--help"}}) {
+    const auto r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_THAT(r.out, HasSubstr("Usage"));
+  }
+}
+
+TEST(HullCli, PrintsFacetsAndWritesMeshes) {
+  const auto dir = ScratchDir();
+  for (const char* ext : {".ply", ".obj"}) {
+    const auto mesh = dir / (std::string("hull") + ext);
+    const auto r = RunCli({"hull", kBlockFlat, "--mesh", mesh.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GE(j["facets"].get<int>(), 6);
+    EXPECT_EQ(j["facet_list"].size(), j["facets"].get<std::size_t>());
+    // The flat block above the 5 mm filter: 85 x 57 x 35 mm.
+    EXPECT_NEAR(j["volume_m3"].get<double>(), 0.085 * 0.057 * 0.035, 0.10 * 0.085 * 0.057 * 0.035);  // random samples miss the corners by ~1 mm
+    EXPECT_GT(std::filesystem::file_size(mesh), 100u);
+  }
+}
+
+}  // namespace
+}  // namespace grasp

@@ -1,0 +1,6 @@
+grasp_add_test(NAME test_planner
+  SRCS
+    constraints_test.cpp
+    planner_test.cpp
+    pose_test.cpp
+  LIBS grasp::planner grasp::hull grasp::core)
