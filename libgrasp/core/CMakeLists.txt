@@ -1,8 +1,16 @@
 grasp_add_library(NAME core
   SRCS
+    cloud_io.cpp
     error.cpp
+    io_util.cpp
+    mesh.cpp
+    mesh_io.cpp
     options.cpp
+    ply_format.cpp
     point_cloud.cpp
     random.cpp
+    resting_pose.cpp
+    surface_sampling.cpp
+    thesis_objects.cpp
   PUBLIC_LINK_LIBS Eigen3::Eigen
   PRIVATE_LINK_LIBS fmt::fmt yaml-cpp)

@@ -9,18 +9,20 @@
 //  1. Normals. Given normals (one per column of hull.points) are normalised and
 //     used as they are. Otherwise each needed normal is estimated, lazily (only
 //     at sampled first contacts and their second contacts), as the direction of
-//     least variance (PCA) of its kNormalNeighbours nearest cloud points, found
-//     in a uniform voxel hash grid (exact k-nearest neighbours by ring search;
-//     building the grid is O(N) expected). A PCA normal has no sign; it is
-//     oriented outward by the hull facet the point belongs to, else by the
-//     solid centroid (see OrientOutward for why).
+//     least variance (PCA) of its kNormalNeighbours = 16 nearest cloud points
+//     (at least every point within 2 mm on dense clouds, kMinPatchRadius),
+//     found in a uniform voxel hash grid (exact k-nearest neighbours by ring
+//     search; building the grid is O(N) expected). A PCA normal has no sign;
+//     it is oriented outward by the hull facet the point belongs to, else by
+//     the solid centroid (see OrientOutward for why).
 //  2. Sampling. options.antipodal_samples first contacts p1 are drawn
 //     uniformly, with replacement, from the cloud by grasp::Rng seeded with
 //     options.antipodal_seed. The closing line runs from p1 along −n1 into the
-//     object; the cloud points within the tube radius of it are the surface it
-//     crosses, and the farthest of them is where it leaves the object: the
-//     second jaw closes from outside and meets that surface first. The second
-//     contact p2 is picked from that exit cluster (FindExit).
+//     object; the cloud points within the tube radius (0.6 × the median k-NN
+//     radius, kTubeRadiusFactor) of it are the surface it crosses, and the
+//     farthest of them is where it leaves the object: the second jaw closes
+//     from outside and meets that surface first. The second contact p2 is
+//     picked from that exit cluster (TubeSearch).
 //  3. Antipodality (§6.3.1, Figure 6-9): with hard-finger contacts a jaw force
 //     along the grasp axis p2 − p1 holds without slip when it lies inside both
 //     friction cones of half-angle α = atan μ: angle(p2 − p1, −n1) ≤ α and
@@ -34,10 +36,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <unordered_map>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -61,6 +63,15 @@ using internal::TipRejection;
 // patch is about 7 mm across, wide enough to average the noise to a degree or
 // two and narrow enough to keep the blended normals within one patch of an edge.
 constexpr int kNormalNeighbours = 16;
+
+// Smallest radius of a normal's patch. On a dense cloud the 16 nearest points
+// can lie closer together than the scan noise is thick (0.2 mm apart at 1M
+// points on the block, against ±0.5 mm of noise), and a plane fitted to them
+// is noise. A patch is therefore never narrower than 2 mm, the thesis's scale
+// of modelling error (§6.2.3, the off-plane allowance): then it holds every
+// point within 2 mm (hundreds on a dense cloud). On a cloud of thesis
+// density (about 3 mm spacing) the 16 nearest reach farther and decide.
+constexpr double kMinPatchRadius = 0.002;
 
 // Tube radius of the closing line, as a multiple of the cloud's k-NN radius
 // (the median distance from a sampled p1 to its kNormalNeighbours-th
@@ -86,10 +97,44 @@ constexpr std::uint64_t kEmptySlot = std::numeric_limits<std::uint64_t>::max();
 // Cell coordinates are packed into 21 bits each.
 constexpr int kMaxCellsPerAxis = (1 << 21) - 1;
 
+// The k-th smallest (0-based) of a[0, n), reordering a: quickselect with a
+// branchless partition (a comparison of random distances is a coin flip that
+// a branch predictor loses half the time). Median-of-3 pivots; a second pass
+// splits off the pivot's equals, so many equal values (a grid) still finish.
+double KthSmallest(double* a, std::size_t n, std::size_t k) {
+  std::size_t lo = 0, hi = n;  // invariant: k in [lo, hi)
+  const auto partition = [a](std::size_t begin, std::size_t end, auto goes_left) {
+    std::size_t store = begin;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double v = a[i];
+      const bool left = goes_left(v);
+      a[i] = a[store];
+      a[store] = v;
+      store += left ? 1 : 0;
+    }
+    return store;
+  };
+  while (hi - lo > 16) {
+    const double x = a[lo], y = a[lo + (hi - lo) / 2], z = a[hi - 1];
+    const double pivot = std::max(std::min(x, y), std::min(std::max(x, y), z));
+    const std::size_t less = partition(lo, hi, [pivot](double v) { return v < pivot; });
+    if (k < less) {
+      hi = less;
+      continue;
+    }
+    const std::size_t equal = partition(less, hi, [pivot](double v) { return v <= pivot; });
+    if (k < equal) return pivot;
+    lo = equal;
+  }
+  std::sort(a + lo, a + hi);
+  return a[k];
+}
+
 // A uniform voxel grid over the cloud's bounding box with an open-addressing
 // hash from occupied cells to their points (compressed rows). Building it is
 // O(N) expected; only occupied cells take memory, so a fine grid over a
-// million surface points stays small.
+// million surface points, or a coarse one over a room, stays small. When the
+// whole box has few cells a dense table of cell ids replaces the hash probes.
 class VoxelGrid {
  public:
   VoxelGrid(const Eigen::Matrix3Xd& points, double voxel_size) {
@@ -117,6 +162,19 @@ class VoxelGrid {
     }
     start_.assign(counts.size() + 1, 0);
     for (std::size_t c = 0; c < counts.size(); ++c) start_[c + 1] = start_[c] + counts[c];
+    // Few cells (any object-sized cloud: the voxel is at least 2 mm): a dense
+    // table of cell ids replaces the hash probes; same memory bound, O(N).
+    const double cells_in_box = static_cast<double>(dims_.x()) * dims_.y() * dims_.z();
+    if (cells_in_box <= std::max(4.0 * static_cast<double>(n), 65536.0)) {
+      dense_.assign(static_cast<std::size_t>(cells_in_box), -1);
+      for (std::size_t slot = 0; slot < keys_.size(); ++slot) {
+        if (keys_[slot] == kEmptySlot) continue;
+        const std::uint64_t key = keys_[slot];
+        const Eigen::Vector3i c(static_cast<int>(key >> 42), static_cast<int>((key >> 21) & kMaxCellsPerAxis),
+                                static_cast<int>(key & kMaxCellsPerAxis));
+        dense_[DenseIndex(c)] = cells_[slot];
+      }
+    }
     std::vector<int> fill(start_.begin(), start_.end() - 1);
     members_.resize(static_cast<std::size_t>(n));
     // Point indices ascend within each cell: every query visits them in one order.
@@ -140,8 +198,21 @@ class VoxelGrid {
     return c;
   }
 
+  // Distance from p (in cell c) to the nearest point of the grid outside the
+  // block of cells within Chebyshev distance `ring` of c; infinite when the
+  // block covers the whole grid. Every point not yet read lies at least this far.
+  [[nodiscard]] double DistanceBeyond(const Eigen::Vector3d& p, const Eigen::Vector3i& c, int ring) const {
+    double distance = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (c[a] - ring > 0) distance = std::min(distance, p[a] - (lo_[a] + (c[a] - ring) * size_));
+      if (c[a] + ring < dims_[a] - 1) distance = std::min(distance, lo_[a] + (c[a] + ring + 1) * size_ - p[a]);
+    }
+    return distance;
+  }
+
   // Dense id of an occupied cell, -1 for an empty one (c must lie in the grid).
   [[nodiscard]] int Find(const Eigen::Vector3i& c) const {
+    if (!dense_.empty()) return dense_[DenseIndex(c)];
     const std::uint64_t key = Key(c);
     for (std::size_t slot = Slot(key);; slot = (slot + 1) & mask_) {
       if (keys_[slot] == key) return cells_[slot];
@@ -153,6 +224,11 @@ class VoxelGrid {
   [[nodiscard]] const int* end(int cell) const { return members_.data() + start_[static_cast<std::size_t>(cell) + 1]; }
 
  private:
+  [[nodiscard]] std::size_t DenseIndex(const Eigen::Vector3i& c) const {
+    return (static_cast<std::size_t>(c.x()) * static_cast<std::size_t>(dims_.y()) + static_cast<std::size_t>(c.y())) *
+               static_cast<std::size_t>(dims_.z()) +
+           static_cast<std::size_t>(c.z());
+  }
   static std::uint64_t Key(const Eigen::Vector3i& c) {
     return (static_cast<std::uint64_t>(c.x()) << 42) | (static_cast<std::uint64_t>(c.y()) << 21) |
            static_cast<std::uint64_t>(c.z());
@@ -201,6 +277,7 @@ class VoxelGrid {
   std::size_t mask_ = 0;
   int shift_ = 64;
   int occupied_ = 0;
+  std::vector<int> dense_;    // cell id per grid cell (-1: empty), when the grid is small
   std::vector<int> start_;    // points of cell c: members_[start_[c] .. start_[c + 1])
   std::vector<int> members_;
 };
@@ -211,13 +288,16 @@ struct PointNormal {
   double knn_radius;
 };
 
-// Normals on demand: estimated (PCA of the k nearest neighbours, oriented
-// outward) or taken from the caller, each computed once.
+// Normals on demand, each computed once: taken from the caller, or estimated
+// by PCA of the point's patch (its k nearest neighbours, at least every point
+// within kMinPatchRadius) and oriented outward. The k-NN radius, needed for
+// the tube radius, is found either way.
 class NormalField {
  public:
   NormalField(const ConvexHull& hull, const Eigen::Matrix3Xd& given, const VoxelGrid& grid)
       : hull_(hull), points_(hull.points), given_(given), grid_(grid) {
     k_ = static_cast<int>(std::min<Eigen::Index>(kNormalNeighbours, points_.cols()));
+    slot_of_point_.assign(static_cast<std::size_t>(points_.cols()), -1);
     if (given_.cols() == 0) {
       // The facet each point belongs to (the first one, if several share it).
       member_facet_.assign(static_cast<std::size_t>(points_.cols()), -1);
@@ -232,10 +312,11 @@ class NormalField {
   }
 
   const PointNormal& At(int i) {
-    auto [it, inserted] = cache_.try_emplace(i);
-    if (!inserted) return it->second;
-    PointNormal& result = it->second;
-    const double kth_squared = NearestNeighbours(i);
+    int& slot = slot_of_point_[static_cast<std::size_t>(i)];
+    if (slot >= 0) return cache_[static_cast<std::size_t>(slot)];
+    slot = static_cast<int>(cache_.size());
+    PointNormal& result = cache_.emplace_back();
+    const double kth_squared = Patch(i);
     result.knn_radius = std::sqrt(kth_squared);
     if (given_.cols() > 0) {
       result.normal = given_.col(i).normalized();
@@ -246,18 +327,19 @@ class NormalField {
   }
 
  private:
-  // Fills neighbours_ with the k nearest points of point i (itself included;
-  // order: distance, then index) and returns the k-th squared distance. Ring
-  // search: after all cells within Chebyshev distance R of the query's cell are
-  // read, every unread point is at least R voxels away, so the k best found are
-  // exact once the k-th lies within R voxels.
-  double NearestNeighbours(int i) {
+  // Fills neighbours_ with the normal's patch around point i and returns the
+  // squared distance to its k-th nearest neighbour (itself included). The patch
+  // is the k nearest points, or, when those lie within kMinPatchRadius, every
+  // point within kMinPatchRadius. Ring search: the cells within Chebyshev
+  // distance R of the query's cell are read, R = 0, 1, …, until the unread part
+  // of the grid lies beyond both the k-th neighbour and the radius floor.
+  double Patch(int i) {
     const Eigen::Vector3d p = points_.col(i);
     const Eigen::Vector3i centre = grid_.CellOf(p);
     const Eigen::Vector3i& dims = grid_.dims();
-    const int max_ring = dims.maxCoeff();
-    candidates_.clear();
-    const auto by_distance = [](const std::pair<double, int>& a, const std::pair<double, int>& b) { return a < b; };
+    const double floor_squared = kMinPatchRadius * kMinPatchRadius;
+    distances_.clear();
+    indices_.clear();
     for (int ring = 0;; ++ring) {
       for (int dx = -ring; dx <= ring; ++dx) {
         const int x = centre.x() + dx;
@@ -274,32 +356,52 @@ class NormalField {
             const int cell = grid_.Find(Eigen::Vector3i(x, y, z));
             if (cell < 0) continue;
             for (const int* j = grid_.begin(cell); j != grid_.end(cell); ++j) {
-              candidates_.emplace_back((points_.col(*j) - p).squaredNorm(), *j);
+              distances_.push_back((points_.col(*j) - p).squaredNorm());
+              indices_.push_back(*j);
             }
           }
         }
       }
-      if (static_cast<int>(candidates_.size()) >= k_) {
-        std::nth_element(candidates_.begin(), candidates_.begin() + (k_ - 1), candidates_.end(), by_distance);
-        const double kth = candidates_[static_cast<std::size_t>(k_ - 1)].first;
-        const double reach = ring * grid_.voxel_size();
-        if (kth <= reach * reach || ring >= max_ring) {
-          neighbours_.assign(candidates_.begin(), candidates_.begin() + k_);
-          return kth;
-        }
-      } else if (ring >= max_ring) {
-        GRASP_CHECK(false, "the grid lost points: fewer than k found in the whole grid");
+      const double beyond = grid_.DistanceBeyond(p, centre, ring);
+      if (static_cast<int>(distances_.size()) < k_) {
+        GRASP_CHECK(std::isfinite(beyond), "the grid lost points: fewer than k in the whole grid");
+        continue;
       }
+      // The k-th smallest squared distance.
+      scratch_.assign(distances_.begin(), distances_.end());
+      const double kth = KthSmallest(scratch_.data(), scratch_.size(), static_cast<std::size_t>(k_ - 1));
+      if (std::max(kth, floor_squared) > beyond * beyond) continue;
+      neighbours_.clear();
+      if (kth >= floor_squared) {
+        // The k nearest: all closer than the k-th, then ties at its distance by
+        // index (a strict order, so one set whatever the reading order).
+        ties_.clear();
+        for (std::size_t c = 0; c < distances_.size(); ++c) {
+          if (distances_[c] < kth) {
+            neighbours_.push_back(indices_[c]);
+          } else if (distances_[c] == kth) {
+            ties_.push_back(indices_[c]);
+          }
+        }
+        std::sort(ties_.begin(), ties_.end());
+        ties_.resize(static_cast<std::size_t>(k_) - neighbours_.size());
+        neighbours_.insert(neighbours_.end(), ties_.begin(), ties_.end());
+      } else {
+        for (std::size_t c = 0; c < distances_.size(); ++c) {
+          if (distances_[c] <= floor_squared) neighbours_.push_back(indices_[c]);
+        }
+      }
+      return kth;
     }
   }
 
   // Direction of least variance of the neighbourhood (unsigned).
   Eigen::Vector3d PcaNormal(int i) const {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& [d2, j] : neighbours_) mean += points_.col(j);
+    for (int j : neighbours_) mean += points_.col(j);
     mean /= static_cast<double>(neighbours_.size());
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-    for (const auto& [d2, j] : neighbours_) {
+    for (int j : neighbours_) {
       const Eigen::Vector3d v = points_.col(j) - mean;
       covariance.noalias() += v * v.transpose();
     }
@@ -339,9 +441,15 @@ class NormalField {
   const VoxelGrid& grid_;
   int k_ = kNormalNeighbours;
   std::vector<int> member_facet_;
-  std::unordered_map<int, PointNormal> cache_;
-  std::vector<std::pair<double, int>> candidates_;
-  std::vector<std::pair<double, int>> neighbours_;
+  std::vector<int> slot_of_point_;   // index into cache_, -1 until computed
+  std::deque<PointNormal> cache_;    // a deque: references stay valid as it grows
+  // Scratch of the neighbour search: candidates read so far (squared distance,
+  // index), a copy for selection, ties at the k-th distance, the patch found.
+  std::vector<double> distances_;
+  std::vector<int> indices_;
+  std::vector<double> scratch_;
+  std::vector<int> ties_;
+  std::vector<int> neighbours_;
 };
 
 // Where the closing line from p1 along `direction` leaves the object.
@@ -352,19 +460,22 @@ struct Exit {
   double t_point = 0.0; // p2's distance along the line [m]
 };
 
-// Walks the tube of radius `radius` about the ray p1 + t·direction backwards,
-// from where it leaves the cloud's bounding box towards p1, and stops once the
-// farthest tube point and everything within `band` of it is found (usually a
-// few voxels: the walk starts at the far side). Tube points with t ≤ radius
-// are p1's own surface patch and are ignored. The exit cluster is the tube
-// points within `band` (the thesis's contact band, §6.4.4.1c: points that
-// close to the farthest one touch the jaw with it) of the farthest; p2 is the
-// one of them nearest the line (ties: lower index), the best estimate of where
-// the line itself crosses that surface.
+// The second contact of a closing line. Walks the tube of radius `radius`
+// about the ray p1 + t·direction backwards, from where it leaves the cloud's
+// bounding box towards p1, and stops once the farthest tube point and
+// everything within `band` of it is read (usually two steps of one voxel: the
+// walk starts at the far side). Tube points with t up to the larger of the
+// tube radius and the contact band are p1's own surface and are ignored (the
+// band is how thick the thesis lets a scanned face be, §6.4.4.1c): otherwise a
+// noisy face would offer its own skin as an exit. The exit cluster is the tube
+// points within `band` of the farthest one (they touch the closing jaw with
+// it, as the contact band of §6.4.4.1c has it); p2 is the one of them nearest
+// the line (ties: lower index), the best estimate of where the line itself
+// crosses that surface.
 class TubeSearch {
  public:
   TubeSearch(const Eigen::Matrix3Xd& points, const VoxelGrid& grid, double radius, double band)
-      : points_(points), grid_(grid), radius_(radius), band_(band) {
+      : points_(points), grid_(grid), radius_(radius), band_(band), own_surface_(std::max(radius, band)) {
     lo_ = points.rowwise().minCoeff().array() - radius;
     hi_ = points.rowwise().maxCoeff().array() + radius;
     stamps_.assign(static_cast<std::size_t>(grid.cell_count()), 0);
@@ -405,7 +516,7 @@ class TubeSearch {
             for (const int* j = grid_.begin(cell); j != grid_.end(cell); ++j) {
               const Eigen::Vector3d v = points_.col(*j) - p1;
               const double t = v.dot(direction);
-              if (t <= radius_) continue;  // p1's own patch, or behind it
+              if (t <= own_surface_) continue;  // p1's own surface, or behind it
               const double perpendicular_squared = v.squaredNorm() - t * t;
               if (perpendicular_squared > radius_squared) continue;
               found_.push_back({t, perpendicular_squared, *j});
@@ -416,7 +527,7 @@ class TubeSearch {
       }
       // Everything with t ≥ t_j − step/2 is read now.
       const double covered_down_to = t_j - 0.5 * step;
-      const double needed_down_to = found_.empty() ? radius_ : t_far - band_;
+      const double needed_down_to = found_.empty() ? own_surface_ : t_far - band_;
       if (covered_down_to <= needed_down_to) break;
     }
 
@@ -447,6 +558,7 @@ class TubeSearch {
   const VoxelGrid& grid_;
   double radius_;
   double band_;
+  double own_surface_;
   Eigen::Array3d lo_, hi_;
   std::vector<std::uint32_t> stamps_;  // ray id that last read each cell
   std::uint32_t ray_ = 0;
@@ -487,6 +599,9 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
     throw InvalidArgumentError(fmt::format(
         "PlanAntipodalGrasps: the hull has {} cloud points; two contacts need at least 2", n));
   }
+  if (!points.allFinite()) {
+    throw InvalidArgumentError("PlanAntipodalGrasps: the hull's cloud has NaN or infinite coordinates");
+  }
   CheckGivenNormals(normals, n);
   const auto& gripper = options.gripper;
   const Eigen::Vector3d& com = hull.centre(options.use_surface_centroid ? CentreOfMass::kSurface
@@ -512,12 +627,14 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
 
   // ---- voxel grid, normals, tube radius ----
   // Voxel edge ≈ the k-NN radius of a surface with the hull's area sampled by
-  // these points (spacing sqrt(A/N)), so that a k-NN search reads about one
-  // ring of cells; the search is exact whatever the edge, this only sets its cost.
+  // these points (spacing sqrt(A/N)), but at least the patch floor, so that a
+  // normal's search reads about one ring of cells; the search is exact
+  // whatever the edge, this only sets its cost.
   const Eigen::Vector3d extent = points.rowwise().maxCoeff() - points.rowwise().minCoeff();
   const double area = hull.area > 0.0 ? hull.area : extent.squaredNorm();
   const double spacing = std::sqrt(area / static_cast<double>(n));
-  const double voxel = std::max(spacing * std::sqrt(kNormalNeighbours / std::numbers::pi), 1e-9 * extent.norm());
+  const double voxel = std::max({spacing * std::sqrt(kNormalNeighbours / std::numbers::pi), kMinPatchRadius,
+                                 1e-9 * extent.norm()});
   const VoxelGrid grid(points, voxel);
   NormalField field(hull, normals, grid);
   std::vector<double> radii;
@@ -532,7 +649,9 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
   result.candidates = samples.size();
   struct Feasible {
     int p1;
-    GraspCandidate candidate;
+    int p2;
+    double grip_val;
+    double band_depth;  // t_far − t(p2) [m]
   };
   std::vector<Feasible> feasible;
   for (const auto& [p1_index, draws] : distinct) {
@@ -582,44 +701,43 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
       continue;
     }
     result.feasible += draws;
-
-    GraspCandidate g;
-    g.facet = -1;
-    g.opposite_point = exit.point;
-    g.normal = n1;
-    g.p_facet = p1;
-    g.p_opposite = p2;
-    g.width_m = width;
-    // The contact-band measure's counterpart: how far p2 lies inside the
-    // farthest tube point, the one the closing jaw meets first.
-    g.dist_b_minus_dist_a_m = exit.t_far - exit.t_point;
-    g.facet_area_m2 = 0.0;
-    // Distance of the centre of mass from the grasp line (cf. 6-39 … 6-41).
-    g.d_com_m = (com - p1).cross(axis).norm() / width;
-    g.dist_centre_m = 0.0;
-    g.terms = GripTerms{0.0, 0.0, 0.0};  // the weighted terms of (6-43) belong to the thesis planner
-    g.grip_val = cone > 0.0 ? 1.0 - angle / cone : 1.0;
-    g.tip_centre = tip_centre;
-    g.class_id = -1;  // grasp classes (§8.1) are pairs of hull facets: a thesis-planner concept
-    feasible.push_back({p1_index, g});
+    feasible.push_back({p1_index, exit.point, cone > 0.0 ? 1.0 - angle / cone : 1.0, exit.t_far - exit.t_point});
   }
 
   // ---- selection: best grip_val first; ties by p1, then p2 ----
   std::sort(feasible.begin(), feasible.end(), [](const Feasible& a, const Feasible& b) {
-    if (a.candidate.grip_val != b.candidate.grip_val) return a.candidate.grip_val > b.candidate.grip_val;
+    if (a.grip_val != b.grip_val) return a.grip_val > b.grip_val;
     if (a.p1 != b.p1) return a.p1 < b.p1;
-    return a.candidate.opposite_point < b.candidate.opposite_point;
+    return a.p2 < b.p2;
   });
   // One grasp per contact pair: (a, b) and (b, a) squeeze the same line with
   // the same angles (so the same grip_val); the first in the order above stays.
   std::unordered_set<std::uint64_t> kept_pairs;
   for (const auto& f : feasible) {
     if (result.grasps.size() >= static_cast<std::size_t>(options.max_grasps)) break;
-    const auto [a, b] = std::minmax(f.p1, f.candidate.opposite_point);
+    const auto [a, b] = std::minmax(f.p1, f.p2);
     if (!kept_pairs.insert((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b)).second) continue;
     PlannedGrasp planned;
-    planned.candidate = f.candidate;
-    planned.pose = ComputeGraspPose(f.candidate.normal, f.candidate.tip_centre, options);
+    GraspCandidate& g = planned.candidate;
+    g.facet = -1;  // no facet: p1 is a cloud point
+    g.opposite_point = f.p2;
+    g.normal = field.At(f.p1).normal;  // the closing axis, outward at p1
+    g.p_facet = points.col(f.p1);
+    g.p_opposite = points.col(f.p2);
+    const Eigen::Vector3d axis = g.p_opposite - g.p_facet;
+    g.width_m = axis.norm();
+    // The contact-band measure's counterpart: how far p2 lies inside the
+    // farthest tube point, the one the closing jaw meets first.
+    g.dist_b_minus_dist_a_m = f.band_depth;
+    g.facet_area_m2 = 0.0;
+    // Distance of the centre of mass from the grasp line (cf. 6-39 … 6-41).
+    g.d_com_m = (com - g.p_facet).cross(axis).norm() / g.width_m;
+    g.dist_centre_m = 0.0;
+    g.terms = GripTerms{0.0, 0.0, 0.0};  // the weighted terms of (6-43) belong to the thesis planner
+    g.grip_val = f.grip_val;
+    g.tip_centre = 0.5 * (g.p_facet + g.p_opposite);
+    g.class_id = -1;  // grasp classes (§8.1) are pairs of hull facets: a thesis-planner concept
+    planned.pose = ComputeGraspPose(g.normal, g.tip_centre, options);
     result.grasps.push_back(std::move(planned));
   }
   result.status = result.grasps.empty() ? PlanStatus::kNoGrasp : PlanStatus::kOk;

@@ -18,7 +18,10 @@ namespace internal {
 std::optional<Constraint> NormalRejection(const Eigen::Vector3d& n, const PlannerOptions& options) {
   constexpr double kPi = std::numbers::pi;
   const double theta = std::acos(std::clamp(n.z(), -1.0, 1.0));  // (6-49)
-  if (theta < options.grasp_angle_min_rad || theta > kPi - options.grasp_angle_min_rad) {
+  // A vertical closing axis has no approach from above (6-63 gives a = 0),
+  // whatever the window: it is always outside it.
+  const bool vertical = n.x() * n.x() + n.y() * n.y() < 1e-18;
+  if (vertical || theta < options.grasp_angle_min_rad || theta > kPi - options.grasp_angle_min_rad) {
     return Constraint::kGraspAngle;
   }
   const double gamma = std::min(theta, kPi - theta);  // from the z_w axis, either direction

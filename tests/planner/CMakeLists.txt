@@ -1,6 +1,8 @@
 grasp_add_test(NAME test_planner
   SRCS
+    antipodal_test.cpp
     constraints_test.cpp
+    integration_test.cpp
     planner_test.cpp
     pose_test.cpp
   LIBS grasp::planner grasp::hull grasp::core)

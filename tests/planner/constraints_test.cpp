@@ -117,6 +117,17 @@ TEST(Constraints, GraspAngleWindow) {
   EXPECT_EQ(Rejected(tilted, Constraint::kModellingErrorBand), 0u);
 }
 
+TEST(Constraints, VerticalNormalsAreNeverGraspableEvenWithoutAWindow) {
+  // With no grasp-angle window at all, the top and bottom faces (n = ±z) still
+  // have no approach from above: they are counted under grasp_angle.
+  PlannerOptions options;
+  options.grasp_angle_min_rad = 0.0;
+  options.max_grasps = 1000000;
+  const PlanResult r = PlanGrasps(BoxHull(Eigen::Vector3d(0.085, 0.057, 0.040), FlatPose()), options);
+  EXPECT_GT(Rejected(r, Constraint::kGraspAngle), 0u);
+  for (const auto& g : r.grasps) EXPECT_LT(std::abs(g.candidate.normal.z()), 0.5);
+}
+
 TEST(Constraints, ModellingErrorBandRemovesNormalsNear60Degrees) {
   // Tilted by 30° about x, the ±y normals lie 60° from z_w, inside (55°, 65°).
   const ConvexHull hull = BoxHull(Eigen::Vector3d(0.085, 0.057, 0.040), Tilted(30.0 * kPi / 180, 0.03));

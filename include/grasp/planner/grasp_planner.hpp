@@ -150,6 +150,23 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options = {}
 /// are estimated by a local plane fit oriented away from the hull's interior.
 /// The same pose constraints and execution geometry as the thesis planner
 /// apply. Seeded by options.antipodal_seed: same inputs, same result.
+///
+/// Counts: `candidates` is options.antipodal_samples (draws with replacement;
+/// a point drawn twice counts twice). The shared constraint names mean, here:
+/// "contact_band" — the closing line meets no second contact; "too_narrow" /
+/// "too_wide" — the jaw separation |p2 − p1| (too_wide also when the farthest
+/// point on the line lies beyond the jaws' reach); "outside_facet" — outside
+/// the friction cone (there is no facet interior test); "facet_area" is never
+/// counted. The pose constraints use n1 as the closing axis and tc = (p1 + p2) / 2.
+/// Each grasp is one contact pair: facet = -1, p_facet = p1, p_opposite = p2,
+/// opposite_point = index of p2, normal = n1, width_m = |p2 − p1|, d_com_m =
+/// distance of the centre of mass from the grasp line, dist_b_minus_dist_a_m =
+/// how far p2 lies inside the farthest point on the line; terms, facet_area_m2
+/// and dist_centre_m are 0 (GripTerms belong to the thesis's (6-43)). `classes`
+/// stays empty and class_id = -1: grasp classes are a thesis-planner concept.
+/// Throws InvalidArgumentError also for a `normals` matrix whose column count
+/// is neither 0 nor hull.points.cols(), a zero or non-finite normal, or a
+/// cloud with fewer than 2 points or non-finite coordinates.
 PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& options = {},
                                const Eigen::Matrix3Xd& normals = Eigen::Matrix3Xd());
 
