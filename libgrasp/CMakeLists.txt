@@ -2,6 +2,9 @@
 # Order = dependency order of docs/architecture.md: a module uses only those above it.
 # DEV-GUARD: the EXISTS checks below let modules land one at a time; removed once all exist.
 add_subdirectory(core)
+if(GRASP_BUILD_CAMERA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hardware/CMakeLists.txt)
+  add_subdirectory(hardware)
+endif()
 if(GRASP_BUILD_CAMERA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camera/CMakeLists.txt)
   add_subdirectory(camera)
 endif()
