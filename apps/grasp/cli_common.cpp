@@ -55,6 +55,13 @@ PlanningConfig LoadPlanningConfig(const std::string& path) {
   return config;
 }
 
+std::string PlanningConfigYaml(PlanningConfig config) {
+  std::string backend_name;
+  std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull, backend_name)};
+  for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
+  return SaveOptionsYamlString(groups);
+}
+
 nlohmann::json HullSummaryJson(const ConvexHull& hull) {
   return {
       {"points_in", hull.points_in},

@@ -54,6 +54,9 @@ struct PlanningConfig {
 /// or InvalidArgumentError naming the file and key.
 PlanningConfig LoadPlanningConfig(const std::string& path);
 
+/// The effective options as YAML (the format --config reads), with doc comments.
+std::string PlanningConfigYaml(PlanningConfig config);
+
 /// The "hull" object of `grasp plan` / `grasp hull` output.
 nlohmann::json HullSummaryJson(const ConvexHull& hull);
 

@@ -4,6 +4,7 @@
 
 #include "cli_common.hpp"
 #include "grasp/core/cloud_io.hpp"
+#include "grasp/core/error.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 
 namespace grasp::cli {
@@ -15,6 +16,7 @@ struct PlanArgs {
   std::string output;
   std::string planner = "thesis";
   int top = 5;
+  bool print_config = false;
 };
 
 nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
@@ -43,8 +45,15 @@ nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
 
 int RunPlan(const PlanArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  if (args.cloud.empty() && !args.print_config) {
+    throw InvalidArgumentError("plan: CLOUD is required: a .ply, .pcd or .xyz file (see --help)");
+  }
   CheckNotSameFile(args.cloud, args.output, "--output");
   PlanningConfig config = LoadPlanningConfig(args.config);
+  if (args.print_config) {
+    WriteOutput(args.output, PlanningConfigYaml(config));
+    return kExitOk;
+  }
   config.planner.max_grasps = args.top;
   const PointCloud cloud = ReadPointCloud(args.cloud);
 
@@ -89,8 +98,11 @@ Command PlanCommand() {
   return {"plan", "plan grasps for a point cloud (thesis ch. 6): prints one JSON object",
           [](CLI::App& sub) -> std::function<int()> {
             auto args = std::make_shared<PlanArgs>();
-            sub.add_option("CLOUD", args->cloud, "point cloud (.ply, .pcd, .xyz), metres, world frame: z up, table at z = 0")
-                ->required();
+            sub.add_option("CLOUD", args->cloud,
+                           "point cloud (.ply, .pcd, .xyz), metres, world frame: z up, table at z = 0 (required "
+                           "unless --print-config)");
+            sub.add_flag("--print-config", args->print_config,
+                         "print the effective options (defaults + --config) as YAML and exit");
             sub.add_option("--config", args->config, "YAML options (groups hull, gripper, weights, planner; docs/cli.md)");
             sub.add_option("--top", args->top, "how many of the best grasps to print")->check(CLI::Range(1, 1000000));
             sub.add_option("--output", args->output, "write the JSON here instead of stdout");

@@ -2,6 +2,7 @@
 // lives in its own cmd_*.cpp, parses its options and calls the library.
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "cli_common.hpp"
@@ -24,6 +25,19 @@ int main(int argc, char** argv) {
       CalibrateCommand(),
 #endif
   };
+
+  if (argc >= 2 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const auto& command : commands) {
+      known = known || std::string(argv[1]) == command.name;
+      names += (names.empty() ? "" : ", ") + std::string(command.name);
+    }
+    if (!known) {
+      std::cerr << "grasp: unknown command '" << argv[1] << "'; expected one of: " << names << " (see --help)\n";
+      return kExitBadInput;
+    }
+  }
 
   CLI::App app{"grasp: plan parallel-jaw grasps for unknown objects (libgrasp)"};
   app.require_subcommand(1);

@@ -121,11 +121,15 @@ Eigen::Vector3d FacetTipCentre(const HullFacet& facet) {
   return fa_tc - facet.normal * (facet.normal.dot(fa_tc) + facet.offset);
 }
 
-// Opposite contact facet of a candidate, for the grasp classes (§8.1): among the
-// facets facing against the CGF (normals more than 120° apart: n_j · n_i < −1/2)
-// whose plane passes within `tolerance` of p_opposite, the most antiparallel one;
-// if none is that close, the one whose plane is nearest. -1 if no facet faces against it.
-int OppositeFacet(const ConvexHull& hull, int cgf, const Eigen::Vector3d& p, double tolerance) {
+// Opposite contact facet of a candidate, for the grasp classes (§8.1). Only
+// facets that could be grasped themselves (area at least min_facet_area) and
+// that face against the CGF (normals more than 120° apart: n_j · n_i < −1/2)
+// qualify: slivers along the hull's edges would otherwise split a class.
+// Among them, the most antiparallel one whose plane passes within `tolerance`
+// of p_opposite; if none is that close, the one whose plane is nearest; -1 if
+// none qualifies.
+int OppositeFacet(const ConvexHull& hull, int cgf, const Eigen::Vector3d& p, double tolerance,
+                  double min_area) {
   const Eigen::Vector3d& n_i = hull.facets[static_cast<std::size_t>(cgf)].normal;
   int best_close = -1;
   double best_close_dot = 0.0;
@@ -134,7 +138,7 @@ int OppositeFacet(const ConvexHull& hull, int cgf, const Eigen::Vector3d& p, dou
   for (std::size_t j = 0; j < hull.facets.size(); ++j) {
     const auto& f = hull.facets[j];
     const double dot = f.normal.dot(n_i);
-    if (dot >= -0.5) continue;
+    if (dot >= -0.5 || f.area < min_area) continue;
     const double distance = std::abs(f.normal.dot(p) + f.offset);
     if (distance <= tolerance && (best_close < 0 || dot < best_close_dot)) {
       best_close = static_cast<int>(j);
@@ -305,7 +309,7 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   std::vector<std::size_t> class_index(scored.size());
   for (std::size_t s = 0; s < scored.size(); ++s) {
     const auto& g = scored[s];
-    const int j = OppositeFacet(hull, g.facet, g.p_opposite, class_tolerance);
+    const int j = OppositeFacet(hull, g.facet, g.p_opposite, class_tolerance, options.min_facet_area_m2);
     std::array<int, 2> pair = {g.facet, j};
     if (j >= 0) {
       const auto area = [&](int f) { return facets[static_cast<std::size_t>(f)].area; };

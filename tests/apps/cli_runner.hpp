@@ -44,7 +44,8 @@ inline std::filesystem::path ScratchDir() {
 }
 
 inline CliResult RunCli(const std::vector<std::string>& args) {
-  const auto dir = ScratchDir().parent_path();
+  const auto dir = std::filesystem::temp_directory_path() / "grasp_cli_tests" / "_captured";
+  std::filesystem::create_directories(dir);
   const auto stem = std::to_string(::getpid()) + "_" + std::to_string(std::rand());
   const auto out_path = dir / (stem + ".out");
   const auto err_path = dir / (stem + ".err");

@@ -115,8 +115,10 @@ TEST(PlanCli, OutputFileAndConfig) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.out.empty());
   const auto j = nlohmann::json::parse(testing::ReadFile(out));
-  ASSERT_EQ(j["status"], "ok");
-  EXPECT_NEAR(j["grasps"][0]["width_m"].get<double>(), 0.040, 0.001);
+  // Lying flat, the 40 mm class is vertical (grasp-angle window): nothing is left.
+  EXPECT_EQ(j["status"], "no_grasp");
+  EXPECT_GT(j["rejected"]["too_wide"].get<int>(), 0);
+  EXPECT_GT(j["rejected"]["grasp_angle"].get<int>(), 0);
 }
 
 TEST(PlanCli, BadInputIsOneLineNamingTheProblem) {
@@ -153,6 +155,23 @@ TEST(PlanCli, BadInputIsOneLineNamingTheProblem) {
     EXPECT_THAT(r.err, HasSubstr(c.expected));
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
+}
+
+TEST(PlanCli, PrintConfigRoundTripsThroughConfig) {
+  const auto dir = ScratchDir();
+  const auto config = dir / "cfg.yaml";
+  std::ofstream(config) << "weights:\n  area: 2.5\nhull:\n  backend: qhull\n";
+  const auto printed = RunCli({"plan", "--print-config", "--config", config.string()});
+  ASSERT_EQ(printed.exit_code, 0) << printed.err;
+  EXPECT_THAT(printed.out, HasSubstr("area: 2.5"));
+  EXPECT_THAT(printed.out, HasSubstr("backend: qhull"));
+  EXPECT_THAT(printed.out, HasSubstr("max_separation_m: 0.07"));
+  // What it prints is a valid --config.
+  const auto saved = dir / "saved.yaml";
+  std::ofstream(saved) << printed.out;
+  const auto again = RunCli({"plan", "--print-config", "--config", saved.string()});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, printed.out);
 }
 
 TEST(PlanCli, HelpOnEveryCommand) {

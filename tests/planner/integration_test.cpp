@@ -66,11 +66,14 @@ TEST(PlannerOnClouds, BundledCloudsOfEveryThesisObjectAreGrasped) {
 }
 
 TEST(PlannerOnClouds, NoisyBlockStillYieldsA57Or40mmGrasp) {
+  // Tilts up to 21°: beyond about 25° the 57 mm normals enter the modelling-
+  // error band (55°–65° from z_w) and the 40 mm jaws would hit the table, so
+  // the thesis would tumble the block instead (§6.4.6).
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const Eigen::Isometry3d X_WO = seed % 2 == 0
                                        ? RestingPoseFlat()
                                        : TiltedPose(MakeThesisObject(ThesisObject::kRectangularBlock).mesh,
-                                                    (10.0 + 3.0 * seed) * kDeg, 5.0 * kDeg, 20.0 * seed * kDeg);
+                                                    (5.0 + 2.0 * seed) * kDeg, 5.0 * kDeg, 20.0 * seed * kDeg);
     const PlanResult r = Plan(Sample(ThesisObject::kRectangularBlock, X_WO, seed, true).points);
     ASSERT_EQ(r.status, PlanStatus::kOk) << "seed " << seed << ": " << r.Summary();
     EXPECT_TRUE(NearAny(r.grasps.front().candidate.width_m, {0.057, 0.040}, kNoisyWidthTol))
@@ -96,7 +99,8 @@ TEST(PlannerOnClouds, ChosenGraspFollowsTranslationAndRotationAboutZ) {
     // The same facet/point pair, moved: the candidate's geometry and score do not
     // depend on the frame. (The tip centre does for tilted facets: (6-44 … 6-46)
     // take the mid x/y extent in world axes.)
-    EXPECT_NEAR(a.grip_val, b.grip_val, 1e-9) << "yaw " << yaw;
+    EXPECT_NEAR(a.grip_val, b.grip_val, 1e-9) << "yaw " << yaw << ": " << a.width_m << " " << b.width_m << " "
+                                               << a.facet_area_m2 << " " << b.facet_area_m2;
     EXPECT_NEAR(a.width_m, b.width_m, 1e-9);
     EXPECT_LT((X * a.p_opposite - b.p_opposite).norm(), 1e-9);
     EXPECT_LT((X.linear() * a.normal - b.normal).norm(), 1e-9);
