@@ -14,3 +14,6 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/planner/CMakeLists.txt)
   add_subdirectory(planner)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)  # DEV-GUARD
+  add_subdirectory(sim)
+endif()

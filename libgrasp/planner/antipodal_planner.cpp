@@ -695,7 +695,7 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
     std::optional<Constraint> why;
     if (!(std::sqrt(std::max(0.0, 1.0 - n1.z() * n1.z())) > kVerticalAxisTolerance)) why = Constraint::kGraspAngle;
     if (!why) why = NormalRejection(n1, options);
-    if (!why) why = TipRejection(n1, tip_centre, options);
+    if (!why) why = TipRejection(n1, tip_centre, tip_centre.z(), options);
     if (why) {
       count(*why);
       continue;

@@ -33,7 +33,7 @@ std::optional<Constraint> NormalRejection(const Eigen::Vector3d& n, const Planne
 }
 
 std::optional<Constraint> TipRejection(const Eigen::Vector3d& closing_axis, const Eigen::Vector3d& tip_centre,
-                                       const PlannerOptions& options) {
+                                       double tip_height, const PlannerOptions& options) {
   if (options.check_table_collision) {
     // (6-50): d1 = ½ max separation + finger width, the reach of the lower jaw's
     // outer edge from tc along the closing axis; (6-51): its drop below tc is
@@ -43,7 +43,7 @@ std::optional<Constraint> TipRejection(const Eigen::Vector3d& closing_axis, cons
     const double d2 = d1 * std::abs(closing_axis.normalized().z());
     if (!(tip_centre.z() - d2 > 0.0)) return Constraint::kTableCollision;  // (6-52), (6-56)
   }
-  if (tip_centre.z() < options.min_tip_height_m) return Constraint::kTipHeight;  // §6.4.4.6
+  if (tip_height < options.min_tip_height_m) return Constraint::kTipHeight;  // §6.4.4.6
   return std::nullopt;
 }
 
@@ -66,6 +66,7 @@ struct PreparedFacet {
   double dist_b = 0.0;         // (6-16 … 6-18): farthest cloud point from the plane
   double dist_centre_max = 0.0;  // normaliser of the centre term of (6-43)
   Eigen::Vector3d fa_tc = Eigen::Vector3d::Zero();  // (6-44 … 6-46), on the plane
+  double z_min = 0.0;  // (6-44): z of the facet's lowest vertex, the tip height of §6.4.4.6
   std::optional<Constraint> pose_rejection;  // grasp angle / error band: the same for all its candidates
 };
 
@@ -76,7 +77,6 @@ struct ObjectCandidate {
   double width;
   double d_com;
   double dist_centre;
-  Eigen::Vector3d p_facet;
 };
 
 // Interior test (6-32 … 6-38). For each edge x: result = ((p_{x+1} − p_x) × (p_{x+2} − p_x)) ·
@@ -232,6 +232,8 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     pf.edges = PrepareEdges(facet);
     for (const auto& v : facet.vertices) pf.dist_centre_max = std::max(pf.dist_centre_max, (v - facet.centroid).norm());
     pf.fa_tc = FacetTipCentre(facet);
+    pf.z_min = facet.vertices.front().z();
+    for (const auto& v : facet.vertices) pf.z_min = std::min(pf.z_min, v.z());
     pf.pose_rejection = NormalRejection(n, options);
 
     for (int j : opposite) {
@@ -256,7 +258,7 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
         // the thesis's (6-41) omits the norm of the cross product.
         const double d_com = (com - p_facet).cross(com - p_opposite).norm() / width;
         const double dist_centre = (facet.centroid - p_facet).norm();  // (6-42)
-        object_candidates.push_back({static_cast<int>(i), j, width, d_com, dist_centre, p_facet});
+        object_candidates.push_back({static_cast<int>(i), j, width, d_com, dist_centre});
       }
     }
     for (int m : facet.member_points) on_facet[static_cast<std::size_t>(m)] = 0;
@@ -265,34 +267,30 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   // ---- grip_val (6-43) over the set that passed the object's constraints ----
   // d_com_max is the largest d_com in that set (so the term spans [0, 1]); the
   // centre term's maximum is per facet: the farthest vertex from its centroid,
-  // the largest distance any interior p_facet can have.
+  // the largest distance any interior p_facet can have. Only the returned
+  // grasps are expanded into GraspCandidates: at 10^6 points the object-
+  // feasible set has ~10^5 members.
   double d_com_max = 0.0;
   for (const auto& c : object_candidates) d_com_max = std::max(d_com_max, c.d_com);
   const auto& w = options.weights;
-  std::vector<GraspCandidate> scored;
-  scored.reserve(object_candidates.size());
-  for (const auto& c : object_candidates) {
+  auto terms_of = [&](const ObjectCandidate& c) {
     const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
     const PreparedFacet& pf = prepared[static_cast<std::size_t>(c.facet)];
-    GraspCandidate g;
-    g.facet = c.facet;
-    g.opposite_point = c.point;
-    g.normal = facet.normal;
-    g.p_facet = c.p_facet;
-    g.p_opposite = points.col(c.point);
-    g.width_m = c.width;
-    g.dist_b_minus_dist_a_m = pf.dist_b - c.width;
-    g.facet_area_m2 = facet.area;
-    g.d_com_m = c.d_com;
-    g.dist_centre_m = c.dist_centre;
-    g.terms.area = facet.area / hull.area;
-    g.terms.com = d_com_max > 0.0 ? 1.0 - c.d_com / d_com_max : 1.0;
-    g.terms.centre = pf.dist_centre_max > 0.0 ? 1.0 - c.dist_centre / pf.dist_centre_max : 1.0;
-    g.grip_val = w.area * g.terms.area + w.com * g.terms.com + w.centre * g.terms.centre;
-    // (6-47): tc = fa_tc + ½ dist N, taken into the object (−N: N points outward),
-    // halfway across the jaw separation.
-    g.tip_centre = pf.fa_tc - 0.5 * c.width * facet.normal;
-    scored.push_back(g);
+    GripTerms terms;
+    terms.area = facet.area / hull.area;
+    terms.com = d_com_max > 0.0 ? 1.0 - c.d_com / d_com_max : 1.0;
+    terms.centre = pf.dist_centre_max > 0.0 ? 1.0 - c.dist_centre / pf.dist_centre_max : 1.0;
+    return terms;
+  };
+  // (6-47): tc = fa_tc + ½ dist N, taken into the object (−N: N points outward),
+  // halfway across the jaw separation.
+  auto tip_centre_of = [&](const ObjectCandidate& c) -> Eigen::Vector3d {
+    return prepared[static_cast<std::size_t>(c.facet)].fa_tc - 0.5 * c.width * facets[static_cast<std::size_t>(c.facet)].normal;
+  };
+  std::vector<double> grip_val(object_candidates.size());
+  for (std::size_t s = 0; s < object_candidates.size(); ++s) {
+    const GripTerms t = terms_of(object_candidates[s]);
+    grip_val[s] = w.area * t.area + w.com * t.com + w.centre * t.centre;
   }
 
   // ---- unique grasp classes (§8.1) ----
@@ -306,19 +304,18 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     std::optional<double> best_feasible;
   };
   std::vector<ClassAccumulator> accumulators;
-  std::vector<std::size_t> class_index(scored.size());
-  for (std::size_t s = 0; s < scored.size(); ++s) {
-    const auto& g = scored[s];
-    const int j = OppositeFacet(hull, g.facet, g.p_opposite, class_tolerance, options.min_facet_area_m2);
-    std::array<int, 2> pair = {g.facet, j};
+  std::vector<std::size_t> class_index(object_candidates.size());
+  for (std::size_t s = 0; s < object_candidates.size(); ++s) {
+    const auto& c = object_candidates[s];
+    const int j = OppositeFacet(hull, c.facet, points.col(c.point), class_tolerance, options.min_facet_area_m2);
+    std::array<int, 2> pair = {c.facet, j};
     if (j >= 0) {
       const auto area = [&](int f) { return facets[static_cast<std::size_t>(f)].area; };
       // facets[0]: the larger facet of the pair (ties: the lower index), so both
       // orders of one pair give one class.
-      if (area(j) > area(g.facet) || (area(j) == area(g.facet) && j < g.facet)) std::swap(pair[0], pair[1]);
+      if (area(j) > area(c.facet) || (area(j) == area(c.facet) && j < c.facet)) std::swap(pair[0], pair[1]);
     }
-    const auto key = std::make_pair(pair[0], pair[1]);
-    auto [it, inserted] = class_of_pair.try_emplace(key, accumulators.size());
+    auto [it, inserted] = class_of_pair.try_emplace(std::make_pair(pair[0], pair[1]), accumulators.size());
     if (inserted) {
       accumulators.emplace_back();
       accumulators.back().facets = pair;
@@ -326,24 +323,30 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     class_index[s] = it->second;
     auto& acc = accumulators[it->second];
     ++acc.count;
-    acc.width_sum += g.width_m;
-    acc.best_any = std::max(acc.best_any, g.grip_val);
+    acc.width_sum += c.width;
+    acc.best_any = std::max(acc.best_any, grip_val[s]);
   }
 
   // ---- pose constraints (§6.4.4.3 … 6) ----
   std::vector<std::size_t> feasible;
-  for (std::size_t s = 0; s < scored.size(); ++s) {
-    const auto& g = scored[s];
-    const PreparedFacet& pf = prepared[static_cast<std::size_t>(g.facet)];
-    std::optional<Constraint> why = pf.pose_rejection;
-    if (!why) why = TipRejection(g.normal, g.tip_centre, options);
+  for (std::size_t s = 0; s < object_candidates.size(); ++s) {
+    const auto& c = object_candidates[s];
+    std::optional<Constraint> why = prepared[static_cast<std::size_t>(c.facet)].pose_rejection;
+    // The tip height of §6.4.4.6 is z_fa_tc = z_min of the CGF (6-44), the quantity
+    // §6.4.5's height filter keeps above 5 mm: measured at tc, the ½ dist N
+    // step of (6-47) would dip a fraction of a millimetre below it whenever a
+    // noisy side facet leans outward, and discard the grasp "needlessly".
+    if (!why) {
+      const PreparedFacet& pf = prepared[static_cast<std::size_t>(c.facet)];
+      why = TipRejection(facets[static_cast<std::size_t>(c.facet)].normal, tip_centre_of(c), pf.z_min, options);
+    }
     if (why) {
       reject(*why);
       continue;
     }
     feasible.push_back(s);
     auto& acc = accumulators[class_index[s]];
-    acc.best_feasible = std::max(acc.best_feasible.value_or(g.grip_val), g.grip_val);
+    acc.best_feasible = std::max(acc.best_feasible.value_or(grip_val[s]), grip_val[s]);
   }
   result.feasible = feasible.size();
 
@@ -369,19 +372,36 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   }
 
   // ---- final selection (6-57): the largest grip_val first; ties by facet, then point ----
-  std::sort(feasible.begin(), feasible.end(), [&](std::size_t a, std::size_t b) {
-    const auto& ga = scored[a];
-    const auto& gb = scored[b];
-    if (ga.grip_val != gb.grip_val) return ga.grip_val > gb.grip_val;
-    if (ga.facet != gb.facet) return ga.facet < gb.facet;
-    return ga.opposite_point < gb.opposite_point;
-  });
+  const auto better = [&](std::size_t a, std::size_t b) {
+    if (grip_val[a] != grip_val[b]) return grip_val[a] > grip_val[b];
+    const auto& ca = object_candidates[a];
+    const auto& cb = object_candidates[b];
+    if (ca.facet != cb.facet) return ca.facet < cb.facet;
+    return ca.point < cb.point;
+  };
   const std::size_t keep = std::min(feasible.size(), static_cast<std::size_t>(options.max_grasps));
+  std::partial_sort(feasible.begin(), feasible.begin() + static_cast<std::ptrdiff_t>(keep), feasible.end(), better);
   for (std::size_t r = 0; r < keep; ++r) {
+    const std::size_t s = feasible[r];
+    const ObjectCandidate& c = object_candidates[s];
+    const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
     PlannedGrasp planned;
-    planned.candidate = scored[feasible[r]];
-    planned.candidate.class_id = class_id[class_index[feasible[r]]];
-    planned.pose = ComputeGraspPose(planned.candidate.normal, planned.candidate.tip_centre, options);
+    GraspCandidate& g = planned.candidate;
+    g.facet = c.facet;
+    g.opposite_point = c.point;
+    g.normal = facet.normal;
+    g.p_opposite = points.col(c.point);
+    g.p_facet = g.p_opposite - facet.normal * (facet.normal.dot(g.p_opposite) + facet.offset);  // (6-30)
+    g.width_m = c.width;
+    g.dist_b_minus_dist_a_m = prepared[static_cast<std::size_t>(c.facet)].dist_b - c.width;
+    g.facet_area_m2 = facet.area;
+    g.d_com_m = c.d_com;
+    g.dist_centre_m = c.dist_centre;
+    g.terms = terms_of(c);
+    g.grip_val = grip_val[s];
+    g.tip_centre = tip_centre_of(c);
+    g.class_id = class_id[class_index[s]];
+    planned.pose = ComputeGraspPose(g.normal, g.tip_centre, options);
     result.grasps.push_back(std::move(planned));
   }
   result.status = result.grasps.empty() ? PlanStatus::kNoGrasp : PlanStatus::kOk;

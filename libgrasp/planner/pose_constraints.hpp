@@ -13,8 +13,10 @@ namespace grasp::internal {
 /// for a closing axis with unit direction `n` (either sign).
 std::optional<Constraint> NormalRejection(const Eigen::Vector3d& n, const PlannerOptions& options);
 
-/// The table-collision check (6-50 … 6-56) and the minimum tip height (§6.4.4.6).
+/// The table-collision check (6-50 … 6-56) at the tip centre, and the minimum
+/// tip height (§6.4.4.6) applied to `tip_height` (the thesis planner passes the
+/// CGF's lowest z, (6-44); the antipodal planner the tip centre's z).
 std::optional<Constraint> TipRejection(const Eigen::Vector3d& closing_axis, const Eigen::Vector3d& tip_centre,
-                                       const PlannerOptions& options);
+                                       double tip_height, const PlannerOptions& options);
 
 }  // namespace grasp::internal
