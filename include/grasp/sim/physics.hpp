@@ -1,0 +1,269 @@
+#pragma once
+// Physics of the simulated workcell: the table and playfield (thesis §3.1,
+// Figure 3-2), random placement of the object by (8-1 … 8-4) (§8.5), and the
+// grasp execution protocol (§3.2 steps 7–8; docs/sim.md). MuJoCo 2.2.2 runs
+// it; no MuJoCo type appears here (the world is a pimpl).
+//
+// World frame w: z up, the table top at z = 0. The thesis gives the drop
+// region in the robot's base frame rb; eq. (4-1) relates the two (x and y
+// opposed, same origin), so (8-1) 510 < x_rb < 580 mm and (8-2)
+// −100 < y_rb < 100 mm become −0.580 < x_w < −0.510 m and −0.1 < y_w < 0.1 m;
+// (8-3) 230 < z < 250 mm is the height of the object's centre of mass at
+// release; (8-4) |θz| < 0.873 rad is a rotation about z_w (unchanged by the
+// mapping). The playfield is centred under that region.
+//
+// Playfield (§3.1: "obstacles" that stop objects resting flat): a square grid
+// (pitch 40 mm) of spherical bumps of radius 15 mm sunk into the table, each
+// protruding a different height (6 … 22 mm, drawn once from a fixed layout
+// seed) with ±5 mm jitter of position. The gaps (≈14 mm) are narrower than any
+// thesis object, so an object rests on three or more bumps of unequal height:
+// tilted. The flat-table variant has no bumps.
+//
+// Tilt of a resting object: the smallest angle between an outward support
+// normal (sim_object.hpp) and −z_w, i.e. how far the object is from lying flat
+// on any face; 0 on a flat table whichever face it lies on. Also reported: the
+// angle between z_o and z_w.
+//
+// Gripper (§3.1: RPL-4, two 102 × 60 mm jaws, ~26 N): a hand body with
+// free joint, welded by an equality constraint to a mocap target that is the
+// "arm" (moved kinematically with bounded speed; a moved mocap body itself
+// would not drag a held object, DEPENDENCIES.md). Two jaw plates slide along
+// x_G, coupled by a joint equality (a synchronised parallel gripper), each
+// pushed by a position actuator whose target lies past full closure and whose
+// force range ±grip_force_n sets the squeeze. The hand frame is the gripper
+// frame G of grasp/planner/grasp_planner.hpp: origin at the jaw tip centre
+// tc, x_G the closing axis, z_G the approach (into the object); the jaws
+// extend from z_G = −jaw_depth to 0.
+//
+//   grasp::PhysicsWorld world(grasp::MakeSimThesisObject(grasp::ThesisObject::kRectangularBlock), {});
+//   grasp::Rng rng(7);
+//   const grasp::DropResult drop = world.Drop(rng);
+//   const grasp::ExecutionResult run = world.ExecuteGrasp(drop.X_WO, grasp_command);
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "grasp/core/random.hpp"
+#include "grasp/sim/sim_object.hpp"
+
+namespace grasp {
+
+enum class SimSurface { kPlayfield, kFlatTable };
+
+struct PlayfieldOptions {
+  /// Centre of the bump grid on the table: under the (8-1, 8-2) region. [m]
+  Eigen::Vector2d centre_W{-0.545, 0.0};
+  /// Extent of the grid along x_w, y_w (covers the drop region + bounce). [m]
+  Eigen::Vector2d size_m{0.32, 0.44};
+  /// Grid pitch. [m]
+  double bump_pitch_m = 0.040;
+  /// Radius of the spherical bumps. [m]
+  double bump_radius_m = 0.015;
+  /// Protrusion above the table, uniform in [min, max] per bump. [m]
+  double bump_height_min_m = 0.006;
+  double bump_height_max_m = 0.022;
+  /// Uniform jitter of each bump's x and y, ±. [m]
+  double bump_jitter_m = 0.005;
+  /// Seed of the fixed bump layout (heights, jitter).
+  std::uint64_t layout_seed = 31;
+};
+
+/// Contact and solver settings (DEPENDENCIES.md, "MuJoCo traps for grasping").
+struct ContactOptions {
+  /// Integration step. [s]
+  double timestep_s = 0.001;
+  /// solref time constant of every contact (stiff: 4 steps). [s]
+  double solref_timeconst_s = 0.004;
+  /// solref damping ratio (1: critically damped, no bounce). [-]
+  double solref_dampratio = 1.0;
+  /// Ratio of frictional to normal impedance (elliptic cones). [-]
+  double impratio = 10.0;
+  /// Noslip solver iterations (removes creep of held objects). [-]
+  int noslip_iterations = 3;
+  /// Sliding friction of the table/playfield (black cloth) and of the object;
+  /// MuJoCo takes the larger of the two geoms'. [-]
+  double table_friction = 0.6;
+  double object_friction = 0.5;
+  /// Sliding friction of the rubber-faced jaw plates. [-]
+  double jaw_friction = 1.0;
+  /// Torsional friction of the jaw plates (torque ≤ this × normal force). [m]
+  double jaw_torsional_friction_m = 0.005;
+};
+
+struct GripperOptions {
+  /// Widest opening between the jaw plates (§10.2: about 70 mm). [m]
+  double max_opening_m = 0.070;
+  /// Jaw extent along the approach z_G (§3.1). [m]
+  double jaw_depth_m = 0.060;
+  /// Jaw extent along y_G (§3.1). [m]
+  double jaw_width_m = 0.102;
+  /// Jaw plate thickness along x_G (not in the thesis). [m]
+  double jaw_thickness_m = 0.010;
+  /// Squeeze force of each jaw (§3.1: 40 psi, ~26 N). [N]
+  double grip_force_n = 26.0;
+  /// Position-actuator gain (saturates at grip_force_n well before contact). [N/m]
+  double jaw_gain_n_per_m = 2000.0;
+  /// Jaw slide damping; closing speed ≈ grip_force_n / this. [N·s/m]
+  double jaw_damping_n_s_per_m = 150.0;
+  /// Mass of each jaw plate. [kg]
+  double jaw_mass_kg = 0.1;
+  /// Mass of the hand housing above the jaws. [kg]
+  double hand_mass_kg = 1.0;
+};
+
+struct SceneOptions {
+  SimSurface surface = SimSurface::kPlayfield;
+  PlayfieldOptions playfield;
+  ContactOptions contact;
+  GripperOptions gripper;
+};
+
+/// When an object counts as at rest.
+struct SettleOptions {
+  /// Speed of the centre of mass below which the object may be at rest. [m/s]
+  double linear_speed_tol_mps = 0.005;
+  /// Angular speed below which the object may be at rest. [rad/s]
+  double angular_speed_tol_radps = 0.05;
+  /// How long both must hold without a break. [s]
+  double quiet_time_s = 0.2;
+  /// Give up (settled = false) after this much simulated time. [s]
+  double max_time_s = 5.0;
+};
+
+/// Random placement (8-1 … 8-4), in w (see the overview for the mapping).
+struct DropOptions {
+  /// (8-1) via (4-1): x of the centre of mass at release. [m]
+  double x_min_m = -0.580, x_max_m = -0.510;
+  /// (8-2) via (4-1). [m]
+  double y_min_m = -0.100, y_max_m = 0.100;
+  /// (8-3): height of the centre of mass at release. [m]
+  double z_min_m = 0.230, z_max_m = 0.250;
+  /// (8-4): rotation about z_w. [rad]
+  double theta_z_min_rad = -0.873, theta_z_max_rad = 0.873;
+  /// Before the θz rotation the object is tipped about a horizontal axis of
+  /// uniform direction by an angle uniform in [0, this]: the thesis robot
+  /// released the object from its grasp, so not exactly upright. [rad]
+  double initial_tilt_max_rad = 0.785;
+  SettleOptions settle;
+};
+
+struct DropResult {
+  Eigen::Isometry3d X_WO_initial = Eigen::Isometry3d::Identity();  ///< pose at release
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();          ///< resting pose
+  double tilt_rad = 0.0;         ///< smallest support-normal angle to −z_w [rad]
+  double z_axis_tilt_rad = 0.0;  ///< angle between z_o and z_w [rad]
+  bool settled = false;          ///< at rest before SettleOptions::max_time_s
+  double sim_time_s = 0.0;       ///< simulated time to rest (or the cap) [s]
+};
+
+/// A grasp to execute: the planner's GraspPose (grasp_planner.hpp) gives
+/// X_WG (tip centre tc and orientation) and approach_point; the approach is z_G.
+struct GraspCommand {
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d approach_point_W = Eigen::Vector3d::Zero();  ///< [m]
+};
+
+/// The execution protocol (docs/sim.md).
+struct ExecutionOptions {
+  /// Object at rest before the approach starts (gripper at the approach point). [s]
+  double pre_settle_s = 0.1;
+  /// Peak speed of the mocap target along the approach. [m/s]
+  double approach_speed_mps = 0.1;
+  /// Time given to the jaws to close. [s]
+  double close_time_s = 0.5;
+  /// Lift straight up along z_w after closing. [m]
+  double lift_m = 0.10;
+  /// Peak speed of the lift. [m/s]
+  double lift_speed_mps = 0.1;
+  /// Tip centre position of the pose position: Table 5-1's (666, 20, 410) mm
+  /// in rb mapped by (4-1); the grasp's orientation is kept. [m]
+  Eigen::Vector3d pose_position_W{-0.666, -0.020, 0.410};
+  /// Peak speed of the move to the pose position. [m/s]
+  double transit_speed_mps = 0.2;
+  /// Peak angular speed of any move. [rad/s]
+  double angular_speed_radps = 1.0;
+  /// Hold at the pose position before judging. [s]
+  double hold_time_s = 2.0;
+  /// A jaw/hand contact with the table or playfield pushing harder than this
+  /// during approach or closing is a collision: the attempt stops. [N]
+  double table_hit_force_n = 2.0;
+};
+
+enum class ExecutionOutcome {
+  kHeld,               ///< "held"
+  kNothingBetweenJaws, ///< "nothing_between_jaws": jaws closed without touching the object with both plates
+  kJawHitTable,        ///< "jaw_hit_table": jaw or hand pressed into table/playfield during approach or close
+  kSlipped,            ///< "slipped": lost during the lift or the hold
+  kDroppedInTransit,   ///< "dropped_in_transit": lost on the way to the pose position
+};
+const char* ExecutionOutcomeName(ExecutionOutcome outcome);
+
+/// A gripper geom touching the table or playfield, aggregated per phase.
+struct GripperSurfaceContact {
+  std::string phase;          ///< "approach", "close", "lift", "transit", "hold"
+  std::string gripper_geom;   ///< "jaw_left", "jaw_right" or "hand"
+  std::string surface_geom;   ///< "table" or "bump_<i>"
+  double first_time_s = 0.0;  ///< [s]
+  double max_normal_force_n = 0.0;  ///< [N]
+};
+
+struct ExecutionResult {
+  bool held = false;
+  ExecutionOutcome reason = ExecutionOutcome::kNothingBetweenJaws;
+  /// Rise of the object's centre of mass from its start. [m]
+  double lift_m = 0.0;
+  /// Object in the (actual) gripper frame at the end. [m]
+  Eigen::Isometry3d X_GO = Eigen::Isometry3d::Identity();
+  /// Displacement of the object in G from the end of closing to the end. [m]
+  double slip_m = 0.0;
+  /// Rotation of the object in G over the same span. [rad]
+  double slip_angle_rad = 0.0;
+  /// Opening between the jaw plates at the end. [m]
+  double jaw_opening_m = 0.0;
+  std::vector<GripperSurfaceContact> contacts;
+  double sim_time_s = 0.0;  ///< [s]
+};
+
+/// One object in the workcell. Not copyable (a moved-from world is unusable);
+/// each Drop/DropFrom/ExecuteGrasp starts from a reset MuJoCo state.
+class PhysicsWorld {
+ public:
+  /// Builds the MuJoCo model. Throws InvalidArgumentError for bad options
+  /// (naming the field) or if MuJoCo rejects the model.
+  PhysicsWorld(const SimObject& object, const SceneOptions& options);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+  PhysicsWorld(PhysicsWorld&&) noexcept;
+  PhysicsWorld& operator=(PhysicsWorld&&) noexcept;
+
+  /// Random placement (8-1 … 8-4) drawn from `rng` (x, y, z, θz, tip axis
+  /// direction, tip angle, in that order), then DropFrom.
+  DropResult Drop(Rng& rng, const DropOptions& options = {});
+  /// Releases the object at rest from X_WO_initial and lets it settle.
+  DropResult DropFrom(const Eigen::Isometry3d& X_WO_initial, const SettleOptions& options = {});
+  /// Places the object at X_WO (at rest) and runs the execution protocol.
+  ExecutionResult ExecuteGrasp(const Eigen::Isometry3d& X_WO, const GraspCommand& grasp,
+                               const ExecutionOptions& options = {});
+
+  /// DropResult::tilt_rad of this world's object at X_WO. [rad]
+  double Tilt(const Eigen::Isometry3d& X_WO) const;
+  /// The generated MJCF (for inspection and the renderer).
+  const std::string& Mjcf() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// `count` drops of `object` with one Rng(seed) in sequence.
+std::vector<DropResult> RunDrops(const SimObject& object, const SceneOptions& scene, std::uint64_t seed, int count,
+                                 const DropOptions& options = {});
+/// The tilt_rad of RunDrops. [rad]
+std::vector<double> RestingTilts(const SimObject& object, const SceneOptions& scene, std::uint64_t seed, int count,
+                                 const DropOptions& options = {});
+
+}  // namespace grasp

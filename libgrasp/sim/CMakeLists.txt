@@ -1,0 +1,8 @@
+find_package(mujoco 2.2.2 REQUIRED CONFIG)
+grasp_add_library(NAME sim
+  SRCS
+    mass_properties.cpp
+    physics.cpp
+    sim_object.cpp
+  PUBLIC_LINK_LIBS grasp::core
+  PRIVATE_LINK_LIBS mujoco::mujoco fmt::fmt)

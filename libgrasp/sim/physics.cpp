@@ -1,0 +1,628 @@
+#include "grasp/sim/physics.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <tuple>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "grasp/core/error.hpp"
+
+namespace grasp {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Contact distance at or below which two geoms touch (MuJoCo reports pairs
+// within the margin, 0 here, so every reported contact is a touch). [m]
+constexpr double kTouchDistance = 1e-4;
+// Buffer sizes of the MuJoCo model; CheckBuffers aborts if a run overflowed them.
+constexpr int kMaxConstraintRows = 1200;
+constexpr int kMaxContacts = 300;
+// Where the gripper waits while an object drops: far above the playfield. [m]
+const Eigen::Vector3d kParkPosition_W(0.0, 0.0, 1.5);
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+// Frees the file buffers MuJoCo allocated in a VFS (the VFS itself is owned by a unique_ptr).
+struct VfsCleanup {
+  explicit VfsCleanup(mjVFS* v) : vfs(v) {}
+  mjVFS* vfs;
+  VfsCleanup(const VfsCleanup&) = delete;
+  VfsCleanup& operator=(const VfsCleanup&) = delete;
+  ~VfsCleanup() { mj_deleteVFS(vfs); }
+};
+
+std::string Vec(const Eigen::Vector3d& v) { return fmt::format("{} {} {}", v.x(), v.y(), v.z()); }
+
+void RequirePositive(double value, const char* field) {
+  if (!(std::isfinite(value) && value > 0.0)) {
+    throw InvalidArgumentError(fmt::format("{} = {}; must be positive and finite", field, value));
+  }
+}
+
+void ValidateScene(const SceneOptions& o) {
+  RequirePositive(o.contact.timestep_s, "contact.timestep_s");
+  RequirePositive(o.contact.solref_timeconst_s, "contact.solref_timeconst_s");
+  RequirePositive(o.contact.solref_dampratio, "contact.solref_dampratio");
+  RequirePositive(o.contact.impratio, "contact.impratio");
+  if (o.contact.noslip_iterations < 0) {
+    throw InvalidArgumentError(fmt::format("contact.noslip_iterations = {}; must be >= 0", o.contact.noslip_iterations));
+  }
+  RequirePositive(o.contact.table_friction, "contact.table_friction");
+  RequirePositive(o.contact.object_friction, "contact.object_friction");
+  RequirePositive(o.contact.jaw_friction, "contact.jaw_friction");
+  RequirePositive(o.contact.jaw_torsional_friction_m, "contact.jaw_torsional_friction_m");
+  RequirePositive(o.gripper.max_opening_m, "gripper.max_opening_m");
+  RequirePositive(o.gripper.jaw_depth_m, "gripper.jaw_depth_m");
+  RequirePositive(o.gripper.jaw_width_m, "gripper.jaw_width_m");
+  RequirePositive(o.gripper.jaw_thickness_m, "gripper.jaw_thickness_m");
+  RequirePositive(o.gripper.grip_force_n, "gripper.grip_force_n");
+  RequirePositive(o.gripper.jaw_gain_n_per_m, "gripper.jaw_gain_n_per_m");
+  RequirePositive(o.gripper.jaw_damping_n_s_per_m, "gripper.jaw_damping_n_s_per_m");
+  RequirePositive(o.gripper.jaw_mass_kg, "gripper.jaw_mass_kg");
+  RequirePositive(o.gripper.hand_mass_kg, "gripper.hand_mass_kg");
+  if (o.surface == SimSurface::kPlayfield) {
+    const PlayfieldOptions& p = o.playfield;
+    RequirePositive(p.bump_pitch_m, "playfield.bump_pitch_m");
+    RequirePositive(p.bump_radius_m, "playfield.bump_radius_m");
+    RequirePositive(p.size_m.x(), "playfield.size_m.x");
+    RequirePositive(p.size_m.y(), "playfield.size_m.y");
+    if (!(p.bump_height_min_m > 0.0 && p.bump_height_min_m <= p.bump_height_max_m &&
+          p.bump_height_max_m <= 2.0 * p.bump_radius_m)) {
+      throw InvalidArgumentError(fmt::format(
+          "playfield.bump_height_min_m = {}, bump_height_max_m = {}; need 0 < min <= max <= 2 * bump_radius_m = {}",
+          p.bump_height_min_m, p.bump_height_max_m, 2.0 * p.bump_radius_m));
+    }
+    if (!(p.bump_jitter_m >= 0.0 && std::isfinite(p.bump_jitter_m))) {
+      throw InvalidArgumentError(fmt::format("playfield.bump_jitter_m = {}; must be >= 0", p.bump_jitter_m));
+    }
+  }
+}
+
+void CheckPose(const Eigen::Isometry3d& X, const char* what) {
+  if (!X.matrix().allFinite()) throw InvalidArgumentError(fmt::format("{} has non-finite entries", what));
+  const Eigen::Matrix3d R = X.linear();
+  if (!((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0)) {
+    throw InvalidArgumentError(fmt::format("{}: rotation is not orthonormal (|RᵀR − 1| = {})", what,
+                                           (R.transpose() * R - Eigen::Matrix3d::Identity()).norm()));
+  }
+}
+
+struct Bump {
+  Eigen::Vector3d centre_W;
+  double radius_m;
+};
+
+std::vector<Bump> PlayfieldBumps(const PlayfieldOptions& p) {
+  std::vector<Bump> bumps;
+  Rng rng(p.layout_seed);
+  const int nx = std::max(1, static_cast<int>(std::floor(p.size_m.x() / p.bump_pitch_m)) + 1);
+  const int ny = std::max(1, static_cast<int>(std::floor(p.size_m.y() / p.bump_pitch_m)) + 1);
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      const double x = p.centre_W.x() + (i - 0.5 * (nx - 1)) * p.bump_pitch_m + rng.Uniform(-1.0, 1.0) * p.bump_jitter_m;
+      const double y = p.centre_W.y() + (j - 0.5 * (ny - 1)) * p.bump_pitch_m + rng.Uniform(-1.0, 1.0) * p.bump_jitter_m;
+      const double h = rng.Uniform(p.bump_height_min_m, p.bump_height_max_m);
+      bumps.push_back({Eigen::Vector3d(x, y, h - p.bump_radius_m), p.bump_radius_m});
+    }
+  }
+  return bumps;
+}
+
+std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
+  const ContactOptions& c = o.contact;
+  const GripperOptions& g = o.gripper;
+  std::string xml;
+  xml += "<mujoco model=\"grasp_workcell\">\n";
+  xml += "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";
+  xml += fmt::format(
+      "  <option timestep=\"{}\" cone=\"elliptic\" impratio=\"{}\" noslip_iterations=\"{}\" gravity=\"0 0 -9.81\">\n"
+      "    <flag multiccd=\"enable\"/>\n  </option>\n",
+      c.timestep_s, c.impratio, c.noslip_iterations);
+  // Constraint rows and contacts: MuJoCo 2.2.2 allocates njmax² doubles, so
+  // keep these to what the nut (24 pieces) on the table and in the jaws needs.
+  xml += fmt::format("  <size njmax=\"{}\" nconmax=\"{}\"/>\n", kMaxConstraintRows, kMaxContacts);
+  xml += fmt::format("  <default><geom solref=\"{} {}\" condim=\"3\"/></default>\n", c.solref_timeconst_s,
+                     c.solref_dampratio);
+  xml += "  <asset>\n    <material name=\"black_cloth\" rgba=\"0.02 0.02 0.02 1\"/>\n";
+  xml += "    <material name=\"playfield\" rgba=\"0.1 0.1 0.1 1\"/>\n";
+  xml += "    <material name=\"object\" rgba=\"0.8 0.6 0.3 1\"/>\n    <material name=\"jaw\" rgba=\"0.6 0.6 0.6 1\"/>\n";
+  for (std::size_t k = 0; k < object.collision_pieces_O.size(); ++k) {
+    const TriangleMesh& piece = object.collision_pieces_O[k];
+    std::string vertices;
+    for (Eigen::Index v = 0; v < piece.vertices.cols(); ++v) {
+      vertices += fmt::format("{} {} {} ", piece.vertices(0, v), piece.vertices(1, v), piece.vertices(2, v));
+    }
+    xml += fmt::format("    <mesh name=\"object_piece_{}\" vertex=\"{}\"/>\n", k, vertices);
+  }
+  xml += "  </asset>\n  <worldbody>\n";
+  xml += fmt::format(
+      "    <geom name=\"table\" type=\"plane\" size=\"2 2 0.01\" material=\"black_cloth\" friction=\"{} 0.005 0.0001\"/>\n",
+      c.table_friction);
+  if (o.surface == SimSurface::kPlayfield) {
+    const std::vector<Bump> bumps = PlayfieldBumps(o.playfield);
+    for (std::size_t i = 0; i < bumps.size(); ++i) {
+      xml += fmt::format(
+          "    <geom name=\"bump_{}\" type=\"sphere\" size=\"{}\" pos=\"{}\" material=\"playfield\" friction=\"{} "
+          "0.005 0.0001\"/>\n",
+          i, bumps[i].radius_m, Vec(bumps[i].centre_W), c.table_friction);
+    }
+  }
+  const MassProperties& m = object.mass;
+  xml += "    <body name=\"object\" pos=\"0 0 0.5\">\n      <freejoint name=\"object_free\"/>\n";
+  xml += fmt::format("      <inertial pos=\"{}\" mass=\"{}\" fullinertia=\"{} {} {} {} {} {}\"/>\n", Vec(m.p_OCm),
+                     m.mass_kg, m.I_Cm_O(0, 0), m.I_Cm_O(1, 1), m.I_Cm_O(2, 2), m.I_Cm_O(0, 1), m.I_Cm_O(0, 2),
+                     m.I_Cm_O(1, 2));
+  for (std::size_t k = 0; k < object.collision_pieces_O.size(); ++k) {
+    xml += fmt::format(
+        "      <geom name=\"object_piece_{0}\" type=\"mesh\" mesh=\"object_piece_{0}\" material=\"object\" "
+        "friction=\"{1} 0.005 0.0001\"/>\n",
+        k, c.object_friction);
+  }
+  xml += "    </body>\n";
+  xml += fmt::format("    <body name=\"hand_target\" mocap=\"true\" pos=\"{}\"/>\n", Vec(kParkPosition_W));
+  // Hand frame = gripper frame G: origin at the jaw tip centre, jaws along −z_G.
+  const double housing_half_z = 0.025;
+  const double housing_z = -g.jaw_depth_m - housing_half_z;
+  xml += fmt::format("    <body name=\"hand\" pos=\"{}\">\n      <freejoint name=\"hand_free\"/>\n", Vec(kParkPosition_W));
+  xml += fmt::format(
+      "      <geom name=\"hand\" type=\"box\" size=\"{} {} {}\" pos=\"0 0 {}\" mass=\"{}\" material=\"jaw\"/>\n",
+      0.5 * g.max_opening_m + g.jaw_thickness_m, 0.5 * g.jaw_width_m, housing_half_z, housing_z, g.hand_mass_kg);
+  const std::string pad_friction = fmt::format("{} {} 0.0001", c.jaw_friction, c.jaw_torsional_friction_m);
+  for (int side = 0; side < 2; ++side) {
+    const char* name = side == 0 ? "jaw_left" : "jaw_right";
+    const double sign = side == 0 ? -1.0 : 1.0;  // left jaw on −x_G
+    xml += fmt::format("      <body name=\"{}\" pos=\"{} 0 0\">\n", name,
+                       sign * (0.5 * g.max_opening_m + 0.5 * g.jaw_thickness_m));
+    xml += fmt::format(
+        "        <joint name=\"{}_slide\" type=\"slide\" axis=\"{} 0 0\" range=\"0 {}\" damping=\"{}\" "
+        "armature=\"0.01\" solreflimit=\"{} 1\"/>\n",
+        name, -sign, 0.5 * g.max_opening_m, g.jaw_damping_n_s_per_m, c.solref_timeconst_s);
+    xml += fmt::format(
+        "        <geom name=\"{}\" type=\"box\" size=\"{} {} {}\" pos=\"0 0 {}\" mass=\"{}\" condim=\"4\" "
+        "friction=\"{}\" material=\"jaw\"/>\n",
+        name, 0.5 * g.jaw_thickness_m, 0.5 * g.jaw_width_m, 0.5 * g.jaw_depth_m, -0.5 * g.jaw_depth_m, g.jaw_mass_kg,
+        pad_friction);
+    xml += "      </body>\n";
+  }
+  xml += "    </body>\n  </worldbody>\n";
+  xml += "  <contact><exclude body1=\"jaw_left\" body2=\"jaw_right\"/></contact>\n";
+  xml += fmt::format(
+      "  <equality>\n    <weld name=\"arm\" body1=\"hand_target\" body2=\"hand\" solref=\"{} 1\"/>\n"
+      "    <joint name=\"jaw_sync\" joint1=\"jaw_left_slide\" joint2=\"jaw_right_slide\" polycoef=\"0 1 0 0 0\"/>\n"
+      "  </equality>\n",
+      c.solref_timeconst_s);
+  xml += "  <actuator>\n";
+  for (const char* name : {"jaw_left", "jaw_right"}) {
+    xml += fmt::format("    <position name=\"{0}\" joint=\"{0}_slide\" kp=\"{1}\" forcerange=\"{2} {3}\"/>\n", name,
+                       g.jaw_gain_n_per_m, -g.grip_force_n, g.grip_force_n);
+  }
+  xml += "  </actuator>\n</mujoco>\n";
+  return xml;
+}
+
+Eigen::Quaterniond QuatOf(const Eigen::Matrix3d& R) { return Eigen::Quaterniond(R).normalized(); }
+
+double SmoothStep(double t) { return t * t * (3.0 - 2.0 * t); }
+
+}  // namespace
+
+const char* ExecutionOutcomeName(ExecutionOutcome outcome) {
+  switch (outcome) {
+    case ExecutionOutcome::kHeld:
+      return "held";
+    case ExecutionOutcome::kNothingBetweenJaws:
+      return "nothing_between_jaws";
+    case ExecutionOutcome::kJawHitTable:
+      return "jaw_hit_table";
+    case ExecutionOutcome::kSlipped:
+      return "slipped";
+    case ExecutionOutcome::kDroppedInTransit:
+      return "dropped_in_transit";
+  }
+  return "unknown";
+}
+
+struct PhysicsWorld::Impl {
+  SimObject object;
+  SceneOptions options;
+  std::string mjcf;
+  std::unique_ptr<mjModel, ModelDeleter> model;
+  std::unique_ptr<mjData, DataDeleter> data;
+  int object_qpos = 0, object_qvel = 0, object_body = 0;
+  int hand_qpos = 0, hand_qvel = 0, hand_body = 0, mocap = 0;
+  std::array<int, 2> jaw_qpos{}, jaw_qvel{}, jaw_geom{}, jaw_actuator{};
+  int hand_geom = 0;
+  std::vector<char> is_surface;  // per geom: table or bump
+  // Contacts of gripper geoms with the surface, keyed by (phase, gripper geom, surface geom).
+  std::map<std::tuple<std::string, int, int>, GripperSurfaceContact> contact_log;
+  std::string phase;
+  double max_surface_force_n = 0.0;  // in the current phase
+
+  int Id(int type, const char* name) const {
+    const int id = mj_name2id(model.get(), type, name);
+    GRASP_CHECK(id >= 0, fmt::format("MuJoCo model lacks {}", name));
+    return id;
+  }
+
+  void Build() {
+    auto vfs = std::make_unique<mjVFS>();  // a large POD (about 2 MB): keep it off the stack
+    mj_defaultVFS(vfs.get());
+    const VfsCleanup cleanup{vfs.get()};
+    const char* kFile = "grasp_workcell.xml";
+    GRASP_CHECK(mj_makeEmptyFileVFS(vfs.get(), kFile, static_cast<int>(mjcf.size())) == 0, "VFS is full");
+    const int index = mj_findFileVFS(vfs.get(), kFile);
+    GRASP_CHECK(index >= 0, "VFS lost the model file");
+    std::memcpy(vfs->filedata[index], mjcf.data(), mjcf.size());
+    std::array<char, 1000> error{};
+    model.reset(mj_loadXML(kFile, vfs.get(), error.data(), static_cast<int>(error.size())));
+    if (!model) throw InvalidArgumentError(fmt::format("MuJoCo rejected the workcell model: {}", error.data()));
+    data.reset(mj_makeData(model.get()));
+    GRASP_CHECK(data != nullptr, "mj_makeData failed");
+    const mjModel* m = model.get();
+    const int object_joint = Id(mjOBJ_JOINT, "object_free");
+    object_qpos = m->jnt_qposadr[object_joint];
+    object_qvel = m->jnt_dofadr[object_joint];
+    object_body = Id(mjOBJ_BODY, "object");
+    const int hand_joint = Id(mjOBJ_JOINT, "hand_free");
+    hand_qpos = m->jnt_qposadr[hand_joint];
+    hand_qvel = m->jnt_dofadr[hand_joint];
+    hand_body = Id(mjOBJ_BODY, "hand");
+    mocap = m->body_mocapid[Id(mjOBJ_BODY, "hand_target")];
+    hand_geom = Id(mjOBJ_GEOM, "hand");
+    const std::array<const char*, 2> jaws = {"jaw_left", "jaw_right"};
+    const std::array<const char*, 2> slides = {"jaw_left_slide", "jaw_right_slide"};
+    for (int s = 0; s < 2; ++s) {
+      const int j = Id(mjOBJ_JOINT, slides[s]);
+      jaw_qpos[s] = m->jnt_qposadr[j];
+      jaw_qvel[s] = m->jnt_dofadr[j];
+      jaw_geom[s] = Id(mjOBJ_GEOM, jaws[s]);
+      jaw_actuator[s] = Id(mjOBJ_ACTUATOR, jaws[s]);
+    }
+    is_surface.assign(static_cast<std::size_t>(m->ngeom), 0);
+    for (int gi = 0; gi < m->ngeom; ++gi) {
+      const char* name = mj_id2name(m, mjOBJ_GEOM, gi);
+      if (name != nullptr && (std::strcmp(name, "table") == 0 || std::strncmp(name, "bump_", 5) == 0)) {
+        is_surface[static_cast<std::size_t>(gi)] = 1;
+      }
+    }
+  }
+
+  void SetFreePose(int qpos, int qvel, const Eigen::Isometry3d& X) {
+    mjtNum* q = data->qpos + qpos;
+    const Eigen::Quaterniond quat = QuatOf(X.linear());
+    q[0] = X.translation().x();
+    q[1] = X.translation().y();
+    q[2] = X.translation().z();
+    q[3] = quat.w();
+    q[4] = quat.x();
+    q[5] = quat.y();
+    q[6] = quat.z();
+    for (int i = 0; i < 6; ++i) data->qvel[qvel + i] = 0.0;
+  }
+
+  Eigen::Isometry3d BodyPose(int body) const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    const mjtNum* p = data->xpos + 3 * body;
+    const mjtNum* R = data->xmat + 9 * body;
+    X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+    X.linear() << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
+    return X;
+  }
+
+  Eigen::Isometry3d ObjectPoseFromQpos() const {
+    const mjtNum* q = data->qpos + object_qpos;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(q[0], q[1], q[2]);
+    X.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
+    return X;
+  }
+
+  void SetMocap(const Eigen::Vector3d& p, const Eigen::Quaterniond& quat) {
+    mjtNum* mp = data->mocap_pos + 3 * mocap;
+    mjtNum* mq = data->mocap_quat + 4 * mocap;
+    mp[0] = p.x();
+    mp[1] = p.y();
+    mp[2] = p.z();
+    mq[0] = quat.w();
+    mq[1] = quat.x();
+    mq[2] = quat.y();
+    mq[3] = quat.z();
+  }
+
+  // Reset to: object at X_WO at rest, hand (and its target) at X_WG with open jaws.
+  void Reset(const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_WG) {
+    mj_resetData(model.get(), data.get());
+    SetFreePose(object_qpos, object_qvel, X_WO);
+    SetFreePose(hand_qpos, hand_qvel, X_WG);
+    SetMocap(X_WG.translation(), QuatOf(X_WG.linear()));
+    for (int s = 0; s < 2; ++s) {
+      data->qpos[jaw_qpos[s]] = 0.0;
+      data->ctrl[jaw_actuator[s]] = 0.0;
+    }
+    contact_log.clear();
+    mj_forward(model.get(), data.get());
+  }
+
+  double ObjectSpeed() const { return Eigen::Vector3d(data->qvel + object_qvel).norm(); }
+  double ObjectAngularSpeed() const { return Eigen::Vector3d(data->qvel + object_qvel + 3).norm(); }
+
+  void LogContacts() {
+    const mjModel* m = model.get();
+    for (int i = 0; i < data->ncon; ++i) {
+      const mjContact& con = data->contact[i];
+      if (con.dist > kTouchDistance) continue;
+      int gripper = -1, surface = -1;
+      for (const auto& [a, b] : {std::pair{con.geom1, con.geom2}, std::pair{con.geom2, con.geom1}}) {
+        if ((a == jaw_geom[0] || a == jaw_geom[1] || a == hand_geom) && is_surface[static_cast<std::size_t>(b)]) {
+          gripper = a;
+          surface = b;
+        }
+      }
+      if (gripper < 0) continue;
+      std::array<mjtNum, 6> force{};
+      mj_contactForce(m, data.get(), i, force.data());
+      const double normal = std::abs(force[0]);
+      max_surface_force_n = std::max(max_surface_force_n, normal);
+      auto [it, inserted] = contact_log.try_emplace({phase, gripper, surface});
+      if (inserted) {
+        it->second.phase = phase;
+        it->second.gripper_geom = mj_id2name(m, mjOBJ_GEOM, gripper);
+        it->second.surface_geom = mj_id2name(m, mjOBJ_GEOM, surface);
+        it->second.first_time_s = data->time;
+      }
+      it->second.max_normal_force_n = std::max(it->second.max_normal_force_n, normal);
+    }
+  }
+
+  void Step() {
+    mj_step(model.get(), data.get());
+    LogContacts();
+  }
+
+  // MuJoCo drops contacts silently when its buffers are full: a broken invariant.
+  void CheckBuffers() const {
+    GRASP_CHECK(data->warning[mjWARN_CONTACTFULL].number == 0 && data->warning[mjWARN_CNSTRFULL].number == 0,
+                fmt::format("MuJoCo buffers overflowed (contacts {}, constraint rows {}); raise kMaxContacts / "
+                            "kMaxConstraintRows", data->warning[mjWARN_CONTACTFULL].lastinfo,
+                            data->warning[mjWARN_CNSTRFULL].lastinfo));
+  }
+
+  struct Touches {
+    bool left = false, right = false, surface = false;
+  };
+  Touches ObjectTouches() const {
+    Touches t;
+    for (int i = 0; i < data->ncon; ++i) {
+      const mjContact& con = data->contact[i];
+      if (con.dist > kTouchDistance) continue;
+      for (const auto& [a, b] : {std::pair{con.geom1, con.geom2}, std::pair{con.geom2, con.geom1}}) {
+        if (model->geom_bodyid[a] != object_body) continue;
+        if (b == jaw_geom[0]) t.left = true;
+        if (b == jaw_geom[1]) t.right = true;
+        if (is_surface[static_cast<std::size_t>(b)]) t.surface = true;
+      }
+    }
+    return t;
+  }
+
+  // Moves the arm target to (p, quat) along a smooth-step profile whose peak
+  // speeds are the given bounds. Returns false if it stopped on a table hit.
+  bool Move(const Eigen::Vector3d& p_end, const Eigen::Quaterniond& q_end, double speed_mps, double angular_radps,
+            double hit_force_n) {
+    const Eigen::Vector3d p_start(data->mocap_pos + 3 * mocap);
+    const mjtNum* mq = data->mocap_quat + 4 * mocap;
+    const Eigen::Quaterniond q_start(mq[0], mq[1], mq[2], mq[3]);
+    const double distance = (p_end - p_start).norm();
+    const double angle = q_start.angularDistance(q_end);
+    const double dt = model->opt.timestep;
+    // Smooth-step peak speed is 1.5 × mean speed.
+    const double duration = std::max({1.5 * distance / speed_mps, 1.5 * angle / angular_radps, dt});
+    const int steps = static_cast<int>(std::ceil(duration / dt));
+    for (int k = 1; k <= steps; ++k) {
+      const double s = SmoothStep(static_cast<double>(k) / steps);
+      SetMocap(p_start + s * (p_end - p_start), q_start.slerp(s, q_end));
+      Step();
+      if (max_surface_force_n > hit_force_n) return false;
+    }
+    return true;
+  }
+
+  bool Wait(double seconds, double hit_force_n) {
+    const int steps = static_cast<int>(std::ceil(seconds / model->opt.timestep));
+    for (int k = 0; k < steps; ++k) {
+      Step();
+      if (max_surface_force_n > hit_force_n) return false;
+    }
+    return true;
+  }
+
+  double TiltOf(const Eigen::Isometry3d& X_WO) const {
+    double best = kPi;
+    for (const auto& n_O : object.support_normals_O) {
+      const double c = std::clamp(-(X_WO.linear() * n_O).z(), -1.0, 1.0);
+      best = std::min(best, std::acos(c));
+    }
+    return best;
+  }
+};
+
+PhysicsWorld::PhysicsWorld(const SimObject& object, const SceneOptions& options) : impl_(std::make_unique<Impl>()) {
+  ValidateScene(options);
+  if (object.collision_pieces_O.empty()) {
+    throw InvalidArgumentError(fmt::format("SimObject '{}' has no collision pieces", object.name));
+  }
+  impl_->object = object;
+  impl_->options = options;
+  impl_->mjcf = BuildMjcf(object, options);
+  impl_->Build();
+}
+
+PhysicsWorld::~PhysicsWorld() = default;
+PhysicsWorld::PhysicsWorld(PhysicsWorld&&) noexcept = default;
+PhysicsWorld& PhysicsWorld::operator=(PhysicsWorld&&) noexcept = default;
+
+const std::string& PhysicsWorld::Mjcf() const { return impl_->mjcf; }
+
+double PhysicsWorld::Tilt(const Eigen::Isometry3d& X_WO) const { return impl_->TiltOf(X_WO); }
+
+DropResult PhysicsWorld::Drop(Rng& rng, const DropOptions& o) {
+  const double x = rng.Uniform(o.x_min_m, o.x_max_m);
+  const double y = rng.Uniform(o.y_min_m, o.y_max_m);
+  const double z = rng.Uniform(o.z_min_m, o.z_max_m);
+  const double theta_z = rng.Uniform(o.theta_z_min_rad, o.theta_z_max_rad);
+  const double tip_direction = rng.Uniform(0.0, 2.0 * kPi);
+  const double tip_angle = rng.Uniform(0.0, o.initial_tilt_max_rad);
+  const Eigen::Vector3d tip_axis(std::cos(tip_direction), std::sin(tip_direction), 0.0);
+  const Eigen::Matrix3d R_WO = (Eigen::AngleAxisd(theta_z, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(tip_angle, tip_axis)).toRotationMatrix();
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = R_WO;
+  X_WO.translation() = Eigen::Vector3d(x, y, z) - R_WO * impl_->object.mass.p_OCm;
+  return DropFrom(X_WO, o.settle);
+}
+
+DropResult PhysicsWorld::DropFrom(const Eigen::Isometry3d& X_WO_initial, const SettleOptions& o) {
+  CheckPose(X_WO_initial, "X_WO_initial");
+  RequirePositive(o.max_time_s, "settle.max_time_s");
+  RequirePositive(o.linear_speed_tol_mps, "settle.linear_speed_tol_mps");
+  RequirePositive(o.angular_speed_tol_radps, "settle.angular_speed_tol_radps");
+  Impl& w = *impl_;
+  Eigen::Isometry3d X_park = Eigen::Isometry3d::Identity();
+  X_park.translation() = kParkPosition_W;
+  w.Reset(X_WO_initial, X_park);
+  w.phase = "drop";
+  DropResult out;
+  out.X_WO_initial = X_WO_initial;
+  double quiet = 0.0;
+  const double dt = w.model->opt.timestep;
+  while (w.data->time < o.max_time_s) {
+    mj_step(w.model.get(), w.data.get());
+    const bool slow = w.ObjectSpeed() < o.linear_speed_tol_mps && w.ObjectAngularSpeed() < o.angular_speed_tol_radps;
+    quiet = slow ? quiet + dt : 0.0;
+    if (quiet >= o.quiet_time_s) {
+      out.settled = true;
+      break;
+    }
+  }
+  w.CheckBuffers();
+  out.sim_time_s = w.data->time;
+  out.X_WO = w.ObjectPoseFromQpos();
+  out.tilt_rad = w.TiltOf(out.X_WO);
+  out.z_axis_tilt_rad = std::acos(std::clamp(out.X_WO.linear()(2, 2), -1.0, 1.0));
+  return out;
+}
+
+ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const GraspCommand& grasp,
+                                           const ExecutionOptions& o) {
+  CheckPose(X_WO, "X_WO");
+  CheckPose(grasp.X_WG, "grasp.X_WG");
+  if (!grasp.approach_point_W.allFinite()) throw InvalidArgumentError("grasp.approach_point_W is not finite");
+  RequirePositive(o.approach_speed_mps, "approach_speed_mps");
+  RequirePositive(o.lift_speed_mps, "lift_speed_mps");
+  RequirePositive(o.transit_speed_mps, "transit_speed_mps");
+  RequirePositive(o.angular_speed_radps, "angular_speed_radps");
+  RequirePositive(o.close_time_s, "close_time_s");
+  RequirePositive(o.table_hit_force_n, "table_hit_force_n");
+  if (!(o.lift_m >= 0.0 && o.hold_time_s >= 0.0 && o.pre_settle_s >= 0.0 && o.pose_position_W.allFinite())) {
+    throw InvalidArgumentError(fmt::format("lift_m = {}, hold_time_s = {}, pre_settle_s = {}: must be >= 0 (and "
+                                           "pose_position_W finite)",
+                                           o.lift_m, o.hold_time_s, o.pre_settle_s));
+  }
+  Impl& w = *impl_;
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::Isometry3d X_WA = grasp.X_WG;  // gripper at the approach point
+  X_WA.translation() = grasp.approach_point_W;
+  const Eigen::Quaterniond q_WG = QuatOf(grasp.X_WG.linear());
+  w.Reset(X_WO, X_WA);
+  const double z_start = (X_WO * w.object.mass.p_OCm).z();
+
+  ExecutionResult out;
+  auto finish = [&](ExecutionOutcome reason) {
+    out.reason = reason;
+    out.held = reason == ExecutionOutcome::kHeld;
+    const Eigen::Isometry3d X_WO_now = w.ObjectPoseFromQpos();
+    out.X_GO = w.BodyPose(w.hand_body).inverse() * X_WO_now;
+    out.lift_m = (X_WO_now * w.object.mass.p_OCm).z() - z_start;
+    const double max_open = w.options.gripper.max_opening_m;
+    out.jaw_opening_m = max_open - w.data->qpos[w.jaw_qpos[0]] - w.data->qpos[w.jaw_qpos[1]];
+    for (const auto& [key, record] : w.contact_log) out.contacts.push_back(record);
+    std::sort(out.contacts.begin(), out.contacts.end(),
+              [](const auto& a, const auto& b) { return a.first_time_s < b.first_time_s; });
+    out.sim_time_s = w.data->time;
+    w.CheckBuffers();
+    return out;
+  };
+
+  // 0. Object at rest, jaws open, gripper at the approach point.
+  w.phase = "pre_settle";
+  w.max_surface_force_n = 0.0;
+  if (!w.Wait(o.pre_settle_s, o.table_hit_force_n)) return finish(ExecutionOutcome::kJawHitTable);
+  // 1. Advance along the approach a = z_G to the tip centre.
+  w.phase = "approach";
+  if (!w.Move(grasp.X_WG.translation(), q_WG, o.approach_speed_mps, o.angular_speed_radps, o.table_hit_force_n)) {
+    return finish(ExecutionOutcome::kJawHitTable);
+  }
+  // 2. Close: aim past full closure, the force range limits the squeeze.
+  w.phase = "close";
+  const double target = 0.5 * w.options.gripper.max_opening_m + 0.02;
+  for (int s = 0; s < 2; ++s) w.data->ctrl[w.jaw_actuator[s]] = target;
+  if (!w.Wait(o.close_time_s, o.table_hit_force_n)) return finish(ExecutionOutcome::kJawHitTable);
+  {
+    const Impl::Touches t = w.ObjectTouches();
+    if (!(t.left && t.right)) return finish(ExecutionOutcome::kNothingBetweenJaws);
+  }
+  const Eigen::Isometry3d X_GO_closed = w.BodyPose(w.hand_body).inverse() * w.ObjectPoseFromQpos();
+  auto held_now = [&] {
+    const Impl::Touches t = w.ObjectTouches();
+    return t.left && t.right && !t.surface;
+  };
+  // 3. Lift along +z_w. Contacts are still logged, no longer a stop.
+  w.phase = "lift";
+  w.Move(grasp.X_WG.translation() + Eigen::Vector3d(0.0, 0.0, o.lift_m), q_WG, o.lift_speed_mps,
+         o.angular_speed_radps, inf);
+  if (!held_now()) return finish(ExecutionOutcome::kSlipped);
+  // 4. To the pose position, keeping the grasp's orientation.
+  w.phase = "transit";
+  w.Move(o.pose_position_W, q_WG, o.transit_speed_mps, o.angular_speed_radps, inf);
+  if (!held_now()) return finish(ExecutionOutcome::kDroppedInTransit);
+  // 5. Hold.
+  w.phase = "hold";
+  w.Wait(o.hold_time_s, inf);
+  const bool held = held_now();
+  const Eigen::Isometry3d X_GO_end = w.BodyPose(w.hand_body).inverse() * w.ObjectPoseFromQpos();
+  out.slip_m = (X_GO_end.translation() - X_GO_closed.translation()).norm();
+  out.slip_angle_rad = Eigen::AngleAxisd(X_GO_closed.linear().transpose() * X_GO_end.linear()).angle();
+  return finish(held ? ExecutionOutcome::kHeld : ExecutionOutcome::kSlipped);
+}
+
+std::vector<DropResult> RunDrops(const SimObject& object, const SceneOptions& scene, std::uint64_t seed, int count,
+                                 const DropOptions& options) {
+  if (count < 0) throw InvalidArgumentError(fmt::format("RunDrops: count = {}; must be >= 0", count));
+  PhysicsWorld world(object, scene);
+  Rng rng(seed);
+  std::vector<DropResult> out;
+  out.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) out.push_back(world.Drop(rng, options));
+  return out;
+}
+
+std::vector<double> RestingTilts(const SimObject& object, const SceneOptions& scene, std::uint64_t seed, int count,
+                                 const DropOptions& options) {
+  std::vector<double> tilts;
+  for (const DropResult& r : RunDrops(object, scene, seed, count, options)) tilts.push_back(r.tilt_rad);
+  return tilts;
+}
+
+}  // namespace grasp

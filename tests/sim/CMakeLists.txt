@@ -1,0 +1,5 @@
+grasp_add_test(NAME test_sim
+  SRCS
+    mass_properties_test.cpp
+    physics_test.cpp
+  LIBS grasp::sim grasp::core)
