@@ -17,3 +17,6 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)  # DEV-GUARD
   add_subdirectory(sim)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/workcell/CMakeLists.txt)  # DEV-GUARD
+  add_subdirectory(workcell)
+endif()

@@ -3,7 +3,7 @@
 # and the benchmarks (tests/bench/, not run as tests).
 # DEV-GUARD: the EXISTS checks let suites land one at a time; removed once all exist.
 include(GoogleTest)
-foreach(suite core hardware camera hull planner sim apps install bench)
+foreach(suite core hardware camera hull planner sim workcell apps install bench)
   if((suite STREQUAL "camera" OR suite STREQUAL "hardware") AND NOT GRASP_BUILD_CAMERA)
     continue()
   endif()

@@ -14,6 +14,9 @@ Command HullCommand();
 #ifdef GRASP_HAVE_CAMERA
 Command CalibrateCommand();
 #endif
+#ifdef GRASP_HAVE_SIM
+Command SimCommand();
+#endif
 }  // namespace grasp::cli
 
 int main(int argc, char** argv) {
@@ -23,6 +26,9 @@ int main(int argc, char** argv) {
       HullCommand(),
 #ifdef GRASP_HAVE_CAMERA
       CalibrateCommand(),
+#endif
+#ifdef GRASP_HAVE_SIM
+      SimCommand(),
 #endif
   };
 
