@@ -46,20 +46,41 @@ namespace grasp::cli {
 PlanningConfig LoadPlanningConfig(const std::string& path) {
   PlanningConfig config;
   if (path.empty()) return config;
-  std::string backend_name;
-  std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull, backend_name)};
+  std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull)};
   for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
   LoadOptionsYamlFile(path, groups);
-  config.hull.backend = HullBackendFromName(backend_name);
   ValidatePlannerOptions(config.planner);
   return config;
 }
 
 std::string PlanningConfigYaml(PlanningConfig config) {
-  std::string backend_name;
-  std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull, backend_name)};
+  std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull)};
   for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
   return SaveOptionsYamlString(groups);
+}
+
+nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
+  const auto& c = g.candidate;
+  const auto& p = g.pose;
+  nlohmann::json terms = nullptr;
+  if (thesis) terms = {{"area", c.terms.area}, {"com", c.terms.com}, {"centre", c.terms.centre}};
+  return {
+      {"grip_val", c.grip_val},
+      {"terms", terms},
+      {"width_m", c.width_m},
+      {"normal", ToJson(c.normal)},
+      {"facet_area_m2", c.facet_area_m2},
+      {"p_facet", ToJson(c.p_facet)},
+      {"p_opposite", ToJson(c.p_opposite)},
+      {"tip_centre", ToJson(c.tip_centre)},
+      {"approach", ToJson(p.approach)},
+      {"approach_point", ToJson(p.approach_point)},
+      {"X_WG", ToJson(p.X_WG)},
+      {"angles_rad", {{"theta_x", p.theta_x}, {"theta_y", p.theta_y}, {"theta_z", p.theta_z}}},
+      {"class", c.class_id >= 0 ? nlohmann::json(c.class_id) : nlohmann::json(nullptr)},
+      {"d_com_m", c.d_com_m},
+      {"dist_b_minus_dist_a_m", c.dist_b_minus_dist_a_m},
+  };
 }
 
 nlohmann::json HullSummaryJson(const ConvexHull& hull) {

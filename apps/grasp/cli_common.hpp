@@ -39,6 +39,7 @@ void WriteOutput(const std::string& path, const std::string& text);
 }  // namespace grasp::cli
 
 #include "grasp/hull/convex_hull.hpp"
+#include "grasp/planner/grasp_planner.hpp"
 #include "grasp/planner/planner_options.hpp"
 
 namespace grasp::cli {
@@ -56,6 +57,10 @@ PlanningConfig LoadPlanningConfig(const std::string& path);
 
 /// The effective options as YAML (the format --config reads), with doc comments.
 std::string PlanningConfigYaml(PlanningConfig config);
+
+/// One grasp as `grasp plan` writes it (an element of its "grasps" array);
+/// `thesis` = from the thesis planner (the grip_val terms are written, else null).
+nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis);
 
 /// The "hull" object of `grasp plan` / `grasp hull` output.
 nlohmann::json HullSummaryJson(const ConvexHull& hull);

@@ -19,30 +19,6 @@ struct PlanArgs {
   bool print_config = false;
 };
 
-nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
-  const auto& c = g.candidate;
-  const auto& p = g.pose;
-  nlohmann::json terms = nullptr;
-  if (thesis) terms = {{"area", c.terms.area}, {"com", c.terms.com}, {"centre", c.terms.centre}};
-  return {
-      {"grip_val", c.grip_val},
-      {"terms", terms},
-      {"width_m", c.width_m},
-      {"normal", ToJson(c.normal)},
-      {"facet_area_m2", c.facet_area_m2},
-      {"p_facet", ToJson(c.p_facet)},
-      {"p_opposite", ToJson(c.p_opposite)},
-      {"tip_centre", ToJson(c.tip_centre)},
-      {"approach", ToJson(p.approach)},
-      {"approach_point", ToJson(p.approach_point)},
-      {"X_WG", ToJson(p.X_WG)},
-      {"angles_rad", {{"theta_x", p.theta_x}, {"theta_y", p.theta_y}, {"theta_z", p.theta_z}}},
-      {"class", c.class_id >= 0 ? nlohmann::json(c.class_id) : nlohmann::json(nullptr)},
-      {"d_com_m", c.d_com_m},
-      {"dist_b_minus_dist_a_m", c.dist_b_minus_dist_a_m},
-  };
-}
-
 int RunPlan(const PlanArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   if (args.cloud.empty() && !args.print_config) {

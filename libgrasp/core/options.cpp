@@ -163,7 +163,11 @@ std::string SaveOptionsYamlString(std::span<const OptionGroup> groups) {
       out += fmt::format("  # {}{}\n", field.doc, field.unit.empty() ? "" : fmt::format(" [{}]", field.unit));
       std::string value;
       if (const auto* d = std::get_if<double*>(&field.value)) {
-        value = fmt::format("{}", **d);  // shortest round-trip representation
+        if (std::isinf(**d)) {
+          value = **d > 0 ? ".inf" : "-.inf";  // YAML's spelling, which the loader reads back
+        } else {
+          value = fmt::format("{}", **d);  // shortest round-trip representation
+        }
       } else if (const auto* i = std::get_if<int*>(&field.value)) {
         value = fmt::format("{}", **i);
       } else if (const auto* b = std::get_if<bool*>(&field.value)) {

@@ -57,7 +57,7 @@ using internal::TipRejection;
 // One edge of a CGF, prepared for the interior test (6-32 … 6-38).
 struct PreparedEdge {
   Eigen::Vector3d start;   // p_x
-  Eigen::Vector3d inward;  // a × v_x1, see InsideFacet
+  Eigen::Vector3d inward;  // N × v_x1, see PrepareEdges
 };
 
 // Everything PlanGrasps needs to know about one facet, computed once.
@@ -79,11 +79,17 @@ struct ObjectCandidate {
   double dist_centre;
 };
 
-// Interior test (6-32 … 6-38). For each edge x: result = ((p_{x+1} − p_x) × (p_{x+2} − p_x)) ·
-// ((p_{x+1} − p_x) × (p_facet − p_x)). With a = v_x1 × v_x2 this is a · (v_x1 × v_f) =
-// (a × v_x1) · v_f, so the per-edge vector a × v_x1 is computed once per facet.
-// The thesis loops x = 1 … n − 1; the closing edge p_n → p_1 must be tested as
-// well (a point beyond it would pass otherwise), so every edge is prepared.
+// Interior test (6-32 … 6-38). For each edge x the thesis computes
+// result = ((p_{x+1} − p_x) × (p_{x+2} − p_x)) · ((p_{x+1} − p_x) × (p_facet − p_x)),
+// i.e. a · (v_x1 × v_f) = (a × v_x1) · v_f with a = v_x1 × v_x2. For a planar
+// convex polygon listed counter-clockwise about N, a is a positive multiple of
+// N. Merged facets are planar only to within the off-plane allowance, and
+// where p_x, p_{x+1}, p_{x+2} are nearly collinear (common along a long
+// straight edge) those millimetres turn a far from N and the test's sign
+// becomes noise. So a = N is used: the same test on the polygon projected into
+// the facet plane, exact where the thesis's is. The per-edge vector N × v_x1 is
+// computed once per facet. The thesis loops x = 1 … n − 1; the closing edge
+// p_n → p_1 must be tested as well (a point beyond it would pass otherwise).
 std::vector<PreparedEdge> PrepareEdges(const HullFacet& facet) {
   const auto& v = facet.vertices;
   const std::size_t n = v.size();
@@ -92,9 +98,7 @@ std::vector<PreparedEdge> PrepareEdges(const HullFacet& facet) {
   for (std::size_t x = 0; x < n; ++x) {
     const Eigen::Vector3d& p0 = v[x];
     const Eigen::Vector3d v1 = v[(x + 1) % n] - p0;  // (6-32)
-    const Eigen::Vector3d v2 = v[(x + 2) % n] - p0;  // (6-33)
-    const Eigen::Vector3d a = v1.cross(v2);          // (6-35)
-    edges.push_back({p0, a.cross(v1)});
+    edges.push_back({p0, facet.normal.cross(v1)});   // (6-35, 6-36) with a = N
   }
   return edges;
 }

@@ -122,7 +122,7 @@ std::vector<Bump> PlayfieldBumps(const PlayfieldOptions& p) {
 
 std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
   const ContactOptions& c = o.contact;
-  const GripperOptions& g = o.gripper;
+  const SimGripperOptions& g = o.gripper;
   std::string xml;
   xml += "<mujoco model=\"grasp_workcell\">\n";
   xml += "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";

@@ -1,5 +1,8 @@
 #include "grasp/core/options.hpp"
 
+#include <cmath>
+#include <limits>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -138,6 +141,23 @@ TEST(Options, ChoiceFieldLoadsSavesAndRejects) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("paint.colour = 'purple': expected one of: red, green, blue"));
   }
   EXPECT_EQ(colour, Colour::kBlue);
+}
+
+}  // namespace
+}  // namespace grasp
+
+namespace grasp {
+namespace {
+
+TEST(Options, InfinitySavesAsYamlInfinity) {
+  double height = -std::numeric_limits<double>::infinity();
+  std::vector<OptionGroup> groups = {
+      OptionGroup{"g", {NumberField("h_m", height, -std::numeric_limits<double>::infinity(), 1.0, "m", "height")}}};
+  const std::string yaml = SaveOptionsYamlString(groups);
+  EXPECT_THAT(yaml, ::testing::HasSubstr("h_m: -.inf"));
+  height = 0.0;
+  LoadOptionsYamlString(yaml, "saved", groups);
+  EXPECT_TRUE(std::isinf(height) && height < 0);
 }
 
 }  // namespace

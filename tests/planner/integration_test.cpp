@@ -96,14 +96,18 @@ TEST(PlannerOnClouds, ChosenGraspFollowsTranslationAndRotationAboutZ) {
     ASSERT_EQ(r.status, PlanStatus::kOk);
     const auto& a = base.grasps.front().candidate;
     const auto& b = r.grasps.front().candidate;
-    // The same facet/point pair, moved: the candidate's geometry and score do not
+    // The same facet/point pair, moved: the chosen contact geometry does not
     // depend on the frame. (The tip centre does for tilted facets: (6-44 … 6-46)
     // take the mid x/y extent in world axes.)
-    EXPECT_NEAR(a.grip_val, b.grip_val, 1e-9) << "yaw " << yaw << ": " << a.width_m << " " << b.width_m << " "
-                                               << a.facet_area_m2 << " " << b.facet_area_m2;
-    EXPECT_NEAR(a.width_m, b.width_m, 1e-9);
+    EXPECT_NEAR(a.width_m, b.width_m, 1e-9) << "yaw " << yaw;
     EXPECT_LT((X * a.p_opposite - b.p_opposite).norm(), 1e-9);
     EXPECT_LT((X.linear() * a.normal - b.normal).norm(), 1e-9);
+    // The merged facet's polygon, and with it A_f and grip_val, can differ by a
+    // sliver: rotating the cloud changes coordinates in their last bits, which
+    // can move a vertex across the merging rules' thresholds (docs/hull.md).
+    // Measured: up to 0.8 % of the facet area, 0.2 % of grip_val.
+    EXPECT_NEAR(a.facet_area_m2, b.facet_area_m2, 0.01 * a.facet_area_m2);
+    EXPECT_NEAR(a.grip_val, b.grip_val, 0.005 * a.grip_val);
     EXPECT_EQ(base.classes.size(), r.classes.size());
   }
 }

@@ -16,7 +16,7 @@
 // *surface*, not the centre of mass of the solid — and the true centre of mass
 // of the uniform solid (tetrahedral decomposition). They differ for shapes
 // that are not centrally symmetric (an L block shows it); the planner uses the
-// solid's by default (docs/thesis-map.md explains why).
+// solid's by default (docs/hull.md and docs/planner.md explain why).
 //
 // Before the hull is built, points below the minimum tip height (5 mm above
 // the table, §6.4.5) are removed, so that a facet reaching down to the table
@@ -50,12 +50,9 @@ struct HullOptions {
   HullBackend backend = HullBackend::kCgal;
 };
 
-/// The YAML group "hull" of HullOptions (see grasp/core/options.hpp). The
-/// backend is the text field `backend` ("cgal" or "qhull"), written through
-/// `backend_name`, which must outlive the group. DescribeHullOptions sets
-/// backend_name to HullBackendName(options.backend), so saving writes the
-/// current backend; after loading, call HullBackendFromName(backend_name).
-OptionGroup DescribeHullOptions(HullOptions& options, std::string& backend_name);
+/// The YAML group "hull" of HullOptions (see grasp/core/options.hpp); the
+/// fields point into `options`, the backend by name ("cgal" or "qhull").
+OptionGroup DescribeHullOptions(HullOptions& options);
 /// Sets options.backend from its name; throws InvalidArgumentError naming the value otherwise.
 HullBackend HullBackendFromName(const std::string& name);
 const char* HullBackendName(HullBackend backend);

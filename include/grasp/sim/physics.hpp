@@ -93,7 +93,7 @@ struct ContactOptions {
   double jaw_torsional_friction_m = 0.005;
 };
 
-struct GripperOptions {
+struct SimGripperOptions {
   /// Widest opening between the jaw plates (§10.2: about 70 mm). [m]
   double max_opening_m = 0.070;
   /// Jaw extent along the approach z_G (§3.1). [m]
@@ -118,7 +118,7 @@ struct SceneOptions {
   SimSurface surface = SimSurface::kPlayfield;
   PlayfieldOptions playfield;
   ContactOptions contact;
-  GripperOptions gripper;
+  SimGripperOptions gripper;
 };
 
 /// When an object counts as at rest.

@@ -1,0 +1,410 @@
+// grasp sim drop|cloud|grasp|trial — the simulated workcell (docs/sim.md) from
+// the command line: seeded drops onto the playfield or the flat table, the
+// oracle cloud of the settled object, execution of a `grasp plan` grasp, and
+// oracle-model trials of the §8.5.3 procedure as JSONL (docs/results.md).
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "grasp/planner/grasp_planner.hpp"
+#include "grasp/planner/planner_options.hpp"
+#include "grasp/sim/physics.hpp"
+#include "grasp/sim/sim_object.hpp"
+// Then the rest.
+#include "cli_common.hpp"
+#include "grasp/core/cloud_io.hpp"
+#include "grasp/core/error.hpp"
+#include "grasp/core/thesis_objects.hpp"
+#include "grasp/workcell/oracle_cloud.hpp"
+#include "grasp/workcell/trial.hpp"
+
+namespace grasp::cli {
+namespace {
+
+/// Options every `grasp sim` command shares: which object, on which surface.
+struct ObjectArgs {
+  std::string object;
+  std::string ycb_dir = "../shared/objects/ycb";
+  double mass_kg = 0.0;
+  std::string surface = "playfield";
+  double gripper_max_opening_m = 0.0;  // 0: the defaults (planner 70 mm, sim 70 mm)
+};
+
+void AddObjectOptions(CLI::App& app, ObjectArgs& args) {
+  app.add_option("--object", args.object,
+                 "thesis object (block, cube, l_block, t_block, hex_nut), ycb:NAME (a folder of --ycb-dir) or a "
+                 "mesh file (.obj, .stl, .ply; metres, object frame) with --mass-kg")
+      ->required();
+  app.add_option("--ycb-dir", args.ycb_dir, "folder of the YCB objects (masses.json, NAME.xml, NAME/)")->capture_default_str();
+  app.add_option("--mass-kg", args.mass_kg, "mass of a mesh-file object [kg]");
+  app.add_option("--surface", args.surface, "what the object is dropped on")->capture_default_str()
+      ->check(CLI::IsMember({"playfield", "flat"}));
+  app.add_option("--gripper-max-opening-m", args.gripper_max_opening_m,
+                 "widest jaw opening [m], for the planner's max separation and the simulated gripper alike "
+                 "(default 0.070, §10.2); widen it for large YCB objects");
+}
+
+SimObject ResolveObject(const ObjectArgs& args) {
+  constexpr std::string_view kYcbPrefix = "ycb:";
+  if (args.object.rfind(kYcbPrefix, 0) == 0) {
+    const std::string name = args.object.substr(kYcbPrefix.size());
+    std::error_code ec;
+    if (!std::filesystem::is_directory(args.ycb_dir, ec)) {
+      throw FileError(fmt::format("--ycb-dir {}: no such folder (needed for --object {}; pass --ycb-dir DIR)",
+                                  args.ycb_dir, args.object));
+    }
+    if (name.empty() || !std::filesystem::is_directory(std::filesystem::path(args.ycb_dir) / name, ec)) {
+      throw InvalidArgumentError(
+          fmt::format("--object {}: no YCB object '{}' in {}", args.object, name, args.ycb_dir));
+    }
+    return LoadYcbObject(args.ycb_dir, name);
+  }
+  for (const ThesisObject object : kAllThesisObjects) {
+    if (args.object == ThesisObjectName(object)) return MakeSimThesisObject(object);
+  }
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(args.object, ec)) {
+    if (!(args.mass_kg > 0.0)) {
+      throw InvalidArgumentError(fmt::format("--object {}: a mesh file needs --mass-kg > 0", args.object));
+    }
+    return LoadSimObjectFromMesh(args.object, args.mass_kg);
+  }
+  std::string valid;
+  for (const ThesisObject object : kAllThesisObjects) valid += std::string(ThesisObjectName(object)) + ", ";
+  throw InvalidArgumentError(fmt::format(
+      "--object {}: not a thesis object ({}), ycb:NAME or an existing mesh file", args.object, valid + "…"));
+}
+
+SceneOptions MakeScene(const ObjectArgs& args) {
+  SceneOptions scene;
+  scene.surface = SimSurfaceFromName(args.surface);
+  if (args.gripper_max_opening_m != 0.0) {
+    if (!(args.gripper_max_opening_m > 0.0)) {
+      throw InvalidArgumentError(
+          fmt::format("--gripper-max-opening-m {}: must be > 0", args.gripper_max_opening_m));
+    }
+    scene.gripper.max_opening_m = args.gripper_max_opening_m;
+  }
+  return scene;
+}
+
+/// The object file, when --object is one (for the never-overwrite-the-input check).
+std::string ObjectFile(const ObjectArgs& args) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(args.object, ec) ? args.object : std::string();
+}
+
+std::uint64_t ParseSeed(const std::string& text, const std::string& what) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    throw InvalidArgumentError(fmt::format("{} '{}': expected a non-negative integer", what, text));
+  }
+  return value;
+}
+
+/// "A..B" (inclusive, A <= B) or a single "N".
+std::pair<std::uint64_t, std::uint64_t> ParseSeedRange(const std::string& text) {
+  const auto dots = text.find("..");
+  if (dots == std::string::npos) {
+    const std::uint64_t seed = ParseSeed(text, "--seeds");
+    return {seed, seed};
+  }
+  const std::uint64_t first = ParseSeed(text.substr(0, dots), "--seeds " + text + ": start");
+  const std::uint64_t last = ParseSeed(text.substr(dots + 2), "--seeds " + text + ": end");
+  if (last < first) throw InvalidArgumentError(fmt::format("--seeds {}: the end is before the start", text));
+  return {first, last};
+}
+
+nlohmann::json DropJson(const DropResult& drop) {
+  return {{"X_WO", ToJson(drop.X_WO)},
+          {"X_WO_initial", ToJson(drop.X_WO_initial)},
+          {"tilt_rad", drop.tilt_rad},
+          {"z_axis_tilt_rad", drop.z_axis_tilt_rad},
+          {"settled", drop.settled},
+          {"sim_time_s", drop.sim_time_s}};
+}
+
+nlohmann::json ExecutionJson(const ExecutionResult& run) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const auto& c : run.contacts) {
+    contacts.push_back({{"phase", c.phase},
+                        {"gripper_geom", c.gripper_geom},
+                        {"surface_geom", c.surface_geom},
+                        {"first_time_s", c.first_time_s},
+                        {"max_normal_force_n", c.max_normal_force_n}});
+  }
+  return {{"held", run.held},
+          {"reason", run.held ? nlohmann::json(nullptr) : nlohmann::json(ExecutionOutcomeName(run.reason))},
+          {"lift_m", run.lift_m},
+          {"X_GO", ToJson(run.X_GO)},
+          {"slip_m", run.slip_m},
+          {"slip_angle_rad", run.slip_angle_rad},
+          {"jaw_opening_m", run.jaw_opening_m},
+          {"sim_time_s", run.sim_time_s},
+          {"contacts", contacts}};
+}
+
+nlohmann::json TrialJson(const TrialRecord& r) {
+  const bool thesis = r.planner == TrialPlanner::kThesis;
+  nlohmann::json rejected = nlohmann::json::object();
+  for (std::size_t i = 0; i < kConstraintCount; ++i) rejected[ConstraintName(static_cast<Constraint>(i))] = r.rejected[i];
+  nlohmann::json alternatives = nlohmann::json::array();
+  for (const auto& g : r.alternatives) alternatives.push_back(GraspJson(g, thesis));
+  nlohmann::json execution = nullptr;
+  if (r.execution) {
+    execution = ExecutionJson(*r.execution);
+    execution.erase("held");
+    execution.erase("reason");
+  }
+  return {
+      {"seed", r.seed},
+      {"object", r.object},
+      {"surface", SimSurfaceName(r.surface)},
+      {"model", "oracle"},
+      {"planner", TrialPlannerName(r.planner)},
+      {"X_WO", ToJson(r.drop.X_WO)},
+      {"tilt_rad", r.drop.tilt_rad},
+      {"settled", r.drop.settled},
+      {"attempts", r.attempts},
+      {"cloud_points", r.cloud_points},
+      {"hull_facets", r.hull_facets},
+      {"status", TrialStatusName(r.status)},
+      {"held", r.held},
+      {"reason", r.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.reason)},
+      {"grasp", r.grasp ? GraspJson(*r.grasp, thesis) : nlohmann::json(nullptr)},
+      {"alternatives", alternatives},
+      {"plan", {{"summary", r.plan_summary}, {"candidates", r.candidates}, {"feasible", r.feasible}, {"rejected", rejected}}},
+      {"execution", execution},
+      {"timing_s",
+       {{"drop", r.timing.drop_s},
+        {"cloud", r.timing.cloud_s},
+        {"hull", r.timing.hull_s},
+        {"plan", r.timing.plan_s},
+        {"execute", r.timing.execute_s},
+        {"total", r.timing.total_s}}},
+  };
+}
+
+// ---- grasp sim drop ----
+
+struct DropArgs {
+  ObjectArgs object;
+  std::uint64_t seed = 0;
+};
+
+int RunDrop(const DropArgs& args) {
+  const SimObject object = ResolveObject(args.object);
+  PhysicsWorld world(object, MakeScene(args.object));
+  Rng rng(args.seed);
+  nlohmann::json out = DropJson(world.Drop(rng));
+  out["object"] = object.name;
+  out["seed"] = args.seed;
+  out["surface"] = args.object.surface;
+  WriteOutput("", out.dump(2) + "\n");
+  return kExitOk;
+}
+
+// ---- grasp sim cloud ----
+
+struct CloudArgs {
+  ObjectArgs object;
+  std::uint64_t seed = 0;
+  std::size_t points = 0;
+  std::string output;
+  bool binary = false;
+};
+
+int RunCloud(const CloudArgs& args) {
+  CheckNotSameFile(ObjectFile(args.object), args.output, "--output");
+  CloudFormatFromPath(args.output);  // a bad extension fails before the simulation runs
+  const SimObject object = ResolveObject(args.object);
+  PhysicsWorld world(object, MakeScene(args.object));
+  TrialOptions options;
+  options.cloud.num_points = args.points;
+  const OracleObservation observation = DropAndObserve(world, object, args.seed, options);
+  WritePointCloud(args.output, observation.cloud_W, {.binary = args.binary});
+  nlohmann::json out = DropJson(observation.drop);
+  out["object"] = object.name;
+  out["seed"] = args.seed;
+  out["points"] = observation.cloud_W.size();
+  out["output"] = args.output;
+  WriteOutput("", out.dump(2) + "\n");
+  return kExitOk;
+}
+
+// ---- grasp sim grasp ----
+
+struct GraspArgs {
+  ObjectArgs object;
+  std::uint64_t seed = 0;
+  std::string plan;
+};
+
+Eigen::Isometry3d IsometryFromJson(const nlohmann::json& rows, const std::string& what) {
+  if (!rows.is_array() || rows.size() != 4) throw InvalidArgumentError(what + ": expected a 4x4 array");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    if (!rows[r].is_array() || rows[r].size() != 4) throw InvalidArgumentError(what + ": expected a 4x4 array");
+    for (int c = 0; c < 4; ++c) m(r, c) = rows[r][c].get<double>();
+  }
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.matrix() = m;
+  return X;
+}
+
+GraspCommand ReadBestGrasp(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw FileError(fmt::format("--grasp {}: cannot open", path));
+  nlohmann::json plan;
+  try {
+    plan = nlohmann::json::parse(in);
+    if (!plan.contains("grasps") || !plan["grasps"].is_array()) {
+      throw InvalidArgumentError(fmt::format("--grasp {}: no \"grasps\" array (expected `grasp plan` output)", path));
+    }
+    if (plan["grasps"].empty()) {
+      throw InvalidArgumentError(fmt::format("--grasp {}: the plan has no grasp (status {})", path,
+                                             plan.value("status", std::string("?"))));
+    }
+    const auto& best = plan["grasps"][0];
+    GraspCommand command;
+    command.X_WG = IsometryFromJson(best.at("X_WG"), fmt::format("--grasp {}: grasps[0].X_WG", path));
+    const auto& a = best.at("approach_point");
+    command.approach_point_W = Eigen::Vector3d(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>());
+    return command;
+  } catch (const nlohmann::json::exception& e) {
+    throw FileError(fmt::format("--grasp {}: not a `grasp plan` JSON file: {}", path, e.what()));
+  }
+}
+
+int RunGrasp(const GraspArgs& args) {
+  const GraspCommand command = ReadBestGrasp(args.plan);
+  const SimObject object = ResolveObject(args.object);
+  PhysicsWorld world(object, MakeScene(args.object));
+  Rng rng(args.seed);
+  const DropResult drop = world.Drop(rng);
+  nlohmann::json out = ExecutionJson(world.ExecuteGrasp(drop.X_WO, command));
+  out["X_WO"] = ToJson(drop.X_WO);
+  out["object"] = object.name;
+  out["seed"] = args.seed;
+  WriteOutput("", out.dump(2) + "\n");
+  return kExitOk;
+}
+
+// ---- grasp sim trial ----
+
+struct TrialArgs {
+  ObjectArgs object;
+  std::string seeds;
+  std::string model = "oracle";
+  std::string planner = "thesis";
+  std::string config;
+  std::string output;
+  int max_tumbles = 0;
+  bool quiet = false;
+};
+
+int RunTrials(const TrialArgs& args) {
+  const auto [first, last] = ParseSeedRange(args.seeds);
+  CheckNotSameFile(ObjectFile(args.object), args.output, "--output");
+  CheckNotSameFile(args.config, args.output, "--output");
+  const SimObject object = ResolveObject(args.object);
+  const SceneOptions scene = MakeScene(args.object);
+  const PlanningConfig config = LoadPlanningConfig(args.config);
+  TrialOptions options;
+  options.planner = TrialPlannerFromName(args.planner);
+  options.hull = config.hull;
+  options.planner_options = config.planner;
+  if (args.object.gripper_max_opening_m != 0.0) {
+    options.planner_options.gripper.max_separation_m = args.object.gripper_max_opening_m;
+  }
+  options.max_tumbles = args.max_tumbles;
+  PhysicsWorld world(object, scene);
+
+  std::ofstream file;
+  if (!args.output.empty()) {
+    file.open(args.output, std::ios::binary | std::ios::trunc);
+    if (!file) throw FileError(fmt::format("--output {}: cannot open for writing", args.output));
+  }
+  std::ostream& jsonl = args.output.empty() ? std::cout : file;
+  const std::uint64_t count = last - first + 1;
+  TrialSummary summary;
+  for (std::uint64_t seed = first;; ++seed) {
+    TrialRecord record = RunOracleTrial(world, object, seed, options);
+    record.surface = scene.surface;
+    summary.Add(record);
+    jsonl << TrialJson(record).dump() << '\n' << std::flush;
+    if (!args.quiet) {
+      const std::string outcome = record.status == TrialStatus::kNoGrasp ? "no_grasp (" + record.reason + ")"
+                                  : record.held                          ? std::string("held")
+                                                                         : "failed (" + record.reason + ")";
+      std::cerr << fmt::format("trial {}/{} (seed {}): {}\n", seed - first + 1, count, seed, outcome);
+    }
+    if (seed == last) break;
+  }
+  if (!args.output.empty()) {
+    file.close();
+    if (!file) throw FileError(fmt::format("--output {}: write failed", args.output));
+  }
+  std::cout << summary.Line(object.name + " " + args.object.surface) << '\n';
+  return kExitOk;
+}
+
+}  // namespace
+
+Command SimCommand() {
+  return {"sim", "the simulated workcell: drop an object, its oracle cloud, execute a grasp, run trials",
+          [](CLI::App& sub) -> std::function<int()> {
+            auto chosen = std::make_shared<std::function<int()>>();
+            sub.require_subcommand(1);
+
+            auto drop_args = std::make_shared<DropArgs>();
+            CLI::App* drop = sub.add_subcommand("drop", "drop the object (8-1 … 8-4) and print its resting pose as JSON");
+            AddObjectOptions(*drop, drop_args->object);
+            drop->add_option("--seed", drop_args->seed, "seed of the drop")->required();
+            drop->callback([chosen, drop_args] { *chosen = [drop_args] { return RunDrop(*drop_args); }; });
+
+            auto cloud_args = std::make_shared<CloudArgs>();
+            CLI::App* cloud =
+                sub.add_subcommand("cloud", "write the oracle cloud of the settled object (above the table)");
+            AddObjectOptions(*cloud, cloud_args->object);
+            cloud->add_option("--seed", cloud_args->seed, "seed of the drop and the sampling")->required();
+            cloud->add_option("--points", cloud_args->points,
+                              "points drawn over the whole surface before the table cut (default: thesis density)");
+            cloud->add_option("--output", cloud_args->output, "cloud file (.ply, .pcd, .xyz)")->required();
+            cloud->add_flag("--binary", cloud_args->binary, "binary PLY/PCD");
+            cloud->callback([chosen, cloud_args] { *chosen = [cloud_args] { return RunCloud(*cloud_args); }; });
+
+            auto grasp_args = std::make_shared<GraspArgs>();
+            CLI::App* grasp = sub.add_subcommand("grasp", "drop the object and execute the best grasp of a `grasp plan` output");
+            AddObjectOptions(*grasp, grasp_args->object);
+            grasp->add_option("--seed", grasp_args->seed, "seed of the drop (as for `sim cloud`)")->required();
+            grasp->add_option("--grasp", grasp_args->plan, "JSON written by `grasp plan`")->required();
+            grasp->callback([chosen, grasp_args] { *chosen = [grasp_args] { return RunGrasp(*grasp_args); }; });
+
+            auto trial_args = std::make_shared<TrialArgs>();
+            CLI::App* trial = sub.add_subcommand(
+                "trial", "oracle-model trials (§8.5.3): drop, oracle cloud, plan, execute; JSONL + summary line");
+            AddObjectOptions(*trial, trial_args->object);
+            trial->add_option("--seeds", trial_args->seeds, "seeds A..B (inclusive) or one seed N")->required();
+            trial->add_option("--model", trial_args->model, "object model")->capture_default_str()->check(CLI::IsMember({"oracle"}));
+            trial->add_option("--planner", trial_args->planner, "thesis (§6.4) or antipodal (baseline)")->capture_default_str()
+                ->check(CLI::IsMember({"thesis", "antipodal"}));
+            trial->add_option("--config", trial_args->config, "YAML planning options (as for `grasp plan`)");
+            trial->add_option("--max-tumbles", trial_args->max_tumbles,
+                              "re-drops after a no-grasp pose (§6.4.6 tumbling; default 0)")
+                ->check(CLI::Range(0, 1000));
+            trial->add_option("--output", trial_args->output, "write the JSONL here (summary line on stdout)");
+            trial->add_flag("--quiet", trial_args->quiet, "no progress lines on stderr");
+            trial->callback([chosen, trial_args] { *chosen = [trial_args] { return RunTrials(*trial_args); }; });
+
+            return [chosen] { return (*chosen)(); };
+          }};
+}
+
+}  // namespace grasp::cli

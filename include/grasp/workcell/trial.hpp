@@ -1,0 +1,152 @@
+#pragma once
+// One trial of the thesis's testing procedure (§8.5.3) in the simulated
+// workcell, with the oracle object model (grasp/workcell/oracle_cloud.hpp).
+//
+// §8.5.3: the object is dropped onto the playfield from a random pose
+// (8-1 … 8-4), modelled, a grasp is planned and executed, and the trial is
+// judged by whether the object is still held at the pose position. Here:
+//  1. drop: PhysicsWorld::Drop with Rng(seed) (grasp/sim/physics.hpp);
+//  2. model: OracleCloud of the settled object, drawn from the same Rng
+//     right after the drop (so one seed fixes the whole trial);
+//  3. hull with 2 mm facet merging (§6.2), then the thesis planner (§6.4,
+//     §6.5) or the antipodal baseline;
+//  4. execute the best grasp only (the thesis never retries a second class)
+//     with the protocol of docs/sim.md (§3.2 steps 7–8).
+// When the planner finds no grasp the trial's status is no_grasp and its
+// reason is the constraint that removed the most candidates (§6.4.6 names
+// the reasons). Tumbling (§6.4.6: re-drop the object and try again) is
+// optional: with max_tumbles > 0 a no-grasp pose is followed by up to that
+// many further drops from the same Rng, and `attempts` counts the drops.
+//
+// Everything except the wall-clock timings is a function of (object, scene,
+// seed, options): the same inputs give the same record bit for bit.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+// First: grasp/sim/physics.hpp and the planner headers (see that header for why).
+#include "grasp/planner/grasp_planner.hpp"
+#include "grasp/planner/planner_options.hpp"
+#include "grasp/sim/physics.hpp"
+#include "grasp/sim/sim_object.hpp"
+// Then the rest.
+#include "grasp/core/point_cloud.hpp"
+#include "grasp/hull/convex_hull.hpp"
+#include "grasp/workcell/oracle_cloud.hpp"
+
+namespace grasp {
+
+enum class TrialPlanner {
+  kThesis,     ///< "thesis": PlanGrasps (§6.4)
+  kAntipodal,  ///< "antipodal": PlanAntipodalGrasps (baseline)
+};
+const char* TrialPlannerName(TrialPlanner planner);
+/// Throws InvalidArgumentError naming the value unless "thesis" or "antipodal".
+TrialPlanner TrialPlannerFromName(const std::string& name);
+
+struct TrialOptions {
+  TrialPlanner planner = TrialPlanner::kThesis;
+  HullOptions hull;
+  /// Planner options; max_grasps is raised to 1 + max_alternatives if lower.
+  PlannerOptions planner_options;
+  OracleCloudOptions cloud;
+  DropOptions drop;
+  ExecutionOptions execution;
+  /// How many next-best grasps (rank 2, 3, …) to record, not execute.
+  int max_alternatives = 2;
+  /// Re-drops after a no-grasp pose (§6.4.6 tumbling); 0 = none (default).
+  int max_tumbles = 0;
+};
+
+enum class TrialStatus {
+  kOk,       ///< "ok": a grasp was planned and executed (held or not)
+  kNoGrasp,  ///< "no_grasp": the planner found none (after any tumbles)
+};
+const char* TrialStatusName(TrialStatus status);
+
+/// Wall-clock time of each stage (not deterministic). [s]
+struct TrialTiming {
+  double drop_s = 0.0;     ///< all drops, including tumbles
+  double cloud_s = 0.0;    ///< oracle cloud(s)
+  double hull_s = 0.0;     ///< convex hull(s)
+  double plan_s = 0.0;     ///< planner run(s)
+  double execute_s = 0.0;  ///< grasp execution
+  double total_s = 0.0;
+};
+
+struct TrialRecord {
+  std::uint64_t seed = 0;
+  std::string object;
+  SimSurface surface = SimSurface::kPlayfield;
+  TrialPlanner planner = TrialPlanner::kThesis;
+  /// The last drop (the pose that was planned on).
+  DropResult drop;
+  /// Drops made: 1 + tumbles.
+  int attempts = 1;
+  std::size_t cloud_points = 0;
+  std::size_t hull_facets = 0;
+  TrialStatus status = TrialStatus::kNoGrasp;
+  bool held = false;
+  /// Empty when held; ExecutionOutcomeName of a failed execution; for
+  /// no_grasp the ConstraintName that removed the most candidates.
+  std::string reason;
+  /// PlanResult::Summary() of the last plan.
+  std::string plan_summary;
+  std::array<std::size_t, kConstraintCount> rejected{};
+  std::size_t candidates = 0;
+  std::size_t feasible = 0;
+  /// The executed (best) grasp; empty for no_grasp.
+  std::optional<PlannedGrasp> grasp;
+  /// Ranks 2 … 1 + max_alternatives of the plan, not executed.
+  std::vector<PlannedGrasp> alternatives;
+  /// The execution's result; empty for no_grasp.
+  std::optional<ExecutionResult> execution;
+  TrialTiming timing;
+};
+
+/// Drop (Rng(seed)) and oracle cloud (the same Rng, next) of one trial:
+/// what RunOracleTrial plans on at its first attempt.
+struct OracleObservation {
+  DropResult drop;
+  PointCloud cloud_W;
+};
+OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
+                                 const TrialOptions& options = {});
+
+/// One trial (see the overview) in `world`, which must have been built from
+/// `object` (reuse one world for many seeds: each Drop starts from a reset
+/// state). The world does not report its surface: record.surface stays
+/// kPlayfield unless the caller sets it. Throws InvalidArgumentError for bad
+/// options (naming the field).
+TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
+                           const TrialOptions& options = {});
+/// The same, building the world from `scene` (and setting record.surface).
+TrialRecord RunOracleTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed,
+                           const TrialOptions& options = {});
+
+/// Tally of a set of trials: "block playfield: 96/100 held, 2 no_grasp,
+/// 2 failed (1 slipped, 1 jaw_hit_table)".
+struct TrialSummary {
+  int trials = 0;
+  int held = 0;
+  int no_grasp = 0;
+  int failed = 0;
+  /// Failed executions per reason, and no-grasp trials per reason, sorted by name.
+  std::vector<std::pair<std::string, int>> failure_reasons;
+  std::vector<std::pair<std::string, int>> no_grasp_reasons;
+
+  void Add(const TrialRecord& record);
+  [[nodiscard]] std::string Line(const std::string& label) const;
+};
+
+const char* SimSurfaceName(SimSurface surface);
+/// Throws InvalidArgumentError naming the value unless "playfield" or "flat".
+SimSurface SimSurfaceFromName(const std::string& name);
+
+}  // namespace grasp

@@ -1,0 +1,60 @@
+// The only translation unit of libgrasp that includes CGAL (one CGAL TU costs
+// ~14 s and ~1 GB to compile): convex_hull_3 on point indices.
+#include <algorithm>
+#include <cstddef>
+#include <numeric>
+#include <vector>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Extreme_points_traits_adapter_3.h>
+#include <CGAL/convex_hull_3.h>
+#include <CGAL/property_map.h>
+
+#include "grasp/core/error.hpp"
+#include "hull_internal.hpp"
+
+namespace grasp::internal {
+
+HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points) {
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Index = std::size_t;
+  const auto n = static_cast<std::size_t>(points.cols());
+  GRASP_CHECK(n >= 4, "CgalConvexHull needs at least 4 points");
+
+  // (Under valgrind this function misbehaves: CGAL's interval filters switch
+  // the FPU rounding mode, which valgrind does not emulate, so its "exact"
+  // predicates are not. Use AddressSanitizer instead.)
+  std::vector<Kernel::Point_3> cgal_points;
+  cgal_points.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto column = points.col(static_cast<Eigen::Index>(i));
+    cgal_points.emplace_back(column.x(), column.y(), column.z());
+  }
+  std::vector<Index> ids(n);
+  std::iota(ids.begin(), ids.end(), Index{0});
+
+  // The adapter lets CGAL's quickhull run on indices, so the output names
+  // input points directly (no lookup of coordinates afterwards). Its output
+  // goes into an indexed triangle set: `hull_ids` are point indices, `faces`
+  // index into `hull_ids`.
+  std::vector<Index> hull_ids;
+  std::vector<std::array<Index, 3>> faces;
+  CGAL::Convex_hull_3::internal::Indexed_triangle_set<std::vector<Index>, std::vector<std::array<Index, 3>>>
+      output(hull_ids, faces);
+  CGAL::convex_hull_3(ids.begin(), ids.end(), output,
+                      CGAL::make_extreme_points_traits_adapter(CGAL::make_property_map(cgal_points)));
+  GRASP_CHECK(faces.size() >= 4, "CGAL returned a hull with fewer than 4 triangles for a 3-D cloud");
+
+  HullTriangles result;
+  result.triangles.reserve(faces.size());
+  for (const auto& face : faces) {
+    result.triangles.push_back({static_cast<int>(hull_ids[face[0]]), static_cast<int>(hull_ids[face[1]]),
+                                static_cast<int>(hull_ids[face[2]])});
+  }
+  result.vertex_indices.reserve(hull_ids.size());
+  for (const Index id : hull_ids) result.vertex_indices.push_back(static_cast<int>(id));
+  std::sort(result.vertex_indices.begin(), result.vertex_indices.end());
+  return result;
+}
+
+}  // namespace grasp::internal

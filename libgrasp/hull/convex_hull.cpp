@@ -1,0 +1,267 @@
+// ComputeConvexHull: options, input checks, the height filter (§6.4.5), the
+// two backends, and the hull-level quantities (6-12 … 6-14, volume, solid
+// centre of mass).
+#include "grasp/hull/convex_hull.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <string>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "grasp/core/error.hpp"
+#include "grasp/core/point_cloud.hpp"
+#include "hull_internal.hpp"
+
+namespace grasp {
+namespace {
+
+void ValidateHullOptions(const HullOptions& options) {
+  HullOptions copy = options;
+  const OptionGroup group = DescribeHullOptions(copy);
+  ValidateOptions(std::span<const OptionGroup>(&group, 1));
+  if (options.backend != HullBackend::kCgal && options.backend != HullBackend::kQhull) {
+    throw InvalidArgumentError(fmt::format("hull.backend = {}: expected HullBackend::kCgal or HullBackend::kQhull",
+                                           static_cast<int>(options.backend)));
+  }
+}
+
+/// "above the 0.005 m height filter (of 10 given)" or "" when the filter is off.
+std::string FilterText(double min_height, std::size_t points_in) {
+  if (std::isinf(min_height) && min_height < 0) return fmt::format("(of {} given, no height filter)", points_in);
+  return fmt::format("above the {} m height filter (of {} given)", min_height, points_in);
+}
+
+/// Points with z >= min_height (§6.4.5: the 5 mm minimum tip height).
+Eigen::Matrix3Xd ApplyHeightFilter(const Eigen::Matrix3Xd& points, double min_height) {
+  Eigen::Index kept = 0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) kept += points(2, i) >= min_height ? 1 : 0;
+  if (kept == points.cols()) return points;
+  Eigen::Matrix3Xd filtered(3, kept);
+  Eigen::Index j = 0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    if (points(2, i) >= min_height) filtered.col(j++) = points.col(i);
+  }
+  return filtered;
+}
+
+constexpr const char* kNeedText = "a hull needs at least 4 non-coplanar points";
+
+/// Throws unless at least 4 points remain and they are not all one point.
+/// Returns the bounding-box diagonal L, the cloud's length scale.
+double CheckCountAndSize(const Eigen::Matrix3Xd& points, const std::string& filter_text) {
+  const Eigen::Index n = points.cols();
+  if (n < 4) throw DegenerateInputError(fmt::format("cloud has {} points {}; {}", n, filter_text, kNeedText));
+  const double diagonal = (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).norm();
+  if (!(diagonal > 0.0)) {
+    throw DegenerateInputError(fmt::format("all {} points {} are the same point ({}, {}, {}); {}", n, filter_text,
+                                           points(0, 0), points(1, 0), points(2, 0), kNeedText));
+  }
+  return diagonal;
+}
+
+/// Throws DegenerateInputError if the points lie within 1e-9 L of one line or
+/// one plane (L = the bounding-box diagonal of the whole cloud). `points` may
+/// be the hull-vertex candidates only: they have the same convex hull as the
+/// cloud, so the cloud is flat exactly when they are; `count` is the number of
+/// points the message reports.
+void CheckSpansThreeDimensions(const Eigen::Matrix3Xd& points, Eigen::Index count, double diagonal,
+                               const std::string& filter_text) {
+  const Eigen::Index n = points.cols();
+  const double tolerance = internal::kDegenerateRelative * diagonal;
+  // Near-extreme points a, b, c; then the farthest point from their plane.
+  auto farthest = [&](auto&& distance) {
+    Eigen::Index best = 0;
+    double best_distance = -1.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double d = distance(points.col(i));
+      if (d > best_distance) {
+        best_distance = d;
+        best = i;
+      }
+    }
+    return std::make_pair(best, best_distance);
+  };
+  const Eigen::Vector3d p0 = points.col(0);
+  const Eigen::Vector3d a = points.col(farthest([&](const auto& p) { return (p - p0).squaredNorm(); }).first);
+  const Eigen::Vector3d b = points.col(farthest([&](const auto& p) { return (p - a).squaredNorm(); }).first);
+  const Eigen::Vector3d axis = (b - a).normalized();
+  const auto [c_index, line_squared] =
+      farthest([&](const auto& p) { return (p - a - axis * axis.dot(p - a)).squaredNorm(); });
+  const double line_distance = std::sqrt(line_squared);
+  if (line_distance <= tolerance) {
+    throw DegenerateInputError(fmt::format(
+        "all {} points {} lie on one line (the farthest is {:.3g} m from it; tolerance {:.3g} m = 1e-9 x the "
+        "bounding-box diagonal); {}",
+        count, filter_text, line_distance, tolerance, kNeedText));
+  }
+  const Eigen::Vector3d normal = (b - a).cross(points.col(c_index) - a).normalized();
+  const double plane_distance = farthest([&](const auto& p) { return std::abs(normal.dot(p - a)); }).second;
+  if (plane_distance <= tolerance) {
+    throw DegenerateInputError(fmt::format(
+        "all {} points {} lie in one plane (the farthest is {:.3g} m from it; tolerance {:.3g} m = 1e-9 x the "
+        "bounding-box diagonal); {}",
+        count, filter_text, plane_distance, tolerance, kNeedText));
+  }
+}
+
+std::vector<HullFacet> FacetsFromQhull(const Eigen::Matrix3Xd& points, const internal::QhullHullData& qhull,
+                                       std::vector<std::array<int, 3>>& triangles) {
+  std::vector<HullFacet> facets;
+  facets.reserve(qhull.facets.size());
+  for (const auto& q : qhull.facets) {
+    HullFacet facet;
+    for (const int index : q.vertex_indices) facet.vertices.push_back(points.col(index));
+    facet.normal = q.normal;
+    facet.offset = q.offset;
+    const PolygonAreaCentroid fan = FanAreaCentroid(facet.vertices);  // (6-4 … 6-11), as for CGAL
+    facet.area = fan.area;
+    facet.centroid = fan.centroid;
+    facet.member_points = q.vertex_indices;
+    std::sort(facet.member_points.begin(), facet.member_points.end());
+    // Fan triangles (p_1, p_i+1, p_i+2), outward like the loop.
+    for (std::size_t i = 1; i + 1 < q.vertex_indices.size(); ++i) {
+      triangles.push_back({q.vertex_indices[0], q.vertex_indices[i], q.vertex_indices[i + 1]});
+    }
+    facets.push_back(std::move(facet));
+  }
+  std::sort(facets.begin(), facets.end(), [](const HullFacet& a, const HullFacet& b) {
+    if (a.area != b.area) return a.area > b.area;
+    return std::lexicographical_compare(a.centroid.data(), a.centroid.data() + 3, b.centroid.data(),
+                                        b.centroid.data() + 3);
+  });
+  return facets;
+}
+
+/// Volume and centre of mass of the uniform solid bounded by the closed,
+/// outward triangulation: signed tetrahedra (o, a, b, c) from an interior
+/// point o (the mean of the hull vertices).
+void SolidVolumeAndCentroid(const Eigen::Matrix3Xd& points, const std::vector<int>& vertex_indices,
+                            const std::vector<std::array<int, 3>>& triangles, double& volume,
+                            Eigen::Vector3d& centroid) {
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  for (const int v : vertex_indices) o += points.col(v);
+  o /= static_cast<double>(vertex_indices.size());
+  volume = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (const auto& t : triangles) {
+    const Eigen::Vector3d a = points.col(t[0]) - o;
+    const Eigen::Vector3d b = points.col(t[1]) - o;
+    const Eigen::Vector3d c = points.col(t[2]) - o;
+    const double tetra = a.dot(b.cross(c)) / 6.0;  // signed volume of (o, a, b, c)
+    volume += tetra;
+    moment += tetra * (a + b + c) / 4.0;  // tetra centroid (o + a + b + c)/4, relative to o
+  }
+  GRASP_CHECK(volume > 0.0, "the hull triangulation is not outward (non-positive volume)");
+  centroid = o + moment / volume;
+}
+
+}  // namespace
+
+OptionGroup DescribeHullOptions(HullOptions& options) {
+  return OptionGroup{
+      "hull",
+      {NumberField("off_plane_allowance_m", options.off_plane_allowance_m, 0.0, 1.0, "m",
+                   "a facet vertex may lie this far off the facet's plane (thesis §6.2.3: 2 mm)"),
+       NumberField("min_point_height_m", options.min_point_height_m, -std::numeric_limits<double>::infinity(),
+                   std::numeric_limits<double>::infinity(), "m",
+                   "points below this height are removed before the hull (thesis §6.4.5: 5 mm); -.inf keeps all"),
+       ChoiceField("backend", options.backend, {"cgal", "qhull"},
+                   "hull algorithm: cgal (CGAL + our merging) or qhull (Qhull C-<allowance>)")}};
+}
+
+HullBackend HullBackendFromName(const std::string& name) {
+  if (name == "cgal") return HullBackend::kCgal;
+  if (name == "qhull") return HullBackend::kQhull;
+  throw InvalidArgumentError(fmt::format("hull.backend = '{}': expected 'cgal' or 'qhull'", name));
+}
+
+const char* HullBackendName(HullBackend backend) {
+  switch (backend) {
+    case HullBackend::kCgal:
+      return "cgal";
+    case HullBackend::kQhull:
+      return "qhull";
+  }
+  return "unknown";
+}
+
+PolygonAreaCentroid FanAreaCentroid(const std::vector<Eigen::Vector3d>& vertices) {
+  if (vertices.size() < 3) {
+    throw InvalidArgumentError(
+        fmt::format("FanAreaCentroid: polygon has {} vertices; expected at least 3", vertices.size()));
+  }
+  PolygonAreaCentroid result;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d& p1 = vertices[0];
+  for (std::size_t i = 0; i + 2 < vertices.size(); ++i) {
+    const Eigen::Vector3d v1 = vertices[i + 1] - p1;       // (6-4)
+    const Eigen::Vector3d v2 = vertices[i + 2] - p1;       // (6-5)
+    const double area = 0.5 * v1.cross(v2).norm();         // (6-6)
+    const Eigen::Vector3d centroid = (p1 + vertices[i + 1] + vertices[i + 2]) / 3.0;  // (6-7, 6-8)
+    result.area += area;                                    // (6-9)
+    moment += area * centroid;                              // numerator of (6-10)
+  }
+  if (result.area > 0.0) {
+    result.centroid = moment / result.area;  // (6-10, 6-11)
+  } else {
+    for (const auto& vertex : vertices) result.centroid += vertex;
+    result.centroid /= static_cast<double>(vertices.size());
+  }
+  return result;
+}
+
+ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& options) {
+  ValidateHullOptions(options);
+  if (!points.allFinite()) CheckFinite(points, "ComputeConvexHull: cloud");  // throws, naming the point
+
+  ConvexHull hull;
+  hull.points_in = static_cast<std::size_t>(points.cols());
+  hull.points = ApplyHeightFilter(points, options.min_point_height_m);  // §6.4.5
+  const std::string filter_text = FilterText(options.min_point_height_m, hull.points_in);
+  const double length_scale = CheckCountAndSize(hull.points, filter_text);
+  // The allowance of §6.2.3 plus a roundoff slack (see hull_internal.hpp).
+  const double allowance = options.off_plane_allowance_m + internal::kRoundoffRelative * length_scale;
+
+  if (options.backend == HullBackend::kCgal) {
+    // CGAL on the points that may be hull vertices only (interior culling).
+    const std::vector<int> candidates = internal::HullVertexCandidates(hull.points, length_scale);
+    Eigen::Matrix3Xd candidate_points(3, static_cast<Eigen::Index>(candidates.size()));
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      candidate_points.col(static_cast<Eigen::Index>(k)) = hull.points.col(candidates[k]);
+    }
+    CheckSpansThreeDimensions(candidate_points, hull.points.cols(), length_scale, filter_text);
+    const internal::HullTriangles mesh = internal::CgalConvexHull(candidate_points);
+    hull.vertex_indices.reserve(mesh.vertex_indices.size());
+    for (const int v : mesh.vertex_indices) hull.vertex_indices.push_back(candidates[static_cast<std::size_t>(v)]);
+    hull.triangles.reserve(mesh.triangles.size());
+    for (const auto& t : mesh.triangles) {
+      hull.triangles.push_back({candidates[static_cast<std::size_t>(t[0])], candidates[static_cast<std::size_t>(t[1])],
+                                candidates[static_cast<std::size_t>(t[2])]});
+    }
+    hull.facets = internal::MergeCoplanarTriangles(hull.points, hull.triangles, allowance, length_scale);
+  } else {
+    CheckSpansThreeDimensions(hull.points, hull.points.cols(), length_scale, filter_text);
+    const internal::QhullHullData qhull = internal::RunQhull(hull.points, options.off_plane_allowance_m);
+    hull.vertex_indices = qhull.vertex_indices;
+    hull.facets = FacetsFromQhull(hull.points, qhull, hull.triangles);
+  }
+  internal::AssignMemberPoints(hull.points, allowance, length_scale, hull.facets);
+
+  // (6-12) A_ob = Σ A_f and (6-13, 6-14) p_COM = Σ A_f c_f / A_ob: the
+  // area-weighted centroid of the hull's surface.
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (const auto& facet : hull.facets) {
+    hull.area += facet.area;
+    moment += facet.area * facet.centroid;
+  }
+  GRASP_CHECK(hull.area > 0.0, "the merged hull has no area");
+  hull.surface_centroid = moment / hull.area;
+  SolidVolumeAndCentroid(hull.points, hull.vertex_indices, hull.triangles, hull.volume, hull.solid_centroid);
+  return hull;
+}
+
+}  // namespace grasp

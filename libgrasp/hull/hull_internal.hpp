@@ -1,0 +1,93 @@
+#pragma once
+// Internal pieces of grasp::hull, shared by its .cpp files and the hull tests.
+// Nothing here shows a CGAL or Qhull type: CGAL lives only in cgal_hull.cpp,
+// Qhull only in qhull_hull.cpp.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "grasp/hull/convex_hull.hpp"
+
+namespace grasp::internal {
+
+/// Geometric tolerances relative to the cloud's size (its bounding-box
+/// diagonal L). Coordinates carry a rounding error of about 1e-16 L, so these
+/// are far above rounding and far below any physical dimension.
+/// A cloud within 1e-9 L of one point / line / plane is degenerate.
+inline constexpr double kDegenerateRelative = 1e-9;
+/// Slack added to the off-plane allowance in every "within the allowance"
+/// test, so that exactly coplanar points (distance ~1e-17 L from rounding)
+/// count as coplanar when the allowance is 0.
+inline constexpr double kRoundoffRelative = 1e-12;
+/// Triangles with an area below (1e-6 L)² have a normal that rounding can
+/// turn by more than 1e-4 rad; they never seed a facet ("dust").
+inline constexpr double kDustAreaRelative = 1e-12;
+
+/// A closed triangulated hull: vertex and triangle indices into the cloud.
+struct HullTriangles {
+  std::vector<int> vertex_indices;              ///< sorted, unique
+  std::vector<std::array<int, 3>> triangles;    ///< outward (counter-clockwise seen from outside)
+};
+
+/// CGAL convex_hull_3 (exact predicates, inexact constructions) of a cloud
+/// that is known not to be degenerate (cgal_hull.cpp).
+HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points);
+
+/// Indices (ascending) of the points that may be vertices of their convex
+/// hull: all points except those certainly strictly inside the hull of a
+/// subsample (hull_prefilter.cpp). conv(result) = conv(points) exactly.
+std::vector<int> HullVertexCandidates(const Eigen::Matrix3Xd& points, double length_scale);
+
+/// Greedy region growing of nearly coplanar triangles into convex polygonal
+/// facets (facet_merging.cpp, see docs/hull.md): every vertex of a facet lies
+/// within `allowance` (already including the roundoff slack) of the facet's
+/// plane. Facets come out sorted by decreasing area; member_points holds the
+/// indices of all hull vertices of the facet's triangles (sorted).
+std::vector<HullFacet> MergeCoplanarTriangles(const Eigen::Matrix3Xd& points,
+                                              const std::vector<std::array<int, 3>>& triangles,
+                                              double allowance, double length_scale);
+
+/// The convex polygon (2-D convex hull, exactly collinear vertices dropped) of
+/// the given cloud points projected onto the plane with unit normal `normal`,
+/// as indices in counter-clockwise order about `normal` (facet_merging.cpp).
+std::vector<int> ConvexPolygonAbout(const Eigen::Matrix3Xd& points, const std::vector<int>& indices,
+                                    const Eigen::Vector3d& normal, double length_scale);
+
+/// Adds to each facet's member_points every cloud point within `allowance`
+/// (already including the slack) of its plane whose projection lies inside its
+/// polygon; keeps the indices already there; sorts (facet_members.cpp).
+/// Linear time in the number of points (a uniform grid over the cloud).
+void AssignMemberPoints(const Eigen::Matrix3Xd& points, double allowance, double length_scale,
+                        std::vector<HullFacet>& facets);
+
+/// One merged facet as Qhull reports it.
+struct QhullFacetData {
+  std::vector<int> vertex_indices;  ///< ordered counter-clockwise about `normal`
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< Qhull's outward unit normal
+  double offset = 0.0;              ///< Qhull's offset: normal·x + offset = 0 [m]
+  double qhull_area = 0.0;          ///< Qhull's own facet->f.area [m²]
+};
+
+struct QhullHullData {
+  std::vector<QhullFacetData> facets;
+  std::vector<int> vertex_indices;  ///< sorted
+  double total_area = 0.0;          ///< qh->totarea [m²]
+  double total_volume = 0.0;        ///< qh->totvol [m³]
+  /// qh->max_outside: how far an input point may lie above a merged facet's
+  /// plane (Qhull's merged polytope is thick; points can lie outside it). [m]
+  double max_outside = 0.0;
+  /// qh->min_vertex: how far a vertex may lie below its facet's plane (< 0). [m]
+  double min_vertex = 0.0;
+  std::string command;              ///< the option string given to qh_new_qhull
+};
+
+/// Runs Qhull ("qhull C-<allowance>") on the points (qhull_hull.cpp). Every
+/// Qhull failure (e.g. QH6154, initial simplex flat) becomes a
+/// DegenerateInputError with Qhull's first message line; Qhull prints nothing
+/// to stderr and all its memory is freed.
+QhullHullData RunQhull(const Eigen::Matrix3Xd& points, double allowance);
+
+}  // namespace grasp::internal

@@ -1,0 +1,6 @@
+grasp_add_library(NAME workcell
+  SRCS
+    oracle_cloud.cpp
+    trial.cpp
+  PUBLIC_LINK_LIBS grasp::sim grasp::planner grasp::hull grasp::core
+  PRIVATE_LINK_LIBS fmt::fmt)

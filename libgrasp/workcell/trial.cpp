@@ -1,0 +1,206 @@
+#include "grasp/workcell/trial.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "grasp/core/error.hpp"
+
+namespace grasp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void ValidateTrialOptions(const TrialOptions& options) {
+  if (options.max_alternatives < 0) {
+    throw InvalidArgumentError(fmt::format("max_alternatives = {}; must be >= 0", options.max_alternatives));
+  }
+  if (options.max_tumbles < 0) {
+    throw InvalidArgumentError(fmt::format("max_tumbles = {}; must be >= 0", options.max_tumbles));
+  }
+}
+
+/// The normals of the cloud points the hull keeps (z >= min_point_height_m,
+/// the hull's own filter), or an empty matrix when the counts disagree.
+Eigen::Matrix3Xd HullNormals(const PointCloud& cloud_W, const ConvexHull& hull, const HullOptions& hull_options) {
+  if (!cloud_W.has_normals()) return {};
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < cloud_W.points.cols(); ++i) {
+    if (!(cloud_W.points(2, i) < hull_options.min_point_height_m)) kept.push_back(i);
+  }
+  if (static_cast<Eigen::Index>(kept.size()) != hull.points.cols()) return {};
+  Eigen::Matrix3Xd normals(3, static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    if (cloud_W.points.col(kept[k]) != hull.points.col(static_cast<Eigen::Index>(k))) return {};
+    normals.col(static_cast<Eigen::Index>(k)) = cloud_W.normals.col(kept[k]);
+  }
+  return normals;
+}
+
+/// The constraint that removed the most candidates (first in Constraint order on ties).
+std::string DominantConstraint(const PlanResult& plan) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < kConstraintCount; ++i) {
+    if (plan.rejected[i] > plan.rejected[best]) best = i;
+  }
+  if (plan.rejected[best] == 0) return "no_candidates";
+  return ConstraintName(static_cast<Constraint>(best));
+}
+
+}  // namespace
+
+const char* TrialPlannerName(TrialPlanner planner) {
+  return planner == TrialPlanner::kThesis ? "thesis" : "antipodal";
+}
+
+TrialPlanner TrialPlannerFromName(const std::string& name) {
+  if (name == "thesis") return TrialPlanner::kThesis;
+  if (name == "antipodal") return TrialPlanner::kAntipodal;
+  throw InvalidArgumentError(fmt::format("planner '{}' is unknown; expected thesis or antipodal", name));
+}
+
+const char* TrialStatusName(TrialStatus status) { return status == TrialStatus::kOk ? "ok" : "no_grasp"; }
+
+const char* SimSurfaceName(SimSurface surface) { return surface == SimSurface::kPlayfield ? "playfield" : "flat"; }
+
+SimSurface SimSurfaceFromName(const std::string& name) {
+  if (name == "playfield") return SimSurface::kPlayfield;
+  if (name == "flat") return SimSurface::kFlatTable;
+  throw InvalidArgumentError(fmt::format("surface '{}' is unknown; expected playfield or flat", name));
+}
+
+OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
+                                 const TrialOptions& options) {
+  Rng rng(seed);
+  OracleObservation observation;
+  observation.drop = world.Drop(rng, options.drop);
+  observation.cloud_W = OracleCloud(object, observation.drop.X_WO, options.cloud, rng);
+  return observation;
+}
+
+TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
+                           const TrialOptions& options) {
+  ValidateTrialOptions(options);
+  const auto start = Clock::now();
+  PlannerOptions planner_options = options.planner_options;
+  planner_options.max_grasps = std::max(planner_options.max_grasps, 1 + options.max_alternatives);
+
+  TrialRecord record;
+  record.seed = seed;
+  record.object = object.name;
+  record.planner = options.planner;
+  record.attempts = 0;
+
+  Rng rng(seed);
+  PlanResult plan;
+  for (int attempt = 0; attempt <= options.max_tumbles; ++attempt) {
+    ++record.attempts;
+    auto t = Clock::now();
+    record.drop = world.Drop(rng, options.drop);
+    record.timing.drop_s += SecondsSince(t);
+
+    t = Clock::now();
+    const PointCloud cloud_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
+    record.timing.cloud_s += SecondsSince(t);
+    record.cloud_points = cloud_W.size();
+
+    t = Clock::now();
+    ConvexHull hull;
+    bool hull_ok = true;
+    try {
+      hull = ComputeConvexHull(cloud_W.points, options.hull);
+    } catch (const DegenerateInputError&) {
+      hull_ok = false;  // e.g. almost nothing above the minimum tip height: nothing to grasp
+    }
+    record.timing.hull_s += SecondsSince(t);
+    if (!hull_ok) {
+      plan = PlanResult{};
+      record.hull_facets = 0;
+      continue;
+    }
+    record.hull_facets = hull.facets.size();
+
+    t = Clock::now();
+    plan = options.planner == TrialPlanner::kThesis
+               ? PlanGrasps(hull, planner_options)
+               : PlanAntipodalGrasps(hull, planner_options, HullNormals(cloud_W, hull, options.hull));
+    record.timing.plan_s += SecondsSince(t);
+    if (plan.status == PlanStatus::kOk && !plan.grasps.empty()) break;
+  }
+
+  record.plan_summary = plan.Summary();
+  record.rejected = plan.rejected;
+  record.candidates = plan.candidates;
+  record.feasible = plan.feasible;
+  if (plan.status != PlanStatus::kOk || plan.grasps.empty()) {
+    record.status = TrialStatus::kNoGrasp;
+    record.reason = record.hull_facets == 0 ? "degenerate_model" : DominantConstraint(plan);
+    record.timing.total_s = SecondsSince(start);
+    return record;
+  }
+
+  record.status = TrialStatus::kOk;
+  record.grasp = plan.grasps.front();
+  for (std::size_t i = 1; i < plan.grasps.size() && static_cast<int>(i) <= options.max_alternatives; ++i) {
+    record.alternatives.push_back(plan.grasps[i]);
+  }
+  const auto t = Clock::now();
+  const GraspCommand command{record.grasp->pose.X_WG, record.grasp->pose.approach_point};
+  record.execution = world.ExecuteGrasp(record.drop.X_WO, command, options.execution);
+  record.timing.execute_s = SecondsSince(t);
+  record.held = record.execution->held;
+  if (!record.held) record.reason = ExecutionOutcomeName(record.execution->reason);
+  record.timing.total_s = SecondsSince(start);
+  return record;
+}
+
+TrialRecord RunOracleTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed,
+                           const TrialOptions& options) {
+  PhysicsWorld world(object, scene);
+  TrialRecord record = RunOracleTrial(world, object, seed, options);
+  record.surface = scene.surface;
+  return record;
+}
+
+void TrialSummary::Add(const TrialRecord& record) {
+  ++trials;
+  auto bump = [](std::vector<std::pair<std::string, int>>& tally, const std::string& name) {
+    auto it = std::find_if(tally.begin(), tally.end(), [&](const auto& entry) { return entry.first == name; });
+    if (it == tally.end()) {
+      tally.emplace_back(name, 1);
+      std::sort(tally.begin(), tally.end());
+    } else {
+      ++it->second;
+    }
+  };
+  if (record.status == TrialStatus::kNoGrasp) {
+    ++no_grasp;
+    bump(no_grasp_reasons, record.reason);
+  } else if (record.held) {
+    ++held;
+  } else {
+    ++failed;
+    bump(failure_reasons, record.reason);
+  }
+}
+
+std::string TrialSummary::Line(const std::string& label) const {
+  std::string line = fmt::format("{}: {}/{} held, {} no_grasp", label, held, trials, no_grasp);
+  auto list = [](const std::vector<std::pair<std::string, int>>& tally) {
+    std::string text;
+    for (const auto& [name, count] : tally) text += fmt::format("{}{} {}", text.empty() ? "" : ", ", count, name);
+    return text;
+  };
+  if (no_grasp > 0) line += fmt::format(" ({})", list(no_grasp_reasons));
+  line += fmt::format(", {} failed", failed);
+  if (failed > 0) line += fmt::format(" ({})", list(failure_reasons));
+  return line;
+}
+
+}  // namespace grasp

@@ -1,0 +1,9 @@
+# grasp::workcell: oracle cloud, oracle trials, trial summaries; and the
+# `grasp sim` CLI contract (runs the built binary).
+grasp_add_test(NAME test_workcell
+  SRCS
+    oracle_trial_test.cpp
+    sim_cli_test.cpp
+  LIBS grasp::workcell grasp::sim grasp::planner grasp::hull grasp::core nlohmann_json::nlohmann_json)
+target_compile_definitions(test_workcell PRIVATE GRASP_CLI_PATH="$<TARGET_FILE:grasp_cli>")
+add_dependencies(test_workcell grasp_cli)

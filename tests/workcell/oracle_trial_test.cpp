@@ -1,0 +1,177 @@
+#include "grasp/workcell/trial.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "grasp/core/error.hpp"
+#include "grasp/core/mesh.hpp"
+#include "grasp/core/surface_sampling.hpp"
+#include "grasp/core/thesis_objects.hpp"
+#include "grasp/sim/physics.hpp"
+#include "grasp/sim/sim_object.hpp"
+#include "grasp/workcell/oracle_cloud.hpp"
+#include "grasp/workcell/trial.hpp"
+#include "test_objects.hpp"
+
+namespace grasp {
+namespace {
+
+// Sampled points lie on the transformed triangles up to rounding. [m]
+constexpr double kOnSurfaceTolM = 1e-9;
+
+SceneOptions FlatScene() {
+  SceneOptions scene;
+  scene.surface = SimSurface::kFlatTable;
+  return scene;
+}
+
+TEST(BoxMesh, IsClosedAndOutward) {
+  const TriangleMesh box = testing::BoxMesh({0.1, 0.2, 0.3});
+  EXPECT_NEAR(SignedVolume(box), 0.006, 1e-12);
+  EXPECT_NEAR(SurfaceArea(box), 2 * (0.02 + 0.03 + 0.06), 1e-12);
+}
+
+TEST(OracleCloud, LiesOnTheSettledSurfaceAboveTheTable) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  PhysicsWorld world(block, {});
+  Rng drop_rng(3);
+  const DropResult drop = world.Drop(drop_rng);
+  Rng rng(5);
+  const PointCloud cloud = OracleCloud(block, drop.X_WO, {}, rng);
+  const TriangleMesh mesh_W = TransformMesh(drop.X_WO, block.visual_mesh_O);
+  const auto expected = static_cast<double>(PointCountForDensity(SurfaceArea(block.visual_mesh_O), ThesisCloudDensityPerM2()));
+  ASSERT_TRUE(cloud.has_normals());
+  EXPECT_LE(static_cast<double>(cloud.size()), expected);
+  EXPECT_GT(static_cast<double>(cloud.size()), 0.5 * expected);  // the block shows most of its surface
+  for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
+    ASSERT_GT(cloud.points(2, i), 0.0) << "point " << i;
+    ASSERT_LT(DistanceToMesh(mesh_W, cloud.points.col(i)), kOnSurfaceTolM) << "point " << i;
+    ASSERT_NEAR(cloud.normals.col(i).norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(OracleCloud, CutsAtTheTable) {
+  const SimObject cube = MakeSimObject("box", testing::BoxMesh({0.05, 0.05, 0.05}),
+                                       {testing::BoxMesh({0.05, 0.05, 0.05})}, 0.1);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  // centred on the table top: the lower half is below
+  Rng rng(1);
+  const PointCloud cloud = OracleCloud(cube, X_WO, {.num_points = 6000}, rng);
+  // Top face (1/6) + upper halves of the sides (2/6): about 3000 points.
+  EXPECT_GT(cloud.size(), 2700u);
+  EXPECT_LT(cloud.size(), 3300u);
+  for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) ASSERT_GT(cloud.points(2, i), 0.0);
+}
+
+TEST(OracleCloud, RejectsBadDensity) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  Rng rng(1);
+  EXPECT_THROW(OracleCloud(block, Eigen::Isometry3d::Identity(), {.density_per_m2 = NAN}, rng), InvalidArgumentError);
+}
+
+TEST(OracleTrial, BlockOnTheFlatTableIsHeld) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  const TrialRecord record = RunOracleTrial(block, FlatScene(), 1);
+  EXPECT_EQ(record.seed, 1u);
+  EXPECT_EQ(record.object, "block");
+  EXPECT_EQ(record.surface, SimSurface::kFlatTable);
+  EXPECT_EQ(record.status, TrialStatus::kOk) << record.plan_summary;
+  EXPECT_TRUE(record.held) << record.reason;
+  EXPECT_TRUE(record.reason.empty());
+  ASSERT_TRUE(record.grasp.has_value());
+  ASSERT_TRUE(record.execution.has_value());
+  EXPECT_GT(record.execution->lift_m, 0.05);
+  EXPECT_EQ(record.attempts, 1);
+  EXPECT_GT(record.cloud_points, 0u);
+  EXPECT_LE(record.alternatives.size(), 2u);
+}
+
+TEST(OracleTrial, SameSeedSameRecordBitForBit) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  PhysicsWorld world(block, {});
+  const TrialRecord a = RunOracleTrial(world, block, 11);
+  const TrialRecord b = RunOracleTrial(world, block, 11);
+  const TrialRecord other = RunOracleTrial(world, block, 12);
+  EXPECT_TRUE(a.drop.X_WO.matrix() == b.drop.X_WO.matrix());
+  EXPECT_FALSE(a.drop.X_WO.matrix() == other.drop.X_WO.matrix());
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.held, b.held);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.rejected, b.rejected);
+  EXPECT_EQ(a.cloud_points, b.cloud_points);
+  ASSERT_EQ(a.grasp.has_value(), b.grasp.has_value());
+  if (a.grasp) {
+    EXPECT_TRUE(a.grasp->pose.X_WG.matrix() == b.grasp->pose.X_WG.matrix());
+    EXPECT_EQ(a.grasp->candidate.grip_val, b.grasp->candidate.grip_val);
+    ASSERT_TRUE(a.execution && b.execution);
+    EXPECT_TRUE(a.execution->X_GO.matrix() == b.execution->X_GO.matrix());
+  }
+}
+
+TEST(OracleTrial, DropAndObserveIsTheTrialsFirstAttempt) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  PhysicsWorld world(block, {});
+  const OracleObservation observation = DropAndObserve(world, block, 4);
+  const TrialRecord record = RunOracleTrial(world, block, 4);
+  EXPECT_TRUE(observation.drop.X_WO.matrix() == record.drop.X_WO.matrix());
+  EXPECT_EQ(observation.cloud_W.size(), record.cloud_points);
+}
+
+TEST(OracleTrial, HundredMillimetreCubeIsTooWide) {
+  const SimObject cube = MakeSimObject("cube100", testing::BoxMesh({0.1, 0.1, 0.1}),
+                                       {testing::BoxMesh({0.1, 0.1, 0.1})}, 0.5);
+  const TrialRecord record = RunOracleTrial(cube, FlatScene(), 2);
+  EXPECT_EQ(record.status, TrialStatus::kNoGrasp);
+  EXPECT_EQ(record.reason, "too_wide") << record.plan_summary;
+  EXPECT_FALSE(record.held);
+  EXPECT_FALSE(record.grasp.has_value());
+  EXPECT_FALSE(record.execution.has_value());
+  EXPECT_GT(record.rejected[static_cast<std::size_t>(Constraint::kTooWide)], 0u);
+}
+
+TEST(OracleTrial, TumblingRedropsAndCountsAttempts) {
+  const SimObject cube = MakeSimObject("cube100", testing::BoxMesh({0.1, 0.1, 0.1}),
+                                       {testing::BoxMesh({0.1, 0.1, 0.1})}, 0.5);
+  TrialOptions options;
+  options.max_tumbles = 2;
+  const TrialRecord record = RunOracleTrial(cube, FlatScene(), 2, options);
+  EXPECT_EQ(record.status, TrialStatus::kNoGrasp);  // no pose of it fits the 70 mm jaws
+  EXPECT_EQ(record.attempts, 3);
+}
+
+TEST(OracleTrial, BadOptionsNameTheField) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  TrialOptions options;
+  options.max_alternatives = -1;
+  try {
+    RunOracleTrial(block, FlatScene(), 1, options);
+    FAIL() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_alternatives"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(TrialPlannerFromName("random"), InvalidArgumentError);
+  EXPECT_THROW(SimSurfaceFromName("sand"), InvalidArgumentError);
+  EXPECT_EQ(SimSurfaceFromName(SimSurfaceName(SimSurface::kFlatTable)), SimSurface::kFlatTable);
+}
+
+TEST(TrialSummary, CountsOutcomesAndReasons) {
+  TrialSummary summary;
+  TrialRecord held;
+  held.status = TrialStatus::kOk;
+  held.held = true;
+  TrialRecord slipped = held;
+  slipped.held = false;
+  slipped.reason = "slipped";
+  TrialRecord hit = slipped;
+  hit.reason = "jaw_hit_table";
+  TrialRecord none;
+  none.status = TrialStatus::kNoGrasp;
+  none.reason = "too_wide";
+  for (const auto* r : {&held, &held, &slipped, &hit, &none, &slipped}) summary.Add(*r);
+  EXPECT_EQ(summary.trials, 6);
+  EXPECT_EQ(summary.Line("block playfield"),
+            "block playfield: 2/6 held, 1 no_grasp (1 too_wide), 3 failed (1 jaw_hit_table, 2 slipped)");
+}
+
+}  // namespace
+}  // namespace grasp
