@@ -1,6 +1,6 @@
 # CLI contract tests: they run the built `grasp` binary.
 set(_cli_tests plan_cli_test.cpp)
-if(GRASP_BUILD_CAMERA AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_cli_test.cpp)  # DEV-GUARD
+if(GRASP_BUILD_CAMERA)
   list(APPEND _cli_tests calibrate_cli_test.cpp)
 endif()
 grasp_add_test(NAME test_cli SRCS ${_cli_tests} LIBS nlohmann_json::nlohmann_json grasp::core)

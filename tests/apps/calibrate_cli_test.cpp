@@ -2,11 +2,11 @@
 // calibration file, exit codes, one-line errors. The data in
 // tests/data/camera/ is made by tests/camera/golden_data_test.cpp; its truth
 // is in the header of tsai_points_mm.txt.
-#include <cmath>
-#include <fstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -48,7 +48,8 @@ TEST(CalibrateCli, PointsFilePrintsTheDocumentedJson) {
   const auto r = RunCli({"calibrate", "--points", kPoints, "--units", "mm", "--sensor", kSensor});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"f_m", "kappa1_per_m2", "sx", "Cx_px", "Cy_px", "T_m", "R_rpy_rad", "R", "errors", "points"}) {
+  for (const char* key :
+       {"f_m", "kappa1_per_m2", "sx", "Cx_px", "Cy_px", "T_m", "R_rpy_rad", "R", "errors", "points"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   ASSERT_EQ(j["T_m"].size(), 3u);
@@ -84,9 +85,9 @@ TEST(CalibrateCli, FullModeFreesTheImageCentre) {
 TEST(CalibrateCli, WritesACalibrationFileAndNamedViewpoints) {
   const auto dir = ScratchDir();
   const std::string single = (dir / "camera.yaml").string();
-  ASSERT_EQ(RunCli({"calibrate", "--points", kPoints, "--units", "mm", "--sensor", kSensor, "--output", single})
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      RunCli({"calibrate", "--points", kPoints, "--units", "mm", "--sensor", kSensor, "--output", single}).exit_code,
+      0);
   const std::string text = ReadFile(single);
   EXPECT_THAT(text, HasSubstr("format: grasp-tsai-calibration"));
   EXPECT_THAT(text, HasSubstr("version: 1"));
@@ -94,8 +95,8 @@ TEST(CalibrateCli, WritesACalibrationFileAndNamedViewpoints) {
   EXPECT_THAT(text, HasSubstr("errors:"));
   const std::string set = (dir / "viewpoints.yaml").string();
   for (const char* name : {"slant_0", "overhead_known_f", "slant_0"}) {
-    ASSERT_EQ(RunCli({"calibrate", "--points", kPoints, "--units", "mm", "--sensor", kSensor, "--output", set,
-                      "--name", name})
+    ASSERT_EQ(RunCli({"calibrate", "--points", kPoints, "--units", "mm", "--sensor", kSensor, "--output", set, "--name",
+                      name})
                   .exit_code,
               0);
   }
@@ -143,7 +144,8 @@ TEST(CalibrateCli, BadInputIsExitTwoWithOneLine) {
   EXPECT_EQ(RunCli({"calibrate", "--points", kPoints, "--mode", "fast"}).exit_code, 2);
 
   const auto sensor = (dir / "sensor.yaml").string();
-  std::ofstream(sensor) << "Ncx: 648\nNfx: 648\ndx_m: 7.4e-6\ndy_m: 7.4e-6\nCx_px: 323.5\nCy_px: 243.5\nsx: 1\nfocal: 8\n";
+  std::ofstream(sensor)
+      << "Ncx: 648\nNfx: 648\ndx_m: 7.4e-6\ndy_m: 7.4e-6\nCx_px: 323.5\nCy_px: 243.5\nsx: 1\nfocal: 8\n";
   ExpectOneLineError(RunCli({"calibrate", "--points", kPoints, "--units", "mm", "--sensor", sensor}),
                      "focal: unknown key");
 
@@ -155,6 +157,11 @@ TEST(CalibrateCli, BadInputIsExitTwoWithOneLine) {
   std::ofstream(bad) << "0 0 0 1 2\n10 0 zero 3 4\n";
   ExpectOneLineError(RunCli({"calibrate", "--points", bad}), "line 2: 'zero' is not a finite number");
 
+  const auto small = (dir / "small_sensor.yaml").string();
+  std::ofstream(small) << "Ncx: 640\nNfx: 640\ndx_m: 6e-6\ndy_m: 6e-6\nCx_px: 319.5\nCy_px: 239.5\nsx: 1\n"
+                          "width_px: 640\nheight_px: 480\n";
+  ExpectOneLineError(RunCli({"calibrate", "--image", kData + "dot_grid_5x5.png", "--sensor", small}),
+                     "the image is 648 x 488 pixels but");
   ExpectOneLineError(RunCli({"calibrate", "--image", kData + "dot_grid_5x5.png", "--pattern", "chessboard"}),
                      "--grid COLSxROWS");
   ExpectOneLineError(RunCli({"calibrate", "--image", kData + "dot_grid_5x5.png", "--grid", "5by5"}), "--grid '5by5'");

@@ -2,6 +2,7 @@
 // Runs the built `grasp` binary (path in GRASP_CLI_PATH) and captures its exit
 // code, stdout and stderr, for the CLI contract tests.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -46,12 +47,21 @@ inline std::filesystem::path ScratchDir() {
 inline CliResult RunCli(const std::vector<std::string>& args) {
   const auto dir = std::filesystem::temp_directory_path() / "grasp_cli_tests" / "_captured";
   std::filesystem::create_directories(dir);
-  const auto stem = std::to_string(::getpid()) + "_" + std::to_string(std::rand());
+  static int calls = 0;  // unique within the process; the pid makes it unique across processes
+  const auto stem = std::to_string(::getpid()) + "_" + std::to_string(++calls);
   const auto out_path = dir / (stem + ".out");
   const auto err_path = dir / (stem + ".err");
   std::string command = ShellQuote(GRASP_CLI_PATH);
-  for (const auto& a : args) command += " " + ShellQuote(a);
-  command += " >" + ShellQuote(out_path.string()) + " 2>" + ShellQuote(err_path.string()) + " </dev/null";
+  for (const auto& a : args) {
+    command += ' ';
+    command += ShellQuote(a);
+  }
+  // Appended piece by piece: `" >" + ShellQuote(...)` trips a false -Wrestrict in GCC 12.
+  command += " >";
+  command += ShellQuote(out_path.string());
+  command += " 2>";
+  command += ShellQuote(err_path.string());
+  command += " </dev/null";
   const int status = std::system(command.c_str());
   CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

@@ -1,7 +1,7 @@
 // ComputeConvexHull (both backends) on noisy surface scans of the thesis's
 // block (85 x 57 x 40 mm) and of a hexagonal prism (50 mm across the flats,
 // 20 mm high), from 1k to 1M points, with the thesis options (2 mm
-// allowance, 5 mm height filter). docs/parts/performance-hull.md records the
+// allowance, 5 mm height filter). docs/performance.md records the
 // numbers. The clouds are generated here (benchmarks link only the library).
 #include <cmath>
 #include <map>

@@ -2,6 +2,8 @@
 // against every backend — the built-in reference ones (kinematic arm and
 // gripper, static laser), the replay camera, and the devices of a test
 // plug-in loaded by path (test_plugin/). A new backend joins by adding a case.
+#include <unistd.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -281,7 +283,9 @@ struct CameraCase {
 // A folder of four 16 × 12 PNGs, written once for the whole suite.
 std::filesystem::path ReplayFolder() {
   static const std::filesystem::path folder = [] {
-    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "grasp_hw_conformance_replay";
+    // One folder per process: ctest runs every case in a process of its own, in parallel.
+    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                      ("grasp_hw_conformance_replay_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     for (int i = 0; i < 4; ++i) {
