@@ -70,36 +70,16 @@ double CheckCountAndSize(const Eigen::Matrix3Xd& points, const std::string& filt
 /// points the message reports.
 void CheckSpansThreeDimensions(const Eigen::Matrix3Xd& points, Eigen::Index count, double diagonal,
                                const std::string& filter_text) {
-  const Eigen::Index n = points.cols();
   const double tolerance = internal::kDegenerateRelative * diagonal;
-  // Near-extreme points a, b, c; then the farthest point from their plane.
-  auto farthest = [&](auto&& distance) {
-    Eigen::Index best = 0;
-    double best_distance = -1.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double d = distance(points.col(i));
-      if (d > best_distance) {
-        best_distance = d;
-        best = i;
-      }
-    }
-    return std::make_pair(best, best_distance);
-  };
-  const Eigen::Vector3d p0 = points.col(0);
-  const Eigen::Vector3d a = points.col(farthest([&](const auto& p) { return (p - p0).squaredNorm(); }).first);
-  const Eigen::Vector3d b = points.col(farthest([&](const auto& p) { return (p - a).squaredNorm(); }).first);
-  const Eigen::Vector3d axis = (b - a).normalized();
-  const auto [c_index, line_squared] =
-      farthest([&](const auto& p) { return (p - a - axis * axis.dot(p - a)).squaredNorm(); });
-  const double line_distance = std::sqrt(line_squared);
+  const internal::CloudSpread spread = internal::MeasureSpread(points);
+  const double line_distance = spread.from_line;
   if (line_distance <= tolerance) {
     throw DegenerateInputError(fmt::format(
         "all {} points {} lie on one line (the farthest is {:.3g} m from it; tolerance {:.3g} m = 1e-9 x the "
         "bounding-box diagonal); {}",
         count, filter_text, line_distance, tolerance, kNeedText));
   }
-  const Eigen::Vector3d normal = (b - a).cross(points.col(c_index) - a).normalized();
-  const double plane_distance = farthest([&](const auto& p) { return std::abs(normal.dot(p - a)); }).second;
+  const double plane_distance = spread.from_plane;
   if (plane_distance <= tolerance) {
     throw DegenerateInputError(fmt::format(
         "all {} points {} lie in one plane (the farthest is {:.3g} m from it; tolerance {:.3g} m = 1e-9 x the "
@@ -264,4 +244,37 @@ ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& 
   return hull;
 }
 
+namespace internal {
+
+CloudSpread MeasureSpread(const Eigen::Matrix3Xd& points) {
+  CloudSpread spread;
+  if (points.cols() == 0) return spread;
+  auto farthest = [&](auto&& distance) {
+    Eigen::Index best = 0;
+    double best_distance = -1.0;
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      const double d = distance(points.col(i));
+      if (d > best_distance) {
+        best_distance = d;
+        best = i;
+      }
+    }
+    return std::make_pair(best, best_distance);
+  };
+  const Eigen::Vector3d p0 = points.col(0);
+  const Eigen::Vector3d a = points.col(farthest([&](const auto& p) { return (p - p0).squaredNorm(); }).first);
+  const auto [b_index, extent] = farthest([&](const auto& p) { return (p - a).norm(); });
+  spread.extent = extent;
+  if (!(extent > 0.0)) return spread;
+  const Eigen::Vector3d axis = (points.col(b_index) - a) / extent;
+  const auto [c_index, from_line] =
+      farthest([&](const auto& p) { return (p - a - axis * axis.dot(p - a)).norm(); });
+  spread.from_line = from_line;
+  if (!(from_line > 0.0)) return spread;
+  const Eigen::Vector3d normal = axis.cross(points.col(c_index) - a).normalized();
+  spread.from_plane = farthest([&](const auto& p) { return std::abs(normal.dot(p - a)); }).second;
+  return spread;
+}
+
+}  // namespace internal
 }  // namespace grasp

@@ -26,6 +26,18 @@ inline constexpr double kRoundoffRelative = 1e-12;
 /// turn by more than 1e-4 rad; they never seed a facet ("dust").
 inline constexpr double kDustAreaRelative = 1e-12;
 
+/// How far a cloud spreads from a point, a line and a plane: near-extreme
+/// points a and b (b farthest from a, a farthest from the first point), c
+/// farthest from the line ab, then the largest distance from the plane abc.
+/// A cloud is degenerate (all on one point / line / plane) when the matching
+/// distance is within tolerance. Zero where an earlier stage is already zero.
+struct CloudSpread {
+  double extent = 0.0;      ///< |b − a| [m]
+  double from_line = 0.0;   ///< farthest distance from the line ab [m]
+  double from_plane = 0.0;  ///< farthest distance from the plane abc [m]
+};
+CloudSpread MeasureSpread(const Eigen::Matrix3Xd& points);
+
 /// A closed triangulated hull: vertex and triangle indices into the cloud.
 struct HullTriangles {
   std::vector<int> vertex_indices;              ///< sorted, unique

@@ -40,31 +40,10 @@ struct CullPlane {
 /// Whether the points span 3-D with room to spare (thickness > 1e-6 L): a
 /// subsample that is flat or nearly so is not used for culling.
 bool ClearlyThreeDimensional(const Eigen::Matrix3Xd& points, double length_scale) {
-  const Eigen::Index n = points.cols();
-  if (n < 4) return false;
-  auto farthest = [&](auto&& distance) {
-    Eigen::Index best = 0;
-    double best_distance = -1.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double d = distance(points.col(i));
-      if (d > best_distance) {
-        best_distance = d;
-        best = i;
-      }
-    }
-    return std::make_pair(best, best_distance);
-  };
+  if (points.cols() < 4) return false;
   const double tolerance = 1e-6 * length_scale;
-  const Eigen::Vector3d p0 = points.col(0);
-  const Eigen::Vector3d a = points.col(farthest([&](const auto& p) { return (p - p0).squaredNorm(); }).first);
-  const auto [b_index, ab] = farthest([&](const auto& p) { return (p - a).norm(); });
-  if (ab <= tolerance) return false;
-  const Eigen::Vector3d b = points.col(b_index);
-  const Eigen::Vector3d axis = (b - a) / ab;
-  const auto [c_index, line] = farthest([&](const auto& p) { return (p - a - axis * axis.dot(p - a)).norm(); });
-  if (line <= tolerance) return false;
-  const Eigen::Vector3d normal = axis.cross(points.col(c_index) - a).normalized();
-  return farthest([&](const auto& p) { return std::abs(normal.dot(p - a)); }).second > tolerance;
+  const CloudSpread spread = MeasureSpread(points);
+  return spread.extent > tolerance && spread.from_line > tolerance && spread.from_plane > tolerance;
 }
 
 /// Octree classification of candidate points against the planes of conv(S).
