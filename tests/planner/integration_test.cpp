@@ -153,10 +153,12 @@ TEST(PlannerOnClouds, SurfaceCentroidOptionUsesTheThesisCentre) {
   thesis.max_grasps = 1;
   PlannerOptions solid;
   solid.max_grasps = 1;
-  const auto& a = PlanGrasps(hull, solid).grasps.front().candidate;
+  const PlanResult solid_result = PlanGrasps(hull, solid);
+  const auto& a = solid_result.grasps.front().candidate;
   const PlannerOptions* both[] = {&solid, &thesis};
   for (const PlannerOptions* o : both) {
-    const auto& g = PlanGrasps(hull, *o).grasps.front().candidate;
+    const PlanResult plan = PlanGrasps(hull, *o);
+    const auto& g = plan.grasps.front().candidate;
     const Eigen::Vector3d& centre = o->use_surface_centroid ? hull.surface_centroid : hull.solid_centroid;
     const Eigen::Vector3d dir = (g.p_opposite - g.p_facet).normalized();
     const Eigen::Vector3d r = centre - g.p_facet;

@@ -199,7 +199,8 @@ TEST(Planner, TipCentreFollowsTheThesisConstruction) {
   // (6-44 … 6-47) for vertical facets: x, y at the middle of the facet's extent,
   // z at its lowest vertex, moved half the width into the object.
   const ConvexHull hull = BoxHull(kBlock, FlatPose());
-  const auto& c = PlanGrasps(hull).grasps.front().candidate;
+  const PlanResult result = PlanGrasps(hull);
+  const auto& c = result.grasps.front().candidate;
   const double y_face = c.normal.y() > 0 ? 0.0285 : -0.0285;
   EXPECT_NEAR(c.tip_centre.x(), 0.0, kGeomTol);
   EXPECT_NEAR(c.tip_centre.y(), y_face - 0.5 * c.width_m * c.normal.y(), kGeomTol);
