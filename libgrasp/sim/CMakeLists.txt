@@ -3,6 +3,7 @@ grasp_add_library(NAME sim
   SRCS
     mass_properties.cpp
     physics.cpp
+    scene.cpp
     sim_object.cpp
   PUBLIC_LINK_LIBS grasp::core
   PRIVATE_LINK_LIBS mujoco::mujoco fmt::fmt)

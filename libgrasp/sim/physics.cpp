@@ -72,22 +72,7 @@ void ValidateScene(const SceneOptions& o) {
   RequirePositive(o.gripper.jaw_damping_n_s_per_m, "gripper.jaw_damping_n_s_per_m");
   RequirePositive(o.gripper.jaw_mass_kg, "gripper.jaw_mass_kg");
   RequirePositive(o.gripper.hand_mass_kg, "gripper.hand_mass_kg");
-  if (o.surface == SimSurface::kPlayfield) {
-    const PlayfieldOptions& p = o.playfield;
-    RequirePositive(p.bump_pitch_m, "playfield.bump_pitch_m");
-    RequirePositive(p.bump_radius_m, "playfield.bump_radius_m");
-    RequirePositive(p.size_m.x(), "playfield.size_m.x");
-    RequirePositive(p.size_m.y(), "playfield.size_m.y");
-    if (!(p.bump_height_min_m > 0.0 && p.bump_height_min_m <= p.bump_height_max_m &&
-          p.bump_height_max_m <= 2.0 * p.bump_radius_m)) {
-      throw InvalidArgumentError(fmt::format(
-          "playfield.bump_height_min_m = {}, bump_height_max_m = {}; need 0 < min <= max <= 2 * bump_radius_m = {}",
-          p.bump_height_min_m, p.bump_height_max_m, 2.0 * p.bump_radius_m));
-    }
-    if (!(p.bump_jitter_m >= 0.0 && std::isfinite(p.bump_jitter_m))) {
-      throw InvalidArgumentError(fmt::format("playfield.bump_jitter_m = {}; must be >= 0", p.bump_jitter_m));
-    }
-  }
+  if (o.surface == SimSurface::kPlayfield) ValidatePlayfieldOptions(o.playfield);
 }
 
 void CheckPose(const Eigen::Isometry3d& X, const char* what) {
@@ -97,27 +82,6 @@ void CheckPose(const Eigen::Isometry3d& X, const char* what) {
     throw InvalidArgumentError(fmt::format("{}: rotation is not orthonormal (|RᵀR − 1| = {})", what,
                                            (R.transpose() * R - Eigen::Matrix3d::Identity()).norm()));
   }
-}
-
-struct Bump {
-  Eigen::Vector3d centre_W;
-  double radius_m;
-};
-
-std::vector<Bump> PlayfieldBumps(const PlayfieldOptions& p) {
-  std::vector<Bump> bumps;
-  Rng rng(p.layout_seed);
-  const int nx = std::max(1, static_cast<int>(std::floor(p.size_m.x() / p.bump_pitch_m)) + 1);
-  const int ny = std::max(1, static_cast<int>(std::floor(p.size_m.y() / p.bump_pitch_m)) + 1);
-  for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < ny; ++j) {
-      const double x = p.centre_W.x() + (i - 0.5 * (nx - 1)) * p.bump_pitch_m + rng.Uniform(-1.0, 1.0) * p.bump_jitter_m;
-      const double y = p.centre_W.y() + (j - 0.5 * (ny - 1)) * p.bump_pitch_m + rng.Uniform(-1.0, 1.0) * p.bump_jitter_m;
-      const double h = rng.Uniform(p.bump_height_min_m, p.bump_height_max_m);
-      bumps.push_back({Eigen::Vector3d(x, y, h - p.bump_radius_m), p.bump_radius_m});
-    }
-  }
-  return bumps;
 }
 
 std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
@@ -151,7 +115,7 @@ std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
       "    <geom name=\"table\" type=\"plane\" size=\"2 2 0.01\" material=\"black_cloth\" friction=\"{} 0.005 0.0001\"/>\n",
       c.table_friction);
   if (o.surface == SimSurface::kPlayfield) {
-    const std::vector<Bump> bumps = PlayfieldBumps(o.playfield);
+    const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(o.playfield);
     for (std::size_t i = 0; i < bumps.size(); ++i) {
       xml += fmt::format(
           "    <geom name=\"bump_{}\" type=\"sphere\" size=\"{}\" pos=\"{}\" material=\"playfield\" friction=\"{} "

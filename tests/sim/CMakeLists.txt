@@ -2,4 +2,5 @@ grasp_add_test(NAME test_sim
   SRCS
     mass_properties_test.cpp
     physics_test.cpp
+    scene_test.cpp
   LIBS grasp::sim grasp::core)

@@ -47,29 +47,10 @@
 #include <vector>
 
 #include "grasp/core/random.hpp"
+#include "grasp/sim/scene.hpp"
 #include "grasp/sim/sim_object.hpp"
 
 namespace grasp {
-
-enum class SimSurface { kPlayfield, kFlatTable };
-
-struct PlayfieldOptions {
-  /// Centre of the bump grid on the table: under the (8-1, 8-2) region. [m]
-  Eigen::Vector2d centre_W{-0.545, 0.0};
-  /// Extent of the grid along x_w, y_w (covers the drop region + bounce). [m]
-  Eigen::Vector2d size_m{0.32, 0.44};
-  /// Grid pitch. [m]
-  double bump_pitch_m = 0.040;
-  /// Radius of the spherical bumps. [m]
-  double bump_radius_m = 0.015;
-  /// Protrusion above the table, uniform in [min, max] per bump. [m]
-  double bump_height_min_m = 0.006;
-  double bump_height_max_m = 0.022;
-  /// Uniform jitter of each bump's x and y, ±. [m]
-  double bump_jitter_m = 0.005;
-  /// Seed of the fixed bump layout (heights, jitter).
-  std::uint64_t layout_seed = 31;
-};
 
 /// Contact and solver settings (DEPENDENCIES.md, "MuJoCo traps for grasping").
 struct ContactOptions {

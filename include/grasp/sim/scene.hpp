@@ -1,0 +1,56 @@
+#pragma once
+// The static scene of the simulated workcell: the table top at z_w = 0 and
+// the playfield (thesis §3.1, Figure 3-2), shared by the physics
+// (grasp/sim/physics.hpp) and the renderer, so both see the same bumps.
+//
+// Playfield: a square grid of spherical bumps sunk into the table, each
+// protruding a different height drawn once from a fixed layout seed, with
+// jitter of position (see PlayfieldOptions and docs/sim.md). The flat-table
+// variant has no bumps.
+//
+//   const std::vector<grasp::PlayfieldBump> bumps = grasp::MakePlayfieldBumps({});
+//   const double z = grasp::SupportHeightAt(bumps, {-0.545, 0.0});   // top of the bumps there
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace grasp {
+
+enum class SimSurface { kPlayfield, kFlatTable };
+
+struct PlayfieldOptions {
+  /// Centre of the bump grid on the table: under the (8-1, 8-2) region. [m]
+  Eigen::Vector2d centre_W{-0.545, 0.0};
+  /// Extent of the grid along x_w, y_w (covers the drop region + bounce). [m]
+  Eigen::Vector2d size_m{0.32, 0.44};
+  /// Grid pitch. [m]
+  double bump_pitch_m = 0.040;
+  /// Radius of the spherical bumps. [m]
+  double bump_radius_m = 0.015;
+  /// Protrusion above the table, uniform in [min, max] per bump. [m]
+  double bump_height_min_m = 0.006;
+  double bump_height_max_m = 0.022;
+  /// Uniform jitter of each bump's x and y, ±. [m]
+  double bump_jitter_m = 0.005;
+  /// Seed of the fixed bump layout (heights, jitter).
+  std::uint64_t layout_seed = 31;
+};
+
+/// One spherical bump of the playfield, in w. Its top is at centre_W.z() + radius_m.
+struct PlayfieldBump {
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  ///< [m]
+  double radius_m = 0.0;                               ///< [m]
+};
+
+/// Throws InvalidArgumentError naming the field (playfield.…) for bad options.
+void ValidatePlayfieldOptions(const PlayfieldOptions& options);
+
+/// The bumps of a playfield: deterministic for PlayfieldOptions::layout_seed.
+/// Validates the options first.
+std::vector<PlayfieldBump> MakePlayfieldBumps(const PlayfieldOptions& options);
+
+/// Height of the scene's upper surface above the point (x_w, y_w): the table
+/// (0) or the highest bump covering it. [m]
+double SupportHeightAt(const std::vector<PlayfieldBump>& bumps, const Eigen::Vector2d& p_W);
+
+}  // namespace grasp

@@ -1,0 +1,55 @@
+#include "grasp/sim/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "grasp/core/error.hpp"
+
+namespace grasp {
+namespace {
+
+TEST(Playfield, LayoutIsDeterministicAndCoversTheGrid) {
+  const PlayfieldOptions options;
+  const std::vector<PlayfieldBump> a = MakePlayfieldBumps(options);
+  const std::vector<PlayfieldBump> b = MakePlayfieldBumps(options);
+  // 0.32 m / 0.04 m + 1 = 9 columns, 0.44 / 0.04 + 1 = 12 rows.
+  ASSERT_EQ(a.size(), 9u * 12u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].centre_W, b[i].centre_W);
+    const double top = a[i].centre_W.z() + a[i].radius_m;
+    EXPECT_GE(top, options.bump_height_min_m);
+    EXPECT_LE(top, options.bump_height_max_m);
+  }
+  PlayfieldOptions other = options;
+  other.layout_seed = options.layout_seed + 1;
+  EXPECT_NE(MakePlayfieldBumps(other)[0].centre_W, a[0].centre_W);
+}
+
+TEST(Playfield, SupportHeightIsTheHighestSphereTop) {
+  const std::vector<PlayfieldBump> bumps = {{Eigen::Vector3d(0.0, 0.0, -0.005), 0.015},
+                                            {Eigen::Vector3d(0.01, 0.0, 0.0), 0.015}};
+  // Over the second bump's centre: its top at 0.015 (the first: sqrt(0.015² − 0.01²) − 0.005).
+  EXPECT_NEAR(SupportHeightAt(bumps, {0.01, 0.0}), 0.015, 1e-12);
+  EXPECT_NEAR(SupportHeightAt(bumps, {-0.005, 0.0}), std::sqrt(0.015 * 0.015 - 0.005 * 0.005) - 0.005, 1e-12);
+  EXPECT_EQ(SupportHeightAt(bumps, {0.5, 0.5}), 0.0);  // bare table
+  EXPECT_EQ(SupportHeightAt({}, {0.0, 0.0}), 0.0);
+}
+
+TEST(Playfield, BadOptionsNameTheField) {
+  PlayfieldOptions options;
+  options.bump_height_max_m = 0.05;  // above the sphere's diameter
+  try {
+    MakePlayfieldBumps(options);
+    FAIL() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("bump_height_max_m = 0.05"), std::string::npos) << e.what();
+  }
+  options = {};
+  options.bump_pitch_m = -1.0;
+  EXPECT_THROW(MakePlayfieldBumps(options), InvalidArgumentError);
+}
+
+}  // namespace
+}  // namespace grasp
