@@ -1,11 +1,11 @@
 #include "sim_args.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <filesystem>
 #include <string_view>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
@@ -18,9 +18,11 @@ void AddObjectOptions(CLI::App& app, ObjectArgs& args, bool object_required) {
                  "thesis object (block, cube, l_block, t_block, hex_nut), ycb:NAME (a folder of --ycb-dir) or a "
                  "mesh file (.obj, .stl, .ply; metres, object frame) with --mass-kg")
       ->required(object_required);
-  app.add_option("--ycb-dir", args.ycb_dir, "folder of the YCB objects (masses.json, NAME.xml, NAME/)")->capture_default_str();
+  app.add_option("--ycb-dir", args.ycb_dir, "folder of the YCB objects (masses.json, NAME.xml, NAME/)")
+      ->capture_default_str();
   app.add_option("--mass-kg", args.mass_kg, "mass of a mesh-file object [kg]");
-  app.add_option("--surface", args.surface, "what the object is dropped on")->capture_default_str()
+  app.add_option("--surface", args.surface, "what the object is dropped on")
+      ->capture_default_str()
       ->check(CLI::IsMember({"playfield", "flat"}));
   app.add_option("--gripper-max-opening-m", args.gripper_max_opening_m,
                  "widest jaw opening [m], for the planner's max separation and the simulated gripper alike "
@@ -37,8 +39,7 @@ SimObject ResolveObject(const ObjectArgs& args) {
                                   args.ycb_dir, args.object));
     }
     if (name.empty() || !std::filesystem::is_directory(std::filesystem::path(args.ycb_dir) / name, ec)) {
-      throw InvalidArgumentError(
-          fmt::format("--object {}: no YCB object '{}' in {}", args.object, name, args.ycb_dir));
+      throw InvalidArgumentError(fmt::format("--object {}: no YCB object '{}' in {}", args.object, name, args.ycb_dir));
     }
     return LoadYcbObject(args.ycb_dir, name);
   }
@@ -54,8 +55,8 @@ SimObject ResolveObject(const ObjectArgs& args) {
   }
   std::string valid;
   for (const ThesisObject object : kAllThesisObjects) valid += std::string(ThesisObjectName(object)) + ", ";
-  throw InvalidArgumentError(fmt::format(
-      "--object {}: not a thesis object ({}), ycb:NAME or an existing mesh file", args.object, valid + "…"));
+  throw InvalidArgumentError(fmt::format("--object {}: not a thesis object ({}), ycb:NAME or an existing mesh file",
+                                         args.object, valid + "…"));
 }
 
 SceneOptions MakeScene(const ObjectArgs& args) {
@@ -63,8 +64,7 @@ SceneOptions MakeScene(const ObjectArgs& args) {
   scene.surface = SimSurfaceFromName(args.surface);
   if (args.gripper_max_opening_m != 0.0) {
     if (!(args.gripper_max_opening_m > 0.0)) {
-      throw InvalidArgumentError(
-          fmt::format("--gripper-max-opening-m {}: must be > 0", args.gripper_max_opening_m));
+      throw InvalidArgumentError(fmt::format("--gripper-max-opening-m {}: must be > 0", args.gripper_max_opening_m));
     }
     scene.gripper.max_opening_m = args.gripper_max_opening_m;
   }

@@ -2,11 +2,10 @@
 // Options shared by the commands that build a simulated workcell (`grasp sim …`,
 // `grasp render`): which object, on which surface, with which jaw opening, and
 // seed parsing.
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
 #include <utility>
-
-#include <CLI/CLI.hpp>
 
 #include "grasp/sim/physics.hpp"
 #include "grasp/sim/sim_object.hpp"

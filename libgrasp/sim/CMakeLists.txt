@@ -5,5 +5,6 @@ grasp_add_library(NAME sim
     physics.cpp
     scene.cpp
     sim_object.cpp
-  PUBLIC_LINK_LIBS grasp::core
+    views.cpp
+  PUBLIC_LINK_LIBS grasp::core grasp::camera
   PRIVATE_LINK_LIBS mujoco::mujoco fmt::fmt)

@@ -1,9 +1,9 @@
 #include "grasp/sim/scene.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
@@ -47,8 +47,10 @@ std::vector<PlayfieldBump> MakePlayfieldBumps(const PlayfieldOptions& p) {
   const int ny = std::max(1, static_cast<int>(std::floor(p.size_m.y() / p.bump_pitch_m)) + 1);
   for (int i = 0; i < nx; ++i) {
     for (int j = 0; j < ny; ++j) {
-      const double x = p.centre_W.x() + (i - 0.5 * (nx - 1)) * p.bump_pitch_m + rng.Uniform(-1.0, 1.0) * p.bump_jitter_m;
-      const double y = p.centre_W.y() + (j - 0.5 * (ny - 1)) * p.bump_pitch_m + rng.Uniform(-1.0, 1.0) * p.bump_jitter_m;
+      const double x =
+          p.centre_W.x() + (i - 0.5 * (nx - 1)) * p.bump_pitch_m + rng.Uniform(-1.0, 1.0) * p.bump_jitter_m;
+      const double y =
+          p.centre_W.y() + (j - 0.5 * (ny - 1)) * p.bump_pitch_m + rng.Uniform(-1.0, 1.0) * p.bump_jitter_m;
       const double h = rng.Uniform(p.bump_height_min_m, p.bump_height_max_m);
       bumps.push_back({Eigen::Vector3d(x, y, h - p.bump_radius_m), p.bump_radius_m});
     }

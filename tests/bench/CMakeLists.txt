@@ -4,3 +4,6 @@ grasp_add_benchmark(NAME bench_planner SRCS bench_planner.cpp LIBS grasp::planne
 if(GRASP_BUILD_CAMERA)
   grasp_add_benchmark(NAME bench_camera SRCS bench_camera.cpp LIBS grasp::camera grasp::core)
 endif()
+if(GRASP_BUILD_SIM)
+  grasp_add_benchmark(NAME bench_sim SRCS bench_sim.cpp LIBS grasp::workcell grasp::sim grasp::core)
+endif()

@@ -3,4 +3,5 @@ grasp_add_test(NAME test_sim
     mass_properties_test.cpp
     physics_test.cpp
     scene_test.cpp
-  LIBS grasp::sim grasp::core)
+    views_test.cpp
+  LIBS grasp::sim grasp::camera grasp::core)
