@@ -16,6 +16,7 @@ Command CalibrateCommand();
 #endif
 #ifdef GRASP_HAVE_SIM
 Command SimCommand();
+Command RenderCommand();
 #endif
 }  // namespace grasp::cli
 
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
 #endif
 #ifdef GRASP_HAVE_SIM
       SimCommand(),
+      RenderCommand(),
 #endif
   };
 

@@ -1,10 +1,16 @@
+# grasp::sim — the simulated workcell: scene and playfield, objects, MuJoCo
+# physics, the simulated cameras' viewpoints, the render scene of the
+# workcell and the simulated camera and laser behind grasp::hardware.
 find_package(mujoco 2.2.2 REQUIRED CONFIG)
 grasp_add_library(NAME sim
   SRCS
     mass_properties.cpp
     physics.cpp
+    render_scene_builder.cpp
+    sim_backends.cpp
     scene.cpp
+    sim_devices.cpp
     sim_object.cpp
     views.cpp
-  PUBLIC_LINK_LIBS grasp::core grasp::camera
+  PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware grasp::render
   PRIVATE_LINK_LIBS mujoco::mujoco fmt::fmt)

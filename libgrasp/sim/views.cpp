@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <exception>
+#include <string>
 
 #include "grasp/camera/sensor.hpp"
 #include "grasp/core/error.hpp"
@@ -137,6 +139,50 @@ Eigen::Isometry3d PoseCameraPose(const ViewOptions& options) {
   ValidateViewOptions(options);
   const Eigen::Vector3d& p = options.pose_position_W;
   return LookAt(p - options.pose_camera_distance_m * Eigen::Vector3d::UnitY(), p, Eigen::Vector3d::UnitX());
+}
+
+ViewSpec ParseViewSpec(const std::string& text) {
+  ViewSpec v;
+  if (text == "overhead") return v;
+  if (text == "overview") return {ViewKind::kOverview};
+  if (text == "pose") return {ViewKind::kPose};
+  const auto colon = text.find(':');
+  const std::string head = text.substr(0, colon);
+  const std::string tail = colon == std::string::npos ? "" : text.substr(colon + 1);
+  try {
+    std::size_t used = 0;
+    if (head == "slanted" && !tail.empty()) {
+      v.kind = ViewKind::kSlanted;
+      v.slanted = std::stoi(tail, &used);
+      if (used == tail.size() && v.slanted >= 1 && v.slanted <= kSlantedViewCount) return v;
+    } else if (head == "laser" && !tail.empty()) {
+      v.kind = ViewKind::kLaser;
+      v.laser_offset_m = std::stod(tail, &used);
+      if (used == tail.size() && std::isfinite(v.laser_offset_m) && std::abs(v.laser_offset_m) <= 1.0) return v;
+    }
+  } catch (const std::exception&) {
+    // Not a number: the error below.
+  }
+  throw InvalidArgumentError(
+      fmt::format("view '{}': expected overhead, slanted:K (K = 1 … {}), overview, laser:X (|X| <= 1 m) or pose", text,
+                  kSlantedViewCount));
+}
+
+Eigen::Isometry3d ViewCameraPose(const ViewSpec& view, const Eigen::Vector2d& centre_W, const ViewOptions& options) {
+  switch (view.kind) {
+    case ViewKind::kOverhead:
+      return OverheadCameraPose(centre_W, options);
+    case ViewKind::kSlanted:
+      return SlantedCameraPose(view.slanted, centre_W, options);
+    case ViewKind::kOverview:
+      return OverviewCameraPose(centre_W, options);
+    case ViewKind::kLaser:
+      return LaserScanView(centre_W.x() + view.laser_offset_m, centre_W.y(), options).X_WC;
+    case ViewKind::kPose:
+      return PoseCameraPose(options);
+  }
+  GRASP_CHECK(false, "unknown ViewKind");
+  return Eigen::Isometry3d::Identity();
 }
 
 }  // namespace grasp

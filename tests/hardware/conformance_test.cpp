@@ -2,6 +2,7 @@
 // against every backend — the built-in reference ones (kinematic arm and
 // gripper, static laser), the replay camera, and the devices of a test
 // plug-in loaded by path (test_plugin/). A new backend joins by adding a case.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -11,8 +12,7 @@
 #include <string>
 #include <vector>
 
-#include <gtest/gtest.h>
-
+#include "device_conformance.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/hardware/reference_backends.hpp"
 #include "grasp/hardware/registry.hpp"
@@ -22,11 +22,6 @@
 
 namespace grasp {
 namespace {
-
-// Poses pass through a handful of products of rotation matrices: a few ulps of 1.
-constexpr double kPoseTolerance = 1e-9;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Backends registered by the built-ins plus the test plug-in, loaded by path once.
 const BackendRegistry& AllBackends() {
@@ -44,20 +39,6 @@ BackendParams Params(std::vector<std::pair<std::string, std::string>> scalars) {
   return params;
 }
 
-bool IsRigid(const Eigen::Isometry3d& X) {
-  const Eigen::Matrix3d R = X.linear();
-  return X.matrix().allFinite() && (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
-         std::abs(R.determinant() - 1.0) < 1e-9;
-}
-
-::testing::AssertionResult PosesNear(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double tolerance) {
-  const double error = (a.matrix() - b.matrix()).cwiseAbs().maxCoeff();
-  if (error <= tolerance) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "poses differ by " << error << " > " << tolerance << "\n"
-                                       << a.matrix() << "\nvs\n"
-                                       << b.matrix();
-}
-
 // ---------------------------------------------------------------- Arm
 
 struct ArmCase {
@@ -69,8 +50,7 @@ struct ArmCase {
 
 std::vector<ArmCase> ArmCases() {
   return {
-      {"kinematic_builtin",
-       [](Clock& clock) { return std::make_unique<KinematicArm>(KinematicArmOptions{}, clock); },
+      {"kinematic_builtin", [](Clock& clock) { return std::make_unique<KinematicArm>(KinematicArmOptions{}, clock); },
        PoseFromXyzRpy({0.35, 0.10, 0.20}, {0.1, 1.4, -0.3}), PoseFromXyzRpy({0.0, 0.0, -0.2}, {0.0, 0.0, 0.0})},
       {"kinematic_registry",
        [](Clock& clock) {
@@ -231,12 +211,6 @@ INSTANTIATE_TEST_SUITE_P(Backends, GripperConformance, ::testing::ValuesIn(Gripp
 
 // ---------------------------------------------------------------- Laser
 
-struct LaserCase {
-  std::string name;
-  std::function<std::unique_ptr<Laser>()> make;
-  Eigen::Isometry3d X_FL;
-};
-
 std::vector<LaserCase> LaserCases() {
   const Eigen::Isometry3d custom = PoseFromXyzRpy({0.01, -0.1, 0.02}, {0.0, 0.5, 2.0});
   return {
@@ -253,39 +227,17 @@ std::vector<LaserCase> LaserCases() {
   };
 }
 
-class LaserConformance : public ::testing::TestWithParam<LaserCase> {};
-
-TEST_P(LaserConformance, SwitchesOnAndOff) {
-  const auto laser = GetParam().make();
-  ASSERT_TRUE(laser->SetOn(true).IsOk());
-  EXPECT_TRUE(laser->IsOn());
-  ASSERT_TRUE(laser->SetOn(false).IsOk());
-  EXPECT_FALSE(laser->IsOn());
-}
-
-TEST_P(LaserConformance, ReportsItsPlanePose) {
-  const auto laser = GetParam().make();
-  EXPECT_TRUE(IsRigid(laser->PlanePose()));
-  EXPECT_TRUE(PosesNear(laser->PlanePose(), GetParam().X_FL, kPoseTolerance));
-}
-
 INSTANTIATE_TEST_SUITE_P(Backends, LaserConformance, ::testing::ValuesIn(LaserCases()),
                          [](const auto& case_info) { return case_info.param.name; });
 
 // ---------------------------------------------------------------- Camera
 
-struct CameraCase {
-  std::string name;
-  std::function<std::unique_ptr<Camera>(Clock&)> make;
-  CameraCalibration calibration;
-};
-
 // A folder of four 16 × 12 PNGs, written once for the whole suite.
 std::filesystem::path ReplayFolder() {
   static const std::filesystem::path folder = [] {
     // One folder per process: ctest runs every case in a process of its own, in parallel.
-    const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
-                                      ("grasp_hw_conformance_replay_" + std::to_string(::getpid()));
+    const std::filesystem::path dir =
+        std::filesystem::path(::testing::TempDir()) / ("grasp_hw_conformance_replay_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     for (int i = 0; i < 4; ++i) {
@@ -319,47 +271,6 @@ std::vector<CameraCase> CameraCases() {
        },
        {}},
   };
-}
-
-class CameraConformance : public ::testing::TestWithParam<CameraCase> {
- protected:
-  void SetUp() override { camera_ = GetParam().make(clock_); }
-  ManualClock clock_;
-  std::unique_ptr<Camera> camera_;
-};
-
-TEST_P(CameraConformance, DeliversWellFormedImages) {
-  const CaptureResult shot = camera_->Capture();
-  ASSERT_TRUE(shot.status.IsOk()) << shot.status.ToString();
-  const Image& image = shot.image;
-  EXPECT_GT(image.width, 0);
-  EXPECT_GT(image.height, 0);
-  EXPECT_TRUE(image.channels == 1 || image.channels == 3) << image.channels;
-  EXPECT_EQ(image.data.size(), static_cast<std::size_t>(image.width * image.height * image.channels));
-}
-
-TEST_P(CameraConformance, StampsIncreaseFromFrameToFrame) {
-  double previous_s = -kInf;
-  for (int i = 0; i < 3; ++i) {
-    const CaptureResult shot = camera_->Capture();
-    ASSERT_TRUE(shot.status.IsOk()) << "frame " << i << ": " << shot.status.ToString();
-    EXPECT_GT(shot.image.stamp_s, previous_s) << "frame " << i;
-    EXPECT_LE(shot.image.stamp_s, clock_.NowS()) << "a frame cannot be stamped in the future";
-    previous_s = shot.image.stamp_s;
-  }
-}
-
-TEST_P(CameraConformance, InvalidTimeoutThrows) {
-  for (const double timeout : {0.0, -1.0, kNaN}) {
-    EXPECT_THROW((void)camera_->Capture(timeout), InvalidArgumentError) << "timeout " << timeout;
-  }
-}
-
-TEST_P(CameraConformance, ReportsItsCalibration) {
-  const CameraCalibration calibration = camera_->Calibration();
-  EXPECT_EQ(calibration.file, GetParam().calibration.file);
-  EXPECT_EQ(calibration.name, GetParam().calibration.name);
-  EXPECT_EQ(calibration.IsCalibrated(), !GetParam().calibration.file.empty());
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, CameraConformance, ::testing::ValuesIn(CameraCases()),

@@ -48,6 +48,7 @@
 //   camera.SetPoseInWorld(grasp::SlantedCameraPose(1, {-0.545, 0.0}));
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
 
 #include "grasp/camera/tsai_camera.hpp"
 #include "grasp/core/options.hpp"
@@ -108,6 +109,26 @@ LaserScanPose LaserScanView(double x_plane_m, double y_centre_m, const ViewOptio
 
 /// X_WP: the pose camera, looking along +y_w at the pose position.
 Eigen::Isometry3d PoseCameraPose(const ViewOptions& options = {});
+
+/// A viewpoint by name, as `grasp render --view` and the sim_camera backend take it.
+enum class ViewKind {
+  kOverhead,  ///< "overhead"
+  kSlanted,   ///< "slanted:K", K = 1 … 8
+  kOverview,  ///< "overview"
+  kLaser,     ///< "laser:X": the laser plane X metres from the view centre along x_w, |X| ≤ 1
+  kPose,      ///< "pose": the pose camera
+};
+struct ViewSpec {
+  ViewKind kind = ViewKind::kOverhead;
+  int slanted = 0;              ///< K of "slanted:K"
+  double laser_offset_m = 0.0;  ///< X of "laser:X" [m]
+};
+/// Parses a view name; throws InvalidArgumentError "view 'NAME': expected …" otherwise.
+ViewSpec ParseViewSpec(const std::string& text);
+/// The eye-in-hand camera's X_WC for an overhead, slanted, overview or laser view centred on
+/// `centre_W`; the pose camera's for kPose (its pose does not depend on the centre).
+Eigen::Isometry3d ViewCameraPose(const ViewSpec& view, const Eigen::Vector2d& centre_W,
+                                 const ViewOptions& options = {});
 
 /// X_WC of a camera at `eye_W` looking at `target_W`, its x axis (image
 /// columns) as close as possible to `x_hint_W`. Throws InvalidArgumentError if

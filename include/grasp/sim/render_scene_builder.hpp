@@ -1,0 +1,66 @@
+#pragma once
+// The simulated workcell as the renderer sees it (grasp/render/render_scene.hpp):
+// the table under its black cloth, the playfield's bumps exactly where the
+// physics has them (grasp/sim/scene.hpp), the object at its pose, the
+// repeatability block's ring-barcode targets (thesis §8.2, Appendix B), the
+// gripper's jaws for the pose image (§7.3, Figure 7-2) and the dot-grid card
+// of §4.3.3 (Figure 4-8) lying on the table for calibration (§4.4).
+//
+// Colours are ours (linear RGB reflectances): a light painted-wood object,
+// playfield bumps covered in the same black cloth as the table but a little
+// less dark so the pictures show them, grey aluminium jaws.
+//
+//   grasp::RenderScene scene = grasp::MakeWorkcellRenderScene(scene_options);
+//   scene.meshes.push_back(grasp::ObjectRenderMesh(object, drop.X_WO));
+//   grasp::Renderer renderer(std::move(scene));
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "grasp/camera/dot_grid.hpp"
+#include "grasp/render/render_scene.hpp"
+#include "grasp/render/renderer.hpp"
+#include "grasp/sim/physics.hpp"
+#include "grasp/sim/sim_object.hpp"
+
+namespace grasp {
+
+struct WorkcellLook {
+  /// The object's reflectance (a light, painted block). []
+  Rgb object_albedo{0.72, 0.66, 0.52};
+  /// The playfield's bumps (black cloth over foam, a little lighter than the table). []
+  Rgb bump_albedo{0.06, 0.06, 0.06};
+  /// The gripper jaws (aluminium). []
+  Rgb jaw_albedo{0.45, 0.45, 0.47};
+};
+
+/// Table (and, for SimSurface::kPlayfield, every bump of MakePlayfieldBumps) of `scene`.
+RenderScene MakeWorkcellRenderScene(const SceneOptions& scene, const WorkcellLook& look = {});
+
+/// The object's visual mesh at X_WO; the thesis block (name "block") carries
+/// ThesisBlockRingTargets() when `targets` is true.
+RenderMesh ObjectRenderMesh(const SimObject& object, const Eigen::Isometry3d& X_WO, bool targets = true,
+                            const WorkcellLook& look = {});
+
+/// Ring-barcode targets of the repeatability block (§8.2: "on the two larger
+/// rectangular faces as well as the two end faces"; Appendix B). Ours: five
+/// 12 mm targets on each 85 × 57 mm face (a quincunx), two on each 57 × 40 mm
+/// end face, ids 16 … 29 (7-10), in the block's frame o (grasp/core/thesis_objects.hpp).
+std::vector<RingTarget> ThesisBlockRingTargets();
+
+/// The two jaw plates of the gripper at X_WG (grasp/sim/physics.hpp's frame G:
+/// x_G closing, z_G approach, jaws from z_G = −jaw_depth to 0), `opening_m` apart.
+std::vector<RenderMesh> GripperJawMeshes(const Eigen::Isometry3d& X_WG, double opening_m,
+                                         const SimGripperOptions& gripper = {}, const WorkcellLook& look = {});
+
+/// The pose camera's two halogen lights (§3.1; positions ours): 0.25 m to the
+/// left of and 0.30 m above the camera, and 0.25 m to its right and 0.15 m below.
+std::vector<PointLight> SimPoseCameraLights(const TsaiCamera& pose_camera);
+
+/// The dot-grid card lying on the table, printed side up, its grid centred on
+/// (x_w, y_w) = centre_W and its rows along x_w: X_WT has z_T = z_w and the
+/// origin of T where DotGridOptions puts it, so the dots' world positions are
+/// X_WT · (origin_x + c·spacing, origin_y + r·spacing, 0).
+DotGridCard DotGridCardOnTable(const Eigen::Vector2d& centre_W, const DotGridOptions& grid, double yaw_rad = 0.0);
+
+}  // namespace grasp

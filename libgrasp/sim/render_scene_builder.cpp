@@ -1,0 +1,128 @@
+#include "grasp/sim/render_scene_builder.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "grasp/core/error.hpp"
+
+namespace grasp {
+namespace {
+
+// The repeatability block's size (grasp/core/thesis_objects.hpp): 85 × 57 × 40 mm, frame o at the bottom face's centre.
+constexpr double kBlockX = 0.085, kBlockY = 0.057, kBlockZ = 0.040;
+constexpr double kTargetRadius = 0.006;
+
+// An axis-aligned box [−h, h] in its own frame, triangles counter-clockwise seen from outside.
+TriangleMesh BoxMesh(const Eigen::Vector3d& half) {
+  TriangleMesh mesh;
+  mesh.vertices.resize(3, 8);
+  for (int i = 0; i < 8; ++i) {
+    mesh.vertices.col(i) =
+        Eigen::Vector3d((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(), (i & 4) ? half.z() : -half.z());
+  }
+  // Faces −x, +x, −y, +y, −z, +z as quads (a, b, c, d) counter-clockwise from outside.
+  const std::array<std::array<int, 4>, 6> quads = {
+      {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}}};
+  for (const auto& q : quads) {
+    mesh.triangles.push_back({q[0], q[1], q[2]});
+    mesh.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return mesh;
+}
+
+}  // namespace
+
+RenderScene MakeWorkcellRenderScene(const SceneOptions& scene, const WorkcellLook& look) {
+  RenderScene render;
+  if (scene.surface == SimSurface::kPlayfield) {
+    const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(scene.playfield);
+    render.spheres.reserve(bumps.size());
+    for (std::size_t i = 0; i < bumps.size(); ++i) {
+      render.spheres.push_back({fmt::format("bump_{}", i), bumps[i].centre_W, bumps[i].radius_m, look.bump_albedo});
+    }
+  }
+  return render;
+}
+
+RenderMesh ObjectRenderMesh(const SimObject& object, const Eigen::Isometry3d& X_WO, bool targets,
+                            const WorkcellLook& look) {
+  RenderMesh mesh;
+  mesh.name = object.name;
+  mesh.mesh_M = object.visual_mesh_O;
+  mesh.X_WM = X_WO;
+  mesh.albedo = look.object_albedo;
+  if (targets && object.name == "block") mesh.targets = ThesisBlockRingTargets();
+  return mesh;
+}
+
+std::vector<RingTarget> ThesisBlockRingTargets() {
+  std::vector<RingTarget> targets;
+  int id = 16;
+  auto add = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& normal) {
+    RingTarget target;
+    target.centre_M = centre;
+    target.normal_M = normal;
+    target.outer_radius_m = kTargetRadius;
+    target.id = id++;
+    targets.push_back(target);
+  };
+  // The two 85 × 57 faces (bottom z = 0 and top z = 40 mm): a quincunx.
+  for (const double z : {kBlockZ, 0.0}) {
+    const Eigen::Vector3d n(0.0, 0.0, z > 0.0 ? 1.0 : -1.0);
+    add({0.0, 0.0, z}, n);
+    for (const double x : {-0.026, 0.026}) {
+      for (const double y : {-0.014, 0.014}) add({x, y, z}, n);
+    }
+  }
+  // The two 57 × 40 end faces (x = ±42.5 mm): two each.
+  for (const double x : {kBlockX / 2, -kBlockX / 2}) {
+    for (const double y : {-0.014, 0.014}) add({x, y, kBlockZ / 2}, {x > 0.0 ? 1.0 : -1.0, 0.0, 0.0});
+  }
+  static_assert(kBlockY > 4 * kTargetRadius, "the end-face targets must fit side by side");
+  return targets;
+}
+
+std::vector<RenderMesh> GripperJawMeshes(const Eigen::Isometry3d& X_WG, double opening_m,
+                                         const SimGripperOptions& gripper, const WorkcellLook& look) {
+  if (!(opening_m >= 0.0 && std::isfinite(opening_m))) {
+    throw InvalidArgumentError(fmt::format("jaw opening {} m: must be finite and >= 0", opening_m));
+  }
+  const Eigen::Vector3d half(gripper.jaw_thickness_m / 2, gripper.jaw_width_m / 2, gripper.jaw_depth_m / 2);
+  std::vector<RenderMesh> jaws;
+  for (const double side : {-1.0, 1.0}) {
+    RenderMesh jaw;
+    jaw.name = side < 0.0 ? "jaw_left" : "jaw_right";
+    jaw.mesh_M = BoxMesh(half);
+    Eigen::Isometry3d X_GJ = Eigen::Isometry3d::Identity();
+    X_GJ.translation() = Eigen::Vector3d(side * (opening_m / 2 + half.x()), 0.0, -half.z());
+    jaw.X_WM = X_WG * X_GJ;
+    jaw.albedo = look.jaw_albedo;
+    jaws.push_back(std::move(jaw));
+  }
+  return jaws;
+}
+
+std::vector<PointLight> SimPoseCameraLights(const TsaiCamera& pose_camera) {
+  // Camera frame: x right, y down (rows), z forward.
+  const Eigen::Isometry3d X_WC = pose_camera.X_WC();
+  return PoseCameraLights(X_WC * Eigen::Vector3d(-0.25, -0.30, 0.0), X_WC * Eigen::Vector3d(0.25, 0.15, 0.0));
+}
+
+DotGridCard DotGridCardOnTable(const Eigen::Vector2d& centre_W, const DotGridOptions& grid, double yaw_rad) {
+  if (!(centre_W.allFinite() && std::isfinite(yaw_rad))) {
+    throw InvalidArgumentError("dot-grid card: centre and yaw must be finite");
+  }
+  DotGridCard card;
+  card.grid = grid;
+  // The grid's middle in T: origin + ((cols − 1)/2, (rows − 1)/2) · spacing.
+  const Eigen::Vector3d middle_T(grid.origin_x_m + 0.5 * (grid.cols - 1) * grid.spacing_m,
+                                 grid.origin_y_m + 0.5 * (grid.rows - 1) * grid.spacing_m, 0.0);
+  card.X_WT.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  card.X_WT.translation() = Eigen::Vector3d(centre_W.x(), centre_W.y(), 0.0) - card.X_WT.linear() * middle_T;
+  return card;
+}
+
+}  // namespace grasp
