@@ -1,14 +1,14 @@
 // The only translation unit of libgrasp that includes CGAL (one CGAL TU costs
 // ~14 s and ~1 GB to compile): convex_hull_3 on point indices.
-#include <algorithm>
-#include <cstddef>
-#include <numeric>
-#include <vector>
-
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Extreme_points_traits_adapter_3.h>
 #include <CGAL/convex_hull_3.h>
 #include <CGAL/property_map.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <numeric>
+#include <vector>
 
 #include "grasp/core/error.hpp"
 #include "hull_internal.hpp"
@@ -39,8 +39,8 @@ HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points) {
   // index into `hull_ids`.
   std::vector<Index> hull_ids;
   std::vector<std::array<Index, 3>> faces;
-  CGAL::Convex_hull_3::internal::Indexed_triangle_set<std::vector<Index>, std::vector<std::array<Index, 3>>>
-      output(hull_ids, faces);
+  CGAL::Convex_hull_3::internal::Indexed_triangle_set<std::vector<Index>, std::vector<std::array<Index, 3>>> output(
+      hull_ids, faces);
   CGAL::convex_hull_3(ids.begin(), ids.end(), output,
                       CGAL::make_extreme_points_traits_adapter(CGAL::make_property_map(cgal_points)));
   GRASP_CHECK(faces.size() >= 4, "CGAL returned a hull with fewer than 4 triangles for a 3-D cloud");
@@ -51,6 +51,16 @@ HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points) {
     result.triangles.push_back({static_cast<int>(hull_ids[face[0]]), static_cast<int>(hull_ids[face[1]]),
                                 static_cast<int>(hull_ids[face[2]])});
   }
+  // CGAL's output order (of the triangles, and where each starts) depends on
+  // where its data structure happened to allocate its faces: the same cloud
+  // can come back in another order from call to call in one process. Every
+  // sum downstream (facet areas, centroids) depends on the order in its last
+  // bits, so put the triangles in a canonical order: each rotated to start at
+  // its smallest index (orientation kept), then the list sorted.
+  for (auto& t : result.triangles) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  }
+  std::sort(result.triangles.begin(), result.triangles.end());
   result.vertex_indices.reserve(hull_ids.size());
   for (const Index id : hull_ids) result.vertex_indices.push_back(static_cast<int>(id));
   std::sort(result.vertex_indices.begin(), result.vertex_indices.end());

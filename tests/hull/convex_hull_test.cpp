@@ -2,6 +2,9 @@
 // have, invariances, the height filter, degenerate input and options.
 #include "grasp/hull/convex_hull.hpp"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,9 +15,6 @@
 #include <string>
 #include <vector>
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "hull_test_clouds.hpp"
@@ -23,25 +23,25 @@
 namespace grasp {
 namespace {
 
-using ::testing::AnyOf;
-using ::testing::HasSubstr;
 using test::kDeg;
 using test::kMm;
 using test::kMm2;
 using test::kMm3;
+using ::testing::AnyOf;
+using ::testing::HasSubstr;
 
 // Coordinates are exact to ~1e-16 relative; sums over a few thousand terms
 // lose a few more digits. Quantities of exact shapes must match to 1e-9
 // relative (areas, volumes) or 1e-9 rad (normals); lengths to 1e-12 m.
 constexpr double kExactRelative = 1e-9;
-constexpr double kExactAngle = 1e-9;     // [rad]
-constexpr double kExactLength = 1e-12;   // [m]
+constexpr double kExactAngle = 1e-9;    // [rad]
+constexpr double kExactLength = 1e-12;  // [m]
 // The merging's roundoff slack (1e-12 of the cloud size, hull_internal.hpp)
 // plus rounding of the plane's offset: what "within the allowance" may exceed.
-constexpr double kPlaneSlack = 1e-10;    // [m]
+constexpr double kPlaneSlack = 1e-10;  // [m]
 
-const Eigen::Vector3d kAxes[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                                  -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+const Eigen::Vector3d kAxes[6] = {Eigen::Vector3d::UnitX(),  -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                  -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),  -Eigen::Vector3d::UnitZ()};
 
 // ---------------------------------------------------------------------------
 // (6-4 … 6-11): area and centroid of one polygon by its fan triangles.
@@ -66,8 +66,8 @@ TEST(FanAreaCentroid, TrapezoidByHand) {
 
 TEST(FanAreaCentroid, RegularHexagonTiltedInSpace) {
   const double side = 20 * kMm;
-  const Eigen::Isometry3d X = Eigen::Translation3d(0.1, -0.05, 0.3) *
-                              Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized());
+  const Eigen::Isometry3d X =
+      Eigen::Translation3d(0.1, -0.05, 0.3) * Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized());
   std::vector<Eigen::Vector3d> hexagon;
   for (int i = 0; i < 6; ++i) {
     const double angle = std::numbers::pi / 3.0 * i;
@@ -140,8 +140,8 @@ TEST(ConvexHullBox, ThesisBlockHasSixFacetsWithExactNormalsAreasAndCentroids) {
 TEST(ConvexHullBox, ThesisCubeHasSixFacets) {
   Rng rng(12);
   const double side = 50.5 * kMm;  // §8.2 cube
-  const auto points = test::SamplePrismSurface(test::BoxPrism(side, side, side),
-                                               {.face_points = 2000, .edge_spacing = 2 * kMm}, rng);
+  const auto points =
+      test::SamplePrismSurface(test::BoxPrism(side, side, side), {.face_points = 2000, .edge_spacing = 2 * kMm}, rng);
   ExpectExactBox(ComputeConvexHull(points, test::NoFilter()), Eigen::Vector3d::Constant(side),
                  Eigen::Isometry3d::Identity());
 }
@@ -149,12 +149,11 @@ TEST(ConvexHullBox, ThesisCubeHasSixFacets) {
 TEST(ConvexHullBox, TiltedBoxFollowsTheRotation) {
   Rng rng(13);
   const Eigen::Vector3d size(85 * kMm, 57 * kMm, 40 * kMm);
-  const Eigen::Isometry3d X = Eigen::Translation3d(0.12, -0.31, 0.25) *
-                              Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
-  const auto points = test::Transformed(
-      test::SamplePrismSurface(test::BoxPrism(size.x(), size.y(), size.z()),
-                               {.face_points = 3000, .edge_spacing = 2 * kMm}, rng),
-      X);
+  const Eigen::Isometry3d X =
+      Eigen::Translation3d(0.12, -0.31, 0.25) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  const auto points = test::Transformed(test::SamplePrismSurface(test::BoxPrism(size.x(), size.y(), size.z()),
+                                                                 {.face_points = 3000, .edge_spacing = 2 * kMm}, rng),
+                                        X);
   ExpectExactBox(ComputeConvexHull(points, test::NoFilter()), size, X);
 }
 
@@ -275,10 +274,10 @@ TEST(ConvexHullPrism, LBlockHullIsThePentagonalPrismAndItsCentroidsDiffer) {
   EXPECT_NEAR((hull.surface_centroid - hull.solid_centroid).norm(), difference, kExactLength);
   EXPECT_GT(difference, 0.4 * kMm);  // 0.43 mm for this block
   RecordProperty("surface_minus_solid_centroid_mm", std::to_string(difference / kMm));
-  RecordProperty("solid_centroid_mm", std::to_string(expected_solid.x() / kMm) + " " +
-                                          std::to_string(expected_solid.y() / kMm));
-  RecordProperty("surface_centroid_mm", std::to_string(expected_surface.x() / kMm) + " " +
-                                            std::to_string(expected_surface.y() / kMm));
+  RecordProperty("solid_centroid_mm",
+                 std::to_string(expected_solid.x() / kMm) + " " + std::to_string(expected_solid.y() / kMm));
+  RecordProperty("surface_centroid_mm",
+                 std::to_string(expected_surface.x() / kMm) + " " + std::to_string(expected_surface.y() / kMm));
   EXPECT_EQ(&hull.centre(CentreOfMass::kSolid), &hull.solid_centroid);
   EXPECT_EQ(&hull.centre(CentreOfMass::kSurface), &hull.surface_centroid);
 }
@@ -337,8 +336,8 @@ RandomCloud MakeRandomCloud(Rng& rng) {
     prism = test::BoxPrism(rng.Uniform(0.02, 0.1), rng.Uniform(0.02, 0.1), rng.Uniform(0.01, 0.08));
     cloud.name = "box";
   } else if (shape == 1) {
-    prism = test::RegularPrism(static_cast<int>(rng.UniformInt(3, 12)), rng.Uniform(0.015, 0.05),
-                               rng.Uniform(0.01, 0.06));
+    prism =
+        test::RegularPrism(static_cast<int>(rng.UniformInt(3, 12)), rng.Uniform(0.015, 0.05), rng.Uniform(0.01, 0.06));
     cloud.name = "prism";
   } else if (shape == 2) {
     prism = test::LPrism(0.06, 0.04, 0.015, rng.Uniform(0.01, 0.04));
@@ -353,9 +352,9 @@ RandomCloud MakeRandomCloud(Rng& rng) {
   sampling.edge_spacing = rng.Uniform01() < 0.5 ? 0.0 : rng.Uniform(1 * kMm, 5 * kMm);
   const std::array<double, 5> allowances = {0.0, 0.5 * kMm, 1 * kMm, 2 * kMm, 4 * kMm};
   cloud.allowance = allowances[static_cast<std::size_t>(rng.UniformInt(0, 4))];
-  const Eigen::Isometry3d X = Eigen::Translation3d(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5),
-                                                   rng.Uniform(-0.5, 0.5)) *
-                              Eigen::AngleAxisd(rng.Uniform(0.0, std::numbers::pi), rng.UnitVector());
+  const Eigen::Isometry3d X =
+      Eigen::Translation3d(rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5)) *
+      Eigen::AngleAxisd(rng.Uniform(0.0, std::numbers::pi), rng.UnitVector());
   cloud.points = test::Transformed(test::SamplePrismSurface(prism, sampling, rng), X);
   cloud.name += " n=" + std::to_string(cloud.points.cols()) + " noise=" + std::to_string(sampling.noise / kMm) +
                 " mm allowance=" + std::to_string(cloud.allowance / kMm) + " mm";
@@ -412,8 +411,8 @@ TEST(ConvexHullProperties, HoldOnManyRandomClouds) {
     double overlap_bound = 0.0;
     for (const auto& facet : hull.facets) {
       facet_area += facet.area;
-      overlap_bound += std::max(kConvexSlack * facet.area,
-                                std::max(cloud.allowance, 1e-3 * diagonal) * PolygonExtent(facet));
+      overlap_bound +=
+          std::max(kConvexSlack * facet.area, std::max(cloud.allowance, 1e-3 * diagonal) * PolygonExtent(facet));
       ASSERT_GE(facet.vertices.size(), 3u);
       EXPECT_NEAR(facet.normal.norm(), 1.0, 1e-12);
       // Outward: the solid's centre is behind every facet.
@@ -521,8 +520,8 @@ TEST(ConvexHullInvariance, ShufflingThePointsChangesNoFacet) {
 TEST(ConvexHullInvariance, TranslatingMovesEverythingByTheTranslation) {
   Rng rng(32);
   const Eigen::Vector3d shift(0.25, -0.4, 0.15);
-  const auto points = test::SamplePrismSurface(test::RegularPrism(6, 0.029, 0.02),
-                                               {.face_points = 2700, .noise = 0.5 * kMm}, rng);
+  const auto points =
+      test::SamplePrismSurface(test::RegularPrism(6, 0.029, 0.02), {.face_points = 2700, .noise = 0.5 * kMm}, rng);
   const Eigen::Matrix3Xd moved = points.colwise() + shift;
   const ConvexHull a = ComputeConvexHull(points, test::NoFilter());
   const ConvexHull b = ComputeConvexHull(moved, test::NoFilter());
@@ -538,8 +537,8 @@ TEST(ConvexHullInvariance, TranslatingMovesEverythingByTheTranslation) {
 
 TEST(ConvexHullHeightFilter, RemovesExactlyThePointsBelowFiveMillimetres) {
   Rng rng(41);
-  const auto sampled = test::SamplePrismSurface(test::BoxPrism(0.085, 0.057, 0.040),
-                                                {.face_points = 3000, .noise = 0.3 * kMm}, rng);
+  const auto sampled =
+      test::SamplePrismSurface(test::BoxPrism(0.085, 0.057, 0.040), {.face_points = 3000, .noise = 0.3 * kMm}, rng);
   // Ten more points exactly at the threshold: kept (z < 5 mm is removed).
   Eigen::Matrix3Xd points(3, sampled.cols() + 10);
   points << sampled, Eigen::Matrix3Xd::Zero(3, 10);
@@ -599,7 +598,8 @@ TEST(ConvexHullDegenerate, TooFewPoints) {
 TEST(ConvexHullDegenerate, AllPointsBelowTheHeightFilter) {
   Rng rng(51);
   Eigen::Matrix3Xd points(3, 10);
-  for (int i = 0; i < 10; ++i) points.col(i) = Eigen::Vector3d(rng.Uniform(0, 0.1), rng.Uniform(0, 0.1), rng.Uniform(0, 0.0049));
+  for (int i = 0; i < 10; ++i)
+    points.col(i) = Eigen::Vector3d(rng.Uniform(0, 0.1), rng.Uniform(0, 0.1), rng.Uniform(0, 0.0049));
   ExpectDegenerate(points, HullOptions{}, "cloud has 0 points above the 0.005 m height filter (of 10 given)");
 }
 
@@ -613,7 +613,8 @@ TEST(ConvexHullDegenerate, AFlatSheetOfPaperIsCoplanar) {
   // 2000 points on a tilted 0.2 x 0.3 m sheet: rounding puts them ~1e-17 m
   // off its plane, far inside the 1e-9 x diagonal tolerance.
   Rng rng(52);
-  const Eigen::Isometry3d X = Eigen::Translation3d(0.1, 0.2, 0.3) * Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 1, 0).normalized());
+  const Eigen::Isometry3d X =
+      Eigen::Translation3d(0.1, 0.2, 0.3) * Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 1, 0).normalized());
   Eigen::Matrix3Xd points(3, 2000);
   for (int i = 0; i < 2000; ++i) points.col(i) = X * Eigen::Vector3d(rng.Uniform(0, 0.2), rng.Uniform(0, 0.3), 0);
   ExpectDegenerate(points, test::NoFilter(), "all 2000 points (of 2000 given, no height filter) lie in one plane");
@@ -621,13 +622,15 @@ TEST(ConvexHullDegenerate, AFlatSheetOfPaperIsCoplanar) {
 
 TEST(ConvexHullDegenerate, CollinearPoints) {
   Eigen::Matrix3Xd points(3, 10);
-  for (int i = 0; i < 10; ++i) points.col(i) = Eigen::Vector3d(0.01, 0.02, 0.03) + i * Eigen::Vector3d(0.003, -0.001, 0.002);
+  for (int i = 0; i < 10; ++i)
+    points.col(i) = Eigen::Vector3d(0.01, 0.02, 0.03) + i * Eigen::Vector3d(0.003, -0.001, 0.002);
   ExpectDegenerate(points, test::NoFilter(), "lie on one line");
 }
 
 TEST(ConvexHullDegenerate, DuplicatesOfOnePoint) {
   const Eigen::Matrix3Xd points = Eigen::Vector3d(0.01, 0.02, 0.03).replicate(1, 10);
-  ExpectDegenerate(points, test::NoFilter(), "all 10 points (of 10 given, no height filter) are the same point (0.01, 0.02, 0.03)");
+  ExpectDegenerate(points, test::NoFilter(),
+                   "all 10 points (of 10 given, no height filter) are the same point (0.01, 0.02, 0.03)");
 }
 
 TEST(ConvexHullDegenerate, NaNAndInfinity) {
@@ -731,3 +734,34 @@ TEST(HullOptions, YamlRoundTrip) {
 }  // namespace
 }  // namespace grasp
 
+namespace grasp {
+namespace {
+
+// CGAL's output order depends on where it allocated its faces, which changes
+// from call to call in one process; the hull must not (found by
+// OracleTrial.SameSeedSameRecordBitForBit flaking: one-ulp differences in a
+// facet's area changed the planned tip centre). Hull the same noisy block
+// repeatedly, other hulls in between, and demand bit-identical facets.
+TEST(ConvexHull, SameCloudSameFacetsBitForBitWithinAProcess) {
+  Rng rng(5);
+  test::SurfaceSampling sampling;
+  sampling.face_points = 2700;
+  sampling.noise = 0.0005;
+  const Eigen::Matrix3Xd block = test::SamplePrismSurface(test::BoxPrism(0.085, 0.057, 0.040), sampling, rng);
+  const Eigen::Matrix3Xd other = test::SamplePrismSurface(test::RegularPrism(6, 0.03, 0.028), sampling, rng);
+  const ConvexHull first = ComputeConvexHull(block);
+  for (int i = 0; i < 8; ++i) {
+    (void)ComputeConvexHull(other);
+    const ConvexHull again = ComputeConvexHull(block);
+    ASSERT_EQ(again.facets.size(), first.facets.size()) << "call " << i;
+    for (std::size_t f = 0; f < first.facets.size(); ++f) {
+      EXPECT_EQ(again.facets[f].area, first.facets[f].area) << "call " << i << ", facet " << f;
+      EXPECT_TRUE(again.facets[f].normal == first.facets[f].normal) << "call " << i << ", facet " << f;
+      EXPECT_TRUE(again.facets[f].centroid == first.facets[f].centroid) << "call " << i << ", facet " << f;
+      EXPECT_EQ(again.facets[f].vertices, first.facets[f].vertices) << "call " << i << ", facet " << f;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace grasp
