@@ -73,6 +73,7 @@ nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
       {"p_facet", ToJson(c.p_facet)},
       {"p_opposite", ToJson(c.p_opposite)},
       {"tip_centre", ToJson(c.tip_centre)},
+      {"support_raise_m", c.support_raise_m},
       {"approach", ToJson(p.approach)},
       {"approach_point", ToJson(p.approach_point)},
       {"X_WG", ToJson(p.X_WG)},

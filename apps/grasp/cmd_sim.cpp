@@ -1,14 +1,17 @@
-// grasp sim drop|cloud|grasp|trial — the simulated workcell (docs/sim.md) from
-// the command line: seeded drops onto the playfield or the flat table, the
-// oracle cloud of the settled object, execution of a `grasp plan` grasp, and
-// oracle-model trials of the §8.5.3 procedure as JSONL (docs/results.md).
+// grasp sim drop|tilts|cloud|grasp|trial — the simulated workcell (docs/sim.md)
+// from the command line: seeded drops onto the playfield or the flat table and
+// the distribution of their resting tilts, the oracle cloud of the settled
+// object, execution of a `grasp plan` grasp, and oracle-model trials of the
+// §8.5.3 procedure as JSONL (docs/results.md).
+#include <fmt/format.h>
+
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
-
-#include <fmt/format.h>
+#include <numbers>
 
 #include "grasp/planner/grasp_planner.hpp"
 #include "grasp/planner/planner_options.hpp"
@@ -73,6 +76,11 @@ nlohmann::json TrialJson(const TrialRecord& r) {
       {"surface", SimSurfaceName(r.surface)},
       {"model", "oracle"},
       {"planner", TrialPlannerName(r.planner)},
+      {"planner_support", r.planner_support},
+      {"repeatability",
+       {{"position_stddev_m", r.repeatability.position_stddev_m},
+        {"rotation_stddev_rad", r.repeatability.rotation_stddev_rad}}},
+      {"X_WG_executed", r.X_WG_executed ? ToJson(*r.X_WG_executed) : nlohmann::json(nullptr)},
       {"X_WO", ToJson(r.drop.X_WO)},
       {"tilt_rad", r.drop.tilt_rad},
       {"settled", r.drop.settled},
@@ -84,7 +92,8 @@ nlohmann::json TrialJson(const TrialRecord& r) {
       {"reason", r.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.reason)},
       {"grasp", r.grasp ? GraspJson(*r.grasp, thesis) : nlohmann::json(nullptr)},
       {"alternatives", alternatives},
-      {"plan", {{"summary", r.plan_summary}, {"candidates", r.candidates}, {"feasible", r.feasible}, {"rejected", rejected}}},
+      {"plan",
+       {{"summary", r.plan_summary}, {"candidates", r.candidates}, {"feasible", r.feasible}, {"rejected", rejected}}},
       {"execution", execution},
       {"timing_s",
        {{"drop", r.timing.drop_s},
@@ -115,6 +124,93 @@ int RunDrop(const DropArgs& args) {
   return kExitOk;
 }
 
+// ---- playfield layout overrides (sim tilts, sim trial) ----
+
+struct BumpArgs {  // 0: PlayfieldOptions's defaults
+  double pitch_m = 0.0;
+  double radius_m = 0.0;
+  double height_min_m = 0.0;
+  double height_max_m = 0.0;
+};
+
+void AddBumpOptions(CLI::App& app, BumpArgs& args) {
+  const PlayfieldOptions playfield;
+  app.add_option("--bump-pitch-m", args.pitch_m,
+                 fmt::format("playfield grid pitch [m] (default {})", playfield.bump_pitch_m));
+  app.add_option("--bump-radius-m", args.radius_m,
+                 fmt::format("playfield bump radius [m] (default {})", playfield.bump_radius_m));
+  app.add_option("--bump-height-min-m", args.height_min_m,
+                 fmt::format("lowest bump protrusion [m] (default {})", playfield.bump_height_min_m));
+  app.add_option("--bump-height-max-m", args.height_max_m,
+                 fmt::format("highest bump protrusion [m] (default {})", playfield.bump_height_max_m));
+}
+
+void ApplyBumpArgs(const BumpArgs& args, SceneOptions& scene) {
+  if (args.pitch_m != 0.0) scene.playfield.bump_pitch_m = args.pitch_m;
+  if (args.radius_m != 0.0) scene.playfield.bump_radius_m = args.radius_m;
+  if (args.height_min_m != 0.0) scene.playfield.bump_height_min_m = args.height_min_m;
+  if (args.height_max_m != 0.0) scene.playfield.bump_height_max_m = args.height_max_m;
+}
+
+// ---- grasp sim tilts ----
+
+struct TiltsArgs {
+  ObjectArgs object;
+  std::string seeds;
+  double threshold_deg = 5.0;
+  double bin_deg = 5.0;
+  int bins = 10;
+  BumpArgs bumps;
+};
+
+int RunTilts(const TiltsArgs& args) {
+  const auto [first, last] = ParseSeedRange(args.seeds);
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  if (!(args.threshold_deg >= 0.0 && args.threshold_deg < 90.0)) {
+    throw InvalidArgumentError(fmt::format("--threshold-deg {}: expected a value in [0, 90)", args.threshold_deg));
+  }
+  if (!(args.bin_deg > 0.0 && args.bin_deg <= 90.0)) {
+    throw InvalidArgumentError(fmt::format("--bin-deg {}: expected a value in (0, 90]", args.bin_deg));
+  }
+  const SimObject object = ResolveObject(args.object);
+  SceneOptions scene = MakeScene(args.object);
+  ApplyBumpArgs(args.bumps, scene);
+  PhysicsWorld world(object, scene);  // validates the playfield, naming the field
+  // One Rng(seed) per drop, as `sim drop --seed` and the first drop of `sim trial`.
+  std::vector<DropResult> drops;
+  for (std::uint64_t seed = first;; ++seed) {
+    Rng rng(seed);
+    drops.push_back(world.Drop(rng));
+    if (seed == last) break;
+  }
+  const TiltDistribution d = SummarizeTilts(drops, args.threshold_deg * kDeg, args.bin_deg * kDeg, args.bins);
+  nlohmann::json tilts = nlohmann::json::array();
+  for (const DropResult& r : drops) tilts.push_back(r.tilt_rad);
+  const nlohmann::json out = {
+      {"object", object.name},
+      {"surface", args.object.surface},
+      {"seeds", {first, last}},
+      {"drops", d.drops},
+      {"settled", d.settled},
+      {"tilted", d.tilted},
+      {"tilted_share", d.drops > 0 ? static_cast<double>(d.tilted) / d.drops : 0.0},
+      {"tilted_threshold_rad", d.tilted_threshold_rad},
+      {"tilt_rad",
+       {{"min", d.min_rad},
+        {"p10", d.p10_rad},
+        {"p25", d.p25_rad},
+        {"median", d.median_rad},
+        {"p75", d.p75_rad},
+        {"p90", d.p90_rad},
+        {"max", d.max_rad},
+        {"mean", d.mean_rad}}},
+      {"histogram", {{"bin_width_rad", d.bin_width_rad}, {"counts", d.counts}}},
+      {"tilts_rad", tilts},
+  };
+  WriteOutput("", out.dump(2) + "\n");
+  return kExitOk;
+}
+
 // ---- grasp sim cloud ----
 
 struct CloudArgs {
@@ -132,6 +228,7 @@ int RunCloud(const CloudArgs& args) {
   PhysicsWorld world(object, MakeScene(args.object));
   TrialOptions options;
   options.cloud.num_points = args.points;
+  options.planner_knows_support = false;  // the whole cloud above the table, not cut above the bumps
   const OracleObservation observation = DropAndObserve(world, object, args.seed, options);
   WritePointCloud(args.output, observation.cloud_W, {.binary = args.binary});
   nlohmann::json out = DropJson(observation.drop);
@@ -211,6 +308,11 @@ struct TrialArgs {
   std::string config;
   std::string output;
   int max_tumbles = 0;
+  std::string planner_support = "on";
+  std::string repeatability = "on";
+  double position_stddev_m = RepeatabilityOptions{}.position_stddev_m;
+  double rotation_stddev_rad = RepeatabilityOptions{}.rotation_stddev_rad;
+  BumpArgs bumps;
   bool quiet = false;
 };
 
@@ -219,7 +321,8 @@ int RunTrials(const TrialArgs& args) {
   CheckNotSameFile(ObjectFile(args.object), args.output, "--output");
   CheckNotSameFile(args.config, args.output, "--output");
   const SimObject object = ResolveObject(args.object);
-  const SceneOptions scene = MakeScene(args.object);
+  SceneOptions scene = MakeScene(args.object);
+  ApplyBumpArgs(args.bumps, scene);
   const PlanningConfig config = LoadPlanningConfig(args.config);
   TrialOptions options;
   options.planner = TrialPlannerFromName(args.planner);
@@ -229,6 +332,15 @@ int RunTrials(const TrialArgs& args) {
     options.planner_options.gripper.max_separation_m = args.object.gripper_max_opening_m;
   }
   options.max_tumbles = args.max_tumbles;
+  options.planner_knows_support = args.planner_support == "on";
+  options.repeatability = {args.position_stddev_m, args.rotation_stddev_rad};
+  if (args.repeatability == "off") options.repeatability = {0.0, 0.0};
+  if (!(std::isfinite(args.position_stddev_m) && args.position_stddev_m >= 0.0)) {
+    throw InvalidArgumentError(fmt::format("--position-stddev-m {}: must be >= 0", args.position_stddev_m));
+  }
+  if (!(std::isfinite(args.rotation_stddev_rad) && args.rotation_stddev_rad >= 0.0)) {
+    throw InvalidArgumentError(fmt::format("--rotation-stddev-rad {}: must be >= 0", args.rotation_stddev_rad));
+  }
   PhysicsWorld world(object, scene);
 
   std::ofstream file;
@@ -274,6 +386,23 @@ Command SimCommand() {
             drop->add_option("--seed", drop_args->seed, "seed of the drop")->required();
             drop->callback([chosen, drop_args] { *chosen = [drop_args] { return RunDrop(*drop_args); }; });
 
+            auto tilts_args = std::make_shared<TiltsArgs>();
+            CLI::App* tilts = sub.add_subcommand(
+                "tilts", "drop the object once per seed and print the distribution of resting tilts as JSON");
+            AddObjectOptions(*tilts, tilts_args->object);
+            tilts->add_option("--seeds", tilts_args->seeds, "seeds A..B (inclusive) or one seed N, one drop each")
+                ->required();
+            tilts
+                ->add_option("--threshold-deg", tilts_args->threshold_deg,
+                             "a rest counts as tilted above this angle from every face [deg]")
+                ->capture_default_str();
+            tilts->add_option("--bin-deg", tilts_args->bin_deg, "histogram bin width [deg]")->capture_default_str();
+            tilts->add_option("--bins", tilts_args->bins, "histogram bins (the last takes everything above)")
+                ->capture_default_str()
+                ->check(CLI::Range(1, 1000));
+            AddBumpOptions(*tilts, tilts_args->bumps);
+            tilts->callback([chosen, tilts_args] { *chosen = [tilts_args] { return RunTilts(*tilts_args); }; });
+
             auto cloud_args = std::make_shared<CloudArgs>();
             CLI::App* cloud =
                 sub.add_subcommand("cloud", "write the oracle cloud of the settled object (above the table)");
@@ -304,6 +433,27 @@ Command SimCommand() {
             trial->add_option("--max-tumbles", trial_args->max_tumbles,
                               "re-drops after a no-grasp pose (§6.4.6 tumbling; default 0)")
                 ->check(CLI::Range(0, 1000));
+            trial
+                ->add_option("--planner-support", trial_args->planner_support,
+                             "tell the planner the support (PlannerOptions::support: the table plane and the "
+                             "playfield's bumps) and cut the cloud 5 mm above it; off: the thesis planner, which "
+                             "knows only the table plane z = 0")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"on", "off"}));
+            trial
+                ->add_option("--repeatability", trial_args->repeatability,
+                             "robot repeatability noise on the executed grasp (thesis Tables 9-2, 9-3)")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"on", "off"}));
+            trial
+                ->add_option("--position-stddev-m", trial_args->position_stddev_m,
+                             "repeatability: tip position error per axis, 1 sigma [m]")
+                ->capture_default_str();
+            trial
+                ->add_option("--rotation-stddev-rad", trial_args->rotation_stddev_rad,
+                             "repeatability: tip rotation error per axis, 1 sigma [rad]")
+                ->capture_default_str();
+            AddBumpOptions(*trial, trial_args->bumps);
             trial->add_option("--output", trial_args->output, "write the JSONL here (summary line on stdout)");
             trial->add_flag("--quiet", trial_args->quiet, "no progress lines on stderr");
             trial->callback([chosen, trial_args] { *chosen = [trial_args] { return RunTrials(*trial_args); }; });

@@ -4,5 +4,6 @@ grasp_add_library(NAME planner
     grasp_planner.cpp
     grasp_pose.cpp
     planner_options.cpp
+    support.cpp
   PUBLIC_LINK_LIBS grasp::hull grasp::core
   PRIVATE_LINK_LIBS fmt::fmt)

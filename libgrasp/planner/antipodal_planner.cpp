@@ -54,7 +54,9 @@
 
 namespace grasp {
 namespace {
+using internal::GripperRotation;
 using internal::NormalRejection;
+using internal::SupportRaise;
 using internal::TipRejection;
 
 // Neighbours of a PCA normal, the point itself included. 16 is the usual choice
@@ -652,6 +654,7 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
     int p2;
     double grip_val;
     double band_depth;  // t_far − t(p2) [m]
+    double raise;       // support_raise_m [m]
   };
   std::vector<Feasible> feasible;
   for (const auto& [p1_index, draws] : distinct) {
@@ -691,17 +694,29 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
     // Pose constraints (§6.4.4.3 … 6) on the closing axis n1 and tc, as in
     // PlanGrasps. An exactly vertical n1 (possible only with a zero grasp-angle
     // window) has no approach from above and counts as grasp_angle.
-    const Eigen::Vector3d tip_centre = 0.5 * (p1 + p2);
+    Eigen::Vector3d tip_centre = 0.5 * (p1 + p2);
     std::optional<Constraint> why;
     if (!(std::sqrt(std::max(0.0, 1.0 - n1.z() * n1.z())) > kVerticalAxisTolerance)) why = Constraint::kGraspAngle;
     if (!why) why = NormalRejection(n1, options);
-    if (!why) why = TipRejection(n1, tip_centre, tip_centre.z(), options);
+    double raise = 0.0;
+    if (!why) {
+      bool clears = true;
+      if (options.support) {
+        const Eigen::Matrix3d R_WG = GripperRotation(n1);
+        const std::optional<double> up = SupportRaise(R_WG, tip_centre, width, p1, p2, options);
+        clears = up.has_value();
+        raise = up.value_or(0.0);
+        tip_centre -= raise * R_WG.col(2);
+      }
+      why = TipRejection(n1, tip_centre, tip_centre, options);
+      if (!why && !clears) why = Constraint::kSupportCollision;
+    }
     if (why) {
       count(*why);
       continue;
     }
     result.feasible += draws;
-    feasible.push_back({p1_index, exit.point, cone > 0.0 ? 1.0 - angle / cone : 1.0, exit.t_far - exit.t_point});
+    feasible.push_back({p1_index, exit.point, cone > 0.0 ? 1.0 - angle / cone : 1.0, exit.t_far - exit.t_point, raise});
   }
 
   // ---- selection: best grip_val first; ties by p1, then p2 ----
@@ -735,7 +750,9 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
     g.dist_centre_m = 0.0;
     g.terms = GripTerms{0.0, 0.0, 0.0};  // the weighted terms of (6-43) belong to the thesis planner
     g.grip_val = f.grip_val;
+    g.support_raise_m = f.raise;
     g.tip_centre = 0.5 * (g.p_facet + g.p_opposite);
+    if (options.support) g.tip_centre -= f.raise * GripperRotation(g.normal).col(2);
     g.class_id = -1;  // grasp classes (§8.1) are pairs of hull facets: a thesis-planner concept
     planned.pose = ComputeGraspPose(g.normal, g.tip_centre, options);
     result.grasps.push_back(std::move(planned));

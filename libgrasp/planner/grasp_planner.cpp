@@ -33,24 +33,37 @@ std::optional<Constraint> NormalRejection(const Eigen::Vector3d& n, const Planne
 }
 
 std::optional<Constraint> TipRejection(const Eigen::Vector3d& closing_axis, const Eigen::Vector3d& tip_centre,
-                                       double tip_height, const PlannerOptions& options) {
+                                       const Eigen::Vector3d& tip_point, const PlannerOptions& options) {
+  const SupportSurface* support = options.support ? &*options.support : nullptr;
   if (options.check_table_collision) {
     // (6-50): d1 = ½ max separation + finger width, the reach of the lower jaw's
     // outer edge from tc along the closing axis; (6-51): its drop below tc is
     // d1 sin θx, where θx here is the elevation of the closing axis above the
     // horizontal (not the gripper angle θx of §6.5.1), so sin θx = |n_z|.
+    const Eigen::Vector3d axis = closing_axis.normalized();
     const double d1 = 0.5 * options.gripper.max_separation_m + options.gripper.finger_width_m;
-    const double d2 = d1 * std::abs(closing_axis.normalized().z());
-    if (!(tip_centre.z() - d2 > 0.0)) return Constraint::kTableCollision;  // (6-52), (6-56)
+    const double d2 = d1 * std::abs(axis.z());
+    // The table's height under that edge: 0 (the thesis), or the support's
+    // local height under the lower edge (under both edges of a level axis).
+    double floor = 0.0;
+    if (support != nullptr) {
+      const Eigen::Vector3d down = axis.z() > 0.0 ? Eigen::Vector3d(-axis) : axis;
+      floor = SupportHeightAt(*support, (tip_centre + d1 * down).head<2>());
+      if (axis.z() == 0.0) floor = std::max(floor, SupportHeightAt(*support, (tip_centre - d1 * down).head<2>()));
+    }
+    if (!(tip_centre.z() - d2 > floor)) return Constraint::kTableCollision;  // (6-52), (6-56)
   }
-  if (tip_height < options.min_tip_height_m) return Constraint::kTipHeight;  // §6.4.4.6
+  const double floor = support != nullptr ? SupportHeightAt(*support, tip_point.head<2>()) : 0.0;
+  if (tip_point.z() - floor < options.min_tip_height_m) return Constraint::kTipHeight;  // §6.4.4.6
   return std::nullopt;
 }
 
 }  // namespace internal
 
 namespace {
+using internal::GripperRotation;
 using internal::NormalRejection;
+using internal::SupportRaise;
 using internal::TipRejection;
 
 
@@ -66,8 +79,10 @@ struct PreparedFacet {
   double dist_b = 0.0;         // (6-16 … 6-18): farthest cloud point from the plane
   double dist_centre_max = 0.0;  // normaliser of the centre term of (6-43)
   Eigen::Vector3d fa_tc = Eigen::Vector3d::Zero();  // (6-44 … 6-46), on the plane
-  double z_min = 0.0;  // (6-44): z of the facet's lowest vertex, the tip height of §6.4.4.6
+  Eigen::Vector3d lowest =
+      Eigen::Vector3d::Zero();  // (6-44): the facet's lowest vertex, whose z is the tip height of §6.4.4.6
   std::optional<Constraint> pose_rejection;  // grasp angle / error band: the same for all its candidates
+  Eigen::Matrix3d R_WG = Eigen::Matrix3d::Identity();  // gripper orientation, for the support collision
 };
 
 // A candidate that passed the object's own constraints.
@@ -169,6 +184,8 @@ const char* ConstraintName(Constraint constraint) {
     case Constraint::kModellingErrorBand: return "modelling_error_band";
     case Constraint::kTableCollision: return "table_collision";
     case Constraint::kTipHeight: return "tip_height";
+    case Constraint::kSupportCollision:
+      return "support_collision";
   }
   return "unknown";
 }
@@ -236,9 +253,12 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     pf.edges = PrepareEdges(facet);
     for (const auto& v : facet.vertices) pf.dist_centre_max = std::max(pf.dist_centre_max, (v - facet.centroid).norm());
     pf.fa_tc = FacetTipCentre(facet);
-    pf.z_min = facet.vertices.front().z();
-    for (const auto& v : facet.vertices) pf.z_min = std::min(pf.z_min, v.z());
+    pf.lowest = facet.vertices.front();
+    for (const auto& v : facet.vertices) {
+      if (v.z() < pf.lowest.z()) pf.lowest = v;
+    }
     pf.pose_rejection = NormalRejection(n, options);
+    if (!pf.pose_rejection && options.support) pf.R_WG = GripperRotation(n);
 
     for (int j : opposite) {
       if (on_facet[static_cast<std::size_t>(j)]) continue;
@@ -331,7 +351,8 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     acc.best_any = std::max(acc.best_any, grip_val[s]);
   }
 
-  // ---- pose constraints (§6.4.4.3 … 6) ----
+  // ---- pose constraints (§6.4.4.3 … 6) and the support collision ----
+  std::vector<double> raise(object_candidates.size(), 0.0);  // support_raise_m of each candidate
   std::vector<std::size_t> feasible;
   for (std::size_t s = 0; s < object_candidates.size(); ++s) {
     const auto& c = object_candidates[s];
@@ -342,7 +363,21 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     // noisy side facet leans outward, and discard the grasp "needlessly".
     if (!why) {
       const PreparedFacet& pf = prepared[static_cast<std::size_t>(c.facet)];
-      why = TipRejection(facets[static_cast<std::size_t>(c.facet)].normal, tip_centre_of(c), pf.z_min, options);
+      const Eigen::Vector3d& n = facets[static_cast<std::size_t>(c.facet)].normal;
+      Eigen::Vector3d tc = tip_centre_of(c);
+      bool clears = true;
+      if (options.support) {
+        // The contact points of the grasp line: p_opposite and its projection p_facet (6-30).
+        const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
+        const Eigen::Vector3d p_opposite = points.col(c.point);
+        const Eigen::Vector3d p_facet = p_opposite - n * (n.dot(p_opposite) + facet.offset);
+        const std::optional<double> up = SupportRaise(pf.R_WG, tc, c.width, p_facet, p_opposite, options);
+        clears = up.has_value();
+        raise[s] = up.value_or(0.0);
+        tc -= raise[s] * pf.R_WG.col(2);
+      }
+      why = TipRejection(n, tc, pf.lowest, options);
+      if (!why && !clears) why = Constraint::kSupportCollision;
     }
     if (why) {
       reject(*why);
@@ -403,7 +438,9 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     g.dist_centre_m = c.dist_centre;
     g.terms = terms_of(c);
     g.grip_val = grip_val[s];
+    g.support_raise_m = raise[s];
     g.tip_centre = tip_centre_of(c);
+    if (options.support) g.tip_centre -= raise[s] * prepared[static_cast<std::size_t>(c.facet)].R_WG.col(2);
     g.class_id = class_id[class_index[s]];
     planned.pose = ComputeGraspPose(g.normal, g.tip_centre, options);
     result.grasps.push_back(std::move(planned));

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "grasp/core/error.hpp"
 
 namespace grasp {
@@ -11,48 +13,56 @@ std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& o) {
   auto& g = o.gripper;
   auto& w = o.weights;
   return {
-      OptionGroup{"gripper",
-                  {NumberField("max_separation_m", g.max_separation_m, 1e-3, 1.0, "m",
-                               "widest jaw opening, §6.4.4.1b (thesis 70 mm)"),
-                   NumberField("min_separation_m", g.min_separation_m, 0.0, 1.0, "m",
-                               "narrowest firm grip, §6.4.4.1a (ours: 5 mm)"),
-                   NumberField("finger_width_m", g.finger_width_m, 0.0, 0.2, "m",
-                               "jaw plate thickness, (6-50) (ours: 10 mm)"),
-                   NumberField("jaw_depth_m", g.jaw_depth_m, 1e-3, 1.0, "m", "jaw extent along the approach, §3.1 (60 mm)"),
-                   NumberField("jaw_width_m", g.jaw_width_m, 1e-3, 1.0, "m", "jaw extent across, §3.1 (102 mm)"),
-                   NumberField("grip_force_n", g.grip_force_n, 0.0, 1e4, "N", "closing force, §3.1 (~26 N)")}},
+      OptionGroup{
+          "gripper",
+          {NumberField("max_separation_m", g.max_separation_m, 1e-3, 1.0, "m",
+                       "widest jaw opening, §6.4.4.1b (thesis 70 mm)"),
+           NumberField("min_separation_m", g.min_separation_m, 0.0, 1.0, "m",
+                       "narrowest firm grip, §6.4.4.1a (ours: 5 mm)"),
+           NumberField("finger_width_m", g.finger_width_m, 0.0, 0.2, "m", "jaw plate thickness, (6-50) (ours: 10 mm)"),
+           NumberField("jaw_depth_m", g.jaw_depth_m, 1e-3, 1.0, "m", "jaw extent along the approach, §3.1 (60 mm)"),
+           NumberField("jaw_width_m", g.jaw_width_m, 1e-3, 1.0, "m", "jaw extent across, §3.1 (102 mm)"),
+           NumberField("grip_force_n", g.grip_force_n, 0.0, 1e4, "N", "closing force, §3.1 (~26 N)"),
+           NumberField("housing_height_m", g.housing_height_m, 0.0, 1.0, "m",
+                       "gripper body above the jaws, support collision only (ours: 50 mm)")}},
       OptionGroup{"weights",
                   {NumberField("area", w.area, 0.0, 1e6, "", "Weight_area of (6-43)"),
                    NumberField("com", w.com, 0.0, 1e6, "", "Weight_DCM of (6-43)"),
                    NumberField("centre", w.centre, 0.0, 1e6, "", "Weight_dist of (6-43)")}},
-      OptionGroup{"planner",
-                  {FlagField("use_surface_centroid", o.use_surface_centroid,
-                             "measure d_com from the thesis's surface centroid (6-13) instead of the solid's centre of mass"),
-                   NumberField("min_facet_area_m2", o.min_facet_area_m2, 0.0, 1.0, "m^2",
-                               "minimum facet area, §6.4.4.2 (250 mm^2)"),
-                   NumberField("contact_band_m", o.contact_band_m, 0.0, 1.0, "m",
-                               "largest dist_b - dist_a, §6.4.4.1c (ours: 2 mm)"),
-                   NumberField("grasp_angle_min_rad", o.grasp_angle_min_rad, 0.0, kPi / 2, "rad",
-                               "no-grasp cone about z_w, (6-48)/(6-49) (20 deg)"),
-                   NumberField("error_band_alpha_rad", o.error_band_alpha_rad, 0.0, kPi / 2, "rad",
-                               "start alpha of the modelling-error band, §6.4.4.4 (ours: 55 deg)"),
-                   NumberField("error_band_beta_rad", o.error_band_beta_rad, 0.0, kPi / 2, "rad",
-                               "width beta of the modelling-error band, §6.4.4.4 (ours: 10 deg; 0 disables)"),
-                   NumberField("min_tip_height_m", o.min_tip_height_m, 0.0, 1.0, "m",
-                               "minimum tip-centre height, §6.4.4.6 (5 mm)"),
-                   FlagField("check_table_collision", o.check_table_collision, "table-collision check (6-50 … 6-56)"),
-                   NumberField("approach_distance_m", o.approach_distance_m, 0.0, 1.0, "m",
-                               "d_approach, (6-69) (45 mm)"),
-                   NumberField("laser_bracket_y_m", o.laser_bracket_y_m, -10.0, 10.0, "m",
-                               "tip y_w below which the laser-bracket rule applies, §6.5.1 (-50 mm)"),
-                   NumberField("laser_bracket_theta_z_min_rad", o.laser_bracket_theta_z_min_rad, -kPi, 0.0, "rad",
-                               "lower end of the laser-bracket theta_z window, §6.5.1 (-13 pi/36)"),
-                   IntegerField("max_grasps", o.max_grasps, 1, 1000000, "how many of the best grasps to return"),
-                   NumberField("friction_coefficient", o.friction_coefficient, 0.0, 10.0, "",
-                               "antipodal baseline: jaw friction coefficient mu"),
-                   IntegerField("antipodal_samples", o.antipodal_samples, 1, 10000000,
-                                "antipodal baseline: sampled first contacts"),
-                   IntegerField("antipodal_seed", o.antipodal_seed, 0, 2147483647, "antipodal baseline: sampler seed")}},
+      OptionGroup{
+          "planner",
+          {FlagField("use_surface_centroid", o.use_surface_centroid,
+                     "measure d_com from the thesis's surface centroid (6-13) instead of the solid's centre of mass"),
+           NumberField("min_facet_area_m2", o.min_facet_area_m2, 0.0, 1.0, "m^2",
+                       "minimum facet area, §6.4.4.2 (250 mm^2)"),
+           NumberField("contact_band_m", o.contact_band_m, 0.0, 1.0, "m",
+                       "largest dist_b - dist_a, §6.4.4.1c (ours: 2 mm)"),
+           NumberField("grasp_angle_min_rad", o.grasp_angle_min_rad, 0.0, kPi / 2, "rad",
+                       "no-grasp cone about z_w, (6-48)/(6-49) (20 deg)"),
+           NumberField("error_band_alpha_rad", o.error_band_alpha_rad, 0.0, kPi / 2, "rad",
+                       "start alpha of the modelling-error band, §6.4.4.4 (ours: 55 deg)"),
+           NumberField("error_band_beta_rad", o.error_band_beta_rad, 0.0, kPi / 2, "rad",
+                       "width beta of the modelling-error band, §6.4.4.4 (ours: 10 deg; 0 disables)"),
+           NumberField("min_tip_height_m", o.min_tip_height_m, 0.0, 1.0, "m",
+                       "minimum tip-centre height, §6.4.4.6 (5 mm)"),
+           FlagField("check_table_collision", o.check_table_collision, "table-collision check (6-50 … 6-56)"),
+           NumberField("support_clearance_m", o.support_clearance_m, 0.0, 1.0, "m",
+                       "support collision: gripper clearance from the support (ours: 3 mm)"),
+           FlagField("support_raise_tip", o.support_raise_tip,
+                     "support collision: raise tc back along the approach until the gripper clears"),
+           NumberField("support_min_engagement_m", o.support_min_engagement_m, 0.0, 1.0, "m",
+                       "support collision: contacts at least this far inside the raised jaws (ours: 10 mm)"),
+           NumberField("approach_distance_m", o.approach_distance_m, 0.0, 1.0, "m", "d_approach, (6-69) (45 mm)"),
+           NumberField("laser_bracket_y_m", o.laser_bracket_y_m, -10.0, 10.0, "m",
+                       "tip y_w below which the laser-bracket rule applies, §6.5.1 (-50 mm)"),
+           NumberField("laser_bracket_theta_z_min_rad", o.laser_bracket_theta_z_min_rad, -kPi, 0.0, "rad",
+                       "lower end of the laser-bracket theta_z window, §6.5.1 (-13 pi/36)"),
+           IntegerField("max_grasps", o.max_grasps, 1, 1000000, "how many of the best grasps to return"),
+           NumberField("friction_coefficient", o.friction_coefficient, 0.0, 10.0, "",
+                       "antipodal baseline: jaw friction coefficient mu"),
+           IntegerField("antipodal_samples", o.antipodal_samples, 1, 10000000,
+                        "antipodal baseline: sampled first contacts"),
+           IntegerField("antipodal_seed", o.antipodal_seed, 0, 2147483647, "antipodal baseline: sampler seed")}},
   };
 }
 
@@ -63,6 +73,23 @@ void ValidatePlannerOptions(const PlannerOptions& options) {
     throw InvalidArgumentError(fmt::format(
         "gripper.min_separation_m = {} m must be below gripper.max_separation_m = {} m",
         options.gripper.min_separation_m, options.gripper.max_separation_m));
+  }
+  if (options.support) {
+    const SupportSurface& support = *options.support;
+    if (!std::isfinite(support.plane_z_m)) {
+      throw InvalidArgumentError(fmt::format("support.plane_z_m = {}: must be finite", support.plane_z_m));
+    }
+    for (std::size_t i = 0; i < support.spheres.size(); ++i) {
+      const SupportSphere& s = support.spheres[i];
+      if (!s.centre_W.allFinite()) {
+        throw InvalidArgumentError(fmt::format("support.spheres[{}].centre_W = ({}, {}, {}): must be finite", i,
+                                               s.centre_W.x(), s.centre_W.y(), s.centre_W.z()));
+      }
+      if (!(std::isfinite(s.radius_m) && s.radius_m > 0.0)) {
+        throw InvalidArgumentError(
+            fmt::format("support.spheres[{}].radius_m = {}: must be positive and finite", i, s.radius_m));
+      }
+    }
   }
 }
 

@@ -437,6 +437,8 @@ PhysicsWorld::~PhysicsWorld() = default;
 PhysicsWorld::PhysicsWorld(PhysicsWorld&&) noexcept = default;
 PhysicsWorld& PhysicsWorld::operator=(PhysicsWorld&&) noexcept = default;
 
+const SceneOptions& PhysicsWorld::Scene() const { return impl_->options; }
+
 const std::string& PhysicsWorld::Mjcf() const { return impl_->mjcf; }
 
 double PhysicsWorld::Tilt(const Eigen::Isometry3d& X_WO) const { return impl_->TiltOf(X_WO); }
@@ -587,6 +589,81 @@ std::vector<double> RestingTilts(const SimObject& object, const SceneOptions& sc
   std::vector<double> tilts;
   for (const DropResult& r : RunDrops(object, scene, seed, count, options)) tilts.push_back(r.tilt_rad);
   return tilts;
+}
+
+void ValidateRepeatabilityOptions(const RepeatabilityOptions& o) {
+  if (!(std::isfinite(o.position_stddev_m) && o.position_stddev_m >= 0.0)) {
+    throw InvalidArgumentError(
+        fmt::format("repeatability.position_stddev_m = {}: must be finite and >= 0", o.position_stddev_m));
+  }
+  if (!(std::isfinite(o.rotation_stddev_rad) && o.rotation_stddev_rad >= 0.0)) {
+    throw InvalidArgumentError(
+        fmt::format("repeatability.rotation_stddev_rad = {}: must be finite and >= 0", o.rotation_stddev_rad));
+  }
+}
+
+GraspCommand PerturbGraspCommand(const GraspCommand& command, const RepeatabilityOptions& o, Rng& rng) {
+  ValidateRepeatabilityOptions(o);
+  if (o.position_stddev_m == 0.0 && o.rotation_stddev_rad == 0.0) return command;
+  Eigen::Vector3d dp, dtheta;
+  for (int k = 0; k < 3; ++k) dp[k] = rng.Normal(0.0, o.position_stddev_m);
+  for (int k = 0; k < 3; ++k) dtheta[k] = rng.Normal(0.0, o.rotation_stddev_rad);
+  Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  const double angle = dtheta.norm();
+  if (angle > 0.0) delta.linear() = Eigen::AngleAxisd(angle, dtheta / angle).toRotationMatrix();
+  delta.translation() = dp;
+  GraspCommand out;
+  out.X_WG = command.X_WG * delta;
+  out.approach_point_W = out.X_WG * (command.X_WG.inverse() * command.approach_point_W);
+  return out;
+}
+
+namespace {
+
+double Percentile(const std::vector<double>& sorted, double q) {
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(pos));
+  if (i + 1 >= sorted.size()) return sorted.back();
+  return sorted[i] + (pos - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
+}
+
+}  // namespace
+
+TiltDistribution SummarizeTilts(const std::vector<DropResult>& drops, double tilted_threshold_rad, double bin_width_rad,
+                                int bins) {
+  if (!(tilted_threshold_rad >= 0.0 && std::isfinite(tilted_threshold_rad))) {
+    throw InvalidArgumentError(fmt::format("tilted_threshold_rad = {}: must be finite and >= 0", tilted_threshold_rad));
+  }
+  if (!(bin_width_rad > 0.0 && std::isfinite(bin_width_rad))) {
+    throw InvalidArgumentError(fmt::format("bin_width_rad = {}: must be positive and finite", bin_width_rad));
+  }
+  if (bins < 1) throw InvalidArgumentError(fmt::format("bins = {}: must be >= 1", bins));
+  TiltDistribution d;
+  d.tilted_threshold_rad = tilted_threshold_rad;
+  d.bin_width_rad = bin_width_rad;
+  d.counts.assign(static_cast<std::size_t>(bins), 0);
+  d.drops = static_cast<int>(drops.size());
+  if (drops.empty()) return d;
+  std::vector<double> tilts;
+  double sum = 0.0;
+  for (const DropResult& r : drops) {
+    d.settled += r.settled ? 1 : 0;
+    d.tilted += r.tilt_rad > tilted_threshold_rad ? 1 : 0;
+    tilts.push_back(r.tilt_rad);
+    sum += r.tilt_rad;
+    const int bin = std::min(bins - 1, static_cast<int>(std::floor(std::max(0.0, r.tilt_rad) / bin_width_rad)));
+    ++d.counts[static_cast<std::size_t>(bin)];
+  }
+  std::sort(tilts.begin(), tilts.end());
+  d.min_rad = tilts.front();
+  d.p10_rad = Percentile(tilts, 0.10);
+  d.p25_rad = Percentile(tilts, 0.25);
+  d.median_rad = Percentile(tilts, 0.50);
+  d.p75_rad = Percentile(tilts, 0.75);
+  d.p90_rad = Percentile(tilts, 0.90);
+  d.max_rad = tilts.back();
+  d.mean_rad = sum / static_cast<double>(tilts.size());
+  return d;
 }
 
 }  // namespace grasp

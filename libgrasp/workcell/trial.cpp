@@ -24,6 +24,25 @@ void ValidateTrialOptions(const TrialOptions& options) {
   if (options.max_tumbles < 0) {
     throw InvalidArgumentError(fmt::format("max_tumbles = {}; must be >= 0", options.max_tumbles));
   }
+  ValidateRepeatabilityOptions(options.repeatability);
+}
+
+/// §6.4.5's hull-input filter measured from the support: the points (and
+/// their normals) at least min_height_m above the support's local height.
+PointCloud AboveSupport(const PointCloud& cloud_W, const SupportSurface& support, double min_height_m) {
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < cloud_W.points.cols(); ++i) {
+    const Eigen::Vector3d p = cloud_W.points.col(i);
+    if (!(p.z() - SupportHeightAt(support, p.head<2>()) < min_height_m)) kept.push_back(i);
+  }
+  PointCloud out;
+  out.points.resize(3, static_cast<Eigen::Index>(kept.size()));
+  if (cloud_W.has_normals()) out.normals.resize(3, static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    out.points.col(static_cast<Eigen::Index>(k)) = cloud_W.points.col(kept[k]);
+    if (cloud_W.has_normals()) out.normals.col(static_cast<Eigen::Index>(k)) = cloud_W.normals.col(kept[k]);
+  }
+  return out;
 }
 
 /// The normals of the cloud points the hull keeps (z >= min_point_height_m,
@@ -43,14 +62,23 @@ Eigen::Matrix3Xd HullNormals(const PointCloud& cloud_W, const ConvexHull& hull, 
   return normals;
 }
 
-/// The constraint that removed the most candidates (first in Constraint order on ties).
+/// Why a pose has no grasp: the pose constraint (grasp angle … support
+/// collision) that removed the most candidates when any candidate passed the
+/// object's own constraints — those are the ones that decided it — else the
+/// object constraint that removed the most (first in Constraint order on ties).
 std::string DominantConstraint(const PlanResult& plan) {
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < kConstraintCount; ++i) {
-    if (plan.rejected[i] > plan.rejected[best]) best = i;
-  }
-  if (plan.rejected[best] == 0) return "no_candidates";
-  return ConstraintName(static_cast<Constraint>(best));
+  auto best_of = [&plan](bool object) {
+    std::optional<std::size_t> best;
+    for (std::size_t i = 0; i < kConstraintCount; ++i) {
+      if (IsObjectConstraint(static_cast<Constraint>(i)) != object || plan.rejected[i] == 0) continue;
+      if (!best || plan.rejected[i] > plan.rejected[*best]) best = i;
+    }
+    return best;
+  };
+  std::optional<std::size_t> best = best_of(false);
+  if (!best) best = best_of(true);
+  if (!best) return "no_candidates";
+  return ConstraintName(static_cast<Constraint>(*best));
 }
 
 }  // namespace
@@ -75,12 +103,26 @@ SimSurface SimSurfaceFromName(const std::string& name) {
   throw InvalidArgumentError(fmt::format("surface '{}' is unknown; expected playfield or flat", name));
 }
 
+SupportSurface SupportSurfaceOf(const SceneOptions& scene) {
+  SupportSurface support;
+  support.plane_z_m = 0.0;
+  if (scene.surface != SimSurface::kPlayfield) return support;
+  for (const PlayfieldBump& bump : MakePlayfieldBumps(scene.playfield)) {
+    support.spheres.push_back({bump.centre_W, bump.radius_m});
+  }
+  return support;
+}
+
 OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                                  const TrialOptions& options) {
   Rng rng(seed);
   OracleObservation observation;
   observation.drop = world.Drop(rng, options.drop);
   observation.cloud_W = OracleCloud(object, observation.drop.X_WO, options.cloud, rng);
+  if (options.planner_knows_support) {
+    observation.cloud_W =
+        AboveSupport(observation.cloud_W, SupportSurfaceOf(world.Scene()), options.hull.min_point_height_m);
+  }
   return observation;
 }
 
@@ -94,8 +136,12 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
   TrialRecord record;
   record.seed = seed;
   record.object = object.name;
+  record.surface = world.Scene().surface;
   record.planner = options.planner;
+  record.repeatability = options.repeatability;
   record.attempts = 0;
+  if (options.planner_knows_support) planner_options.support = SupportSurfaceOf(world.Scene());
+  record.planner_support = planner_options.support.has_value();
 
   Rng rng(seed);
   PlanResult plan;
@@ -106,7 +152,10 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
     record.timing.drop_s += SecondsSince(t);
 
     t = Clock::now();
-    const PointCloud cloud_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
+    PointCloud cloud_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
+    if (planner_options.support) {
+      cloud_W = AboveSupport(cloud_W, *planner_options.support, options.hull.min_point_height_m);
+    }
     record.timing.cloud_s += SecondsSince(t);
     record.cloud_points = cloud_W.size();
 
@@ -150,8 +199,10 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
   for (std::size_t i = 1; i < plan.grasps.size() && static_cast<int>(i) <= options.max_alternatives; ++i) {
     record.alternatives.push_back(plan.grasps[i]);
   }
+  const GraspCommand command =
+      PerturbGraspCommand({record.grasp->pose.X_WG, record.grasp->pose.approach_point}, options.repeatability, rng);
+  record.X_WG_executed = command.X_WG;
   const auto t = Clock::now();
-  const GraspCommand command{record.grasp->pose.X_WG, record.grasp->pose.approach_point};
   record.execution = world.ExecuteGrasp(record.drop.X_WO, command, options.execution);
   record.timing.execute_s = SecondsSince(t);
   record.held = record.execution->held;

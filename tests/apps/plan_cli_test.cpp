@@ -68,7 +68,7 @@ TEST(PlanCli, PrintsTheDocumentedJson) {
     }
   }
   for (const char* key : {"facet_area", "too_narrow", "too_wide", "contact_band", "outside_facet", "grasp_angle",
-                          "modelling_error_band", "table_collision", "tip_height"}) {
+                          "modelling_error_band", "table_collision", "tip_height", "support_collision"}) {
     EXPECT_TRUE(j["rejected"].contains(key)) << key;
   }
   for (const char* key : {"points_in", "points_used", "vertices", "facets", "area_m2", "volume_m3", "com",

@@ -5,4 +5,5 @@ grasp_add_test(NAME test_planner
     integration_test.cpp
     planner_test.cpp
     pose_test.cpp
+    support_test.cpp
   LIBS grasp::planner grasp::hull grasp::core)

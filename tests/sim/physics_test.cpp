@@ -20,8 +20,10 @@ constexpr double kFlatTiltTol = 1.0 * kDeg;
 constexpr double kRestHeightTol = 0.001;
 // "Tilted" on the playfield: more than 5° from any resting face.
 constexpr double kTiltedThreshold = 5.0 * kDeg;
-// At least this share of playfield drops end tilted (measured: 46 of 50 blocks).
-constexpr double kMinTiltedShare = 0.75;
+// "Most" playfield drops end tilted: more than half (measured on the 6–16 mm
+// playfield: 131 of 200 blocks, 66 %; a 12-drop sample of that rate falls
+// below a half with probability ~7 %; the seeded sample below has 11 of 12).
+constexpr double kMinTiltedShare = 0.5;
 // A 26 N grip may let the object move in the gripper by at most 1 mm / 1°
 // from the end of closing to the end of the hold (measured: ~0.1 mm).
 constexpr double kMaxSlip = 0.001;
@@ -218,6 +220,87 @@ TEST(Options, PlayfieldIsInTheModelOnlyWhenAsked) {
   EXPECT_NE(PhysicsWorld(block, SceneOptions{}).Mjcf().find("bump_0"), std::string::npos);
   EXPECT_EQ(PhysicsWorld(block, FlatTable()).Mjcf().find("bump_0"), std::string::npos);
   EXPECT_NE(PhysicsWorld(block, FlatTable()).Mjcf().find("black_cloth"), std::string::npos);
+}
+
+TEST(Repeatability, SameSeedSamePerturbationAndTheRequestedSpread) {
+  GraspCommand command;
+  command.X_WG.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  command.X_WG.translation() = Eigen::Vector3d(-0.55, 0.02, 0.03);
+  command.approach_point_W = command.X_WG * Eigen::Vector3d(0, 0, -0.045);
+  const RepeatabilityOptions options{0.001, 0.01};
+  Rng a(9), b(9);
+  const GraspCommand pa = PerturbGraspCommand(command, options, a);
+  const GraspCommand pb = PerturbGraspCommand(command, options, b);
+  EXPECT_TRUE(pa.X_WG.matrix() == pb.X_WG.matrix());
+  EXPECT_TRUE(pa.approach_point_W == pb.approach_point_W);
+  EXPECT_FALSE(pa.X_WG.matrix() == command.X_WG.matrix());
+  // The approach point moves rigidly with the tip frame.
+  EXPECT_NEAR((pa.X_WG.inverse() * pa.approach_point_W - Eigen::Vector3d(0, 0, -0.045)).norm(), 0.0, 1e-12);
+
+  // Sample standard deviations of 4000 draws per axis: within 5 % of the
+  // requested ones (the standard error of a sample deviation is σ/sqrt(2n),
+  // 1.1 %, so 5 % is more than 4 standard errors).
+  constexpr int kDraws = 4000;
+  constexpr double kSpreadTol = 0.05;
+  Rng rng(2026);
+  Eigen::Array3d sum_p2 = Eigen::Array3d::Zero(), sum_r2 = Eigen::Array3d::Zero();
+  for (int i = 0; i < kDraws; ++i) {
+    const GraspCommand p = PerturbGraspCommand(command, options, rng);
+    const Eigen::Isometry3d delta = command.X_WG.inverse() * p.X_WG;
+    const Eigen::AngleAxisd aa(delta.linear());
+    sum_p2 += delta.translation().array().square();
+    sum_r2 += (aa.angle() * aa.axis()).array().square();
+  }
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(std::sqrt(sum_p2[k] / kDraws), options.position_stddev_m, kSpreadTol * options.position_stddev_m);
+    EXPECT_NEAR(std::sqrt(sum_r2[k] / kDraws), options.rotation_stddev_rad, kSpreadTol * options.rotation_stddev_rad);
+  }
+}
+
+TEST(Repeatability, ZeroDrawsNothingAndBadValuesNameTheField) {
+  GraspCommand command;
+  command.approach_point_W = Eigen::Vector3d(0, 0, 0.05);
+  Rng rng(3), untouched(3);
+  const GraspCommand same = PerturbGraspCommand(command, {0.0, 0.0}, rng);
+  EXPECT_TRUE(same.X_WG.matrix() == command.X_WG.matrix());
+  EXPECT_EQ(rng.Uniform01(), untouched.Uniform01());  // no draw was made
+  // The defaults are the thesis's sizes (Tables 9-2, 9-3 in quadrature).
+  EXPECT_NEAR(RepeatabilityOptions{}.position_stddev_m, std::sqrt(0.318 * 0.318 - 0.167 * 0.167) * 1e-3, 1e-5);
+  EXPECT_NEAR(RepeatabilityOptions{}.rotation_stddev_rad, std::sqrt(0.008 * 0.008 - 0.004 * 0.004), 1e-4);
+  try {
+    PerturbGraspCommand(command, {-1e-3, 0.0}, rng);
+    FAIL() << "accepted a negative deviation";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("repeatability.position_stddev_m"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(PerturbGraspCommand(command, {0.0, NAN}, rng), InvalidArgumentError);
+}
+
+TEST(Tilts, SummaryCountsPercentilesAndHistogram) {
+  std::vector<DropResult> drops(5);
+  const double tilts[] = {0.0, 2.0, 10.0, 20.0, 60.0};
+  for (int i = 0; i < 5; ++i) {
+    drops[static_cast<std::size_t>(i)].tilt_rad = tilts[i] * kDeg;
+    drops[static_cast<std::size_t>(i)].settled = i != 4;
+  }
+  const TiltDistribution d = SummarizeTilts(drops);
+  EXPECT_EQ(d.drops, 5);
+  EXPECT_EQ(d.settled, 4);
+  EXPECT_EQ(d.tilted, 3);  // > 5°
+  EXPECT_NEAR(d.min_rad, 0.0, 1e-12);
+  EXPECT_NEAR(d.median_rad, 10.0 * kDeg, 1e-12);
+  EXPECT_NEAR(d.p25_rad, 2.0 * kDeg, 1e-12);
+  EXPECT_NEAR(d.p90_rad, (20.0 + 0.6 * 40.0) * kDeg, 1e-12);  // between the 4th and 5th order statistics
+  EXPECT_NEAR(d.max_rad, 60.0 * kDeg, 1e-12);
+  EXPECT_NEAR(d.mean_rad, 18.4 * kDeg, 1e-12);
+  ASSERT_EQ(d.counts.size(), 10u);
+  EXPECT_EQ(d.counts[0], 2);  // 0° and 2°
+  EXPECT_EQ(d.counts[2], 1);  // 10°
+  EXPECT_EQ(d.counts[4], 1);  // 20°
+  EXPECT_EQ(d.counts[9], 1);  // 60°: the last bin takes everything above
+  EXPECT_EQ(SummarizeTilts({}).drops, 0);
+  EXPECT_THROW(SummarizeTilts(drops, 0.1, 0.0), InvalidArgumentError);
+  EXPECT_THROW(SummarizeTilts(drops, 0.1, 0.1, 0), InvalidArgumentError);
 }
 
 }  // namespace

@@ -154,6 +154,84 @@ TEST(OracleTrial, BadOptionsNameTheField) {
   EXPECT_EQ(SimSurfaceFromName(SimSurfaceName(SimSurface::kFlatTable)), SimSurface::kFlatTable);
 }
 
+// Block seeds whose naive plan (table plane only) sends a jaw onto a bump
+// and whose support-aware plan is held (found in the 100-seed run of
+// docs/results.md; Release ~0.4 s per trial, ~10x under ASan).
+constexpr std::uint64_t kBumpSeeds[] = {1, 2};
+
+TEST(OracleTrial, KnowingThePlayfieldAvoidsTheBumps) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  PhysicsWorld world(block, SceneOptions{});
+  TrialOptions naive;
+  naive.planner_knows_support = false;
+  for (const std::uint64_t seed : kBumpSeeds) {
+    const TrialRecord blind = RunOracleTrial(world, block, seed, naive);
+    EXPECT_FALSE(blind.planner_support);
+    EXPECT_EQ(blind.status, TrialStatus::kOk) << blind.plan_summary;
+    EXPECT_EQ(blind.reason, "jaw_hit_table") << "seed " << seed;
+    ASSERT_TRUE(blind.execution.has_value());
+    bool bump = false;
+    for (const auto& c : blind.execution->contacts) bump = bump || c.surface_geom.rfind("bump_", 0) == 0;
+    EXPECT_TRUE(bump) << "seed " << seed << ": the jaw should have hit a bump";
+
+    const TrialRecord aware = RunOracleTrial(world, block, seed);  // default: the planner knows the playfield
+    EXPECT_TRUE(aware.planner_support);
+    EXPECT_EQ(aware.surface, SimSurface::kPlayfield);
+    EXPECT_TRUE(aware.held) << "seed " << seed << ": " << aware.reason << ", " << aware.plan_summary;
+    ASSERT_TRUE(aware.grasp.has_value());
+    EXPECT_GT(aware.grasp->candidate.support_raise_m, 0.0) << "seed " << seed;
+    // The same drop: only the planner's knowledge differs.
+    EXPECT_TRUE(aware.drop.X_WO.matrix() == blind.drop.X_WO.matrix());
+  }
+}
+
+TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  PhysicsWorld world(block, FlatScene());
+  TrialOptions options;
+  options.execution.hold_time_s = 0.0;  // the command is what matters here
+  const TrialRecord a = RunOracleTrial(world, block, 3, options);
+  const TrialRecord b = RunOracleTrial(world, block, 3, options);
+  ASSERT_TRUE(a.grasp && a.X_WG_executed && b.X_WG_executed);
+  EXPECT_TRUE(a.planner_support);  // the table plane, with the support collision's clearance
+  // The same draws give the same error δ = X_WG⁻¹ X_WG_executed. (Compared to
+  // rounding, not bit for bit: the hull's output can differ in the last bit
+  // with the process's allocation history, see docs/results.md.)
+  const Eigen::Isometry3d delta = a.grasp->pose.X_WG.inverse() * *a.X_WG_executed;
+  const Eigen::Isometry3d delta_b = b.grasp->pose.X_WG.inverse() * *b.X_WG_executed;
+  EXPECT_LT((delta.matrix() - delta_b.matrix()).norm(), 1e-12);
+  // Within 6 σ of the thesis sizes (a 6σ miss on one of 6 axes: p < 1e-8).
+  EXPECT_GT(delta.translation().norm(), 0.0);
+  EXPECT_LT(delta.translation().norm(), 6.0 * std::sqrt(3.0) * options.repeatability.position_stddev_m);
+  EXPECT_LT(Eigen::AngleAxisd(delta.linear()).angle(),
+            6.0 * std::sqrt(3.0) * options.repeatability.rotation_stddev_rad);
+  options.repeatability = {0.0, 0.0};
+  const TrialRecord exact = RunOracleTrial(world, block, 3, options);
+  ASSERT_TRUE(exact.X_WG_executed.has_value());
+  EXPECT_TRUE(exact.X_WG_executed->matrix() == exact.grasp->pose.X_WG.matrix());
+  options.repeatability.rotation_stddev_rad = -1.0;
+  try {
+    RunOracleTrial(world, block, 3, options);
+    FAIL() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("repeatability.rotation_stddev_rad"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OracleTrial, PlayfieldSupportIsTheBumps) {
+  const std::optional<SupportSurface> support = SupportSurfaceOf(SceneOptions{});
+  const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(PlayfieldOptions{});
+  ASSERT_EQ(support->spheres.size(), bumps.size());
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(-0.545, 0.0), Eigen::Vector2d(-0.53, 0.013)}) {
+    EXPECT_EQ(SupportHeightAt(*support, p), SupportHeightAt(bumps, p));
+  }
+  EXPECT_EQ(support->plane_z_m, 0.0);
+  SceneOptions flat;
+  flat.surface = SimSurface::kFlatTable;
+  EXPECT_TRUE(SupportSurfaceOf(flat).spheres.empty());
+  EXPECT_EQ(SupportSurfaceOf(flat).plane_z_m, 0.0);
+}
+
 TEST(TrialSummary, CountsOutcomesAndReasons) {
   TrialSummary summary;
   TrialRecord held;

@@ -36,6 +36,43 @@ TEST(SimCli, DropPrintsThePose) {
   EXPECT_EQ(again.out, r.out);
 }
 
+TEST(SimCli, TiltsSummariseTheRestingTilts) {
+  const auto r = RunCli({"sim", "tilts", "--object", "block", "--seeds", "1..3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["drops"], 3);
+  ASSERT_EQ(j["tilts_rad"].size(), 3u);
+  int binned = 0;
+  for (const auto& c : j["histogram"]["counts"]) binned += c.get<int>();
+  EXPECT_EQ(binned, 3);
+  for (const char* key : {"min", "p10", "p25", "median", "p75", "p90", "max", "mean"}) {
+    EXPECT_TRUE(j["tilt_rad"].contains(key)) << key;
+  }
+  // The same drop as `sim drop --seed 2`.
+  const auto drop = nlohmann::json::parse(RunCli({"sim", "drop", "--object", "block", "--seed", "2"}).out);
+  EXPECT_EQ(j["tilts_rad"][1], drop["tilt_rad"]);
+  const auto bad = RunCli({"sim", "tilts", "--object", "block", "--seeds", "1", "--bump-height-max-m", "0.5"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("playfield.bump_height"), std::string::npos) << bad.err;
+}
+
+TEST(SimCli, TrialRecordsSupportAndRepeatability) {
+  const auto dir = ScratchDir();
+  const auto out = (dir / "naive.jsonl").string();
+  const auto r = RunCli({"sim", "trial", "--object", "block", "--seeds", "1", "--planner-support", "off",
+                         "--repeatability", "off", "--output", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(Lines(ReadFile(out)).at(0));
+  EXPECT_FALSE(j["planner_support"].get<bool>());
+  EXPECT_EQ(j["repeatability"]["position_stddev_m"], 0.0);
+  EXPECT_EQ(j["X_WG_executed"], j["grasp"]["X_WG"]);  // a perfect robot executes the plan
+  EXPECT_EQ(j["grasp"]["support_raise_m"], 0.0);
+  EXPECT_TRUE(j["plan"]["rejected"].contains("support_collision"));
+  const auto bad = RunCli({"sim", "trial", "--object", "block", "--seeds", "1", "--position-stddev-m", "-1"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--position-stddev-m"), std::string::npos) << bad.err;
+}
+
 TEST(SimCli, CloudWritesTheSurfaceAboveTheTable) {
   const auto dir = ScratchDir();
   const auto out = (dir / "cloud.ply").string();

@@ -15,7 +15,10 @@
 //  3. the reductions of §6.4.4 — the object's own constraints (facet area, jaw
 //     separation, contact band, interior test) and those of the current pose
 //     (grasp-angle window (6-48, 6-49), modelling-error band, table collision
-//     (6-50 … 6-56), tip height);
+//     (6-50 … 6-56), tip height) and, when PlannerOptions::support describes
+//     obstacles under the object, the support collision of the gripper's jaw
+//     plates and housing swept along the approach (ours, docs/planner.md),
+//     which may raise tc back along the approach until they clear;
 //  4. selection of the best grip_val (6-57), or, when nothing survives, the
 //     reasons counted per constraint (§6.4.6) — an outcome, not an exception;
 //  5. execution geometry (§6.5): approach vector (6-58 … 6-63), gripper angles
@@ -50,17 +53,19 @@ namespace grasp {
 /// belong to the object (they do not change when it is moved), the rest to its
 /// pose on the table.
 enum class Constraint {
-  kFacetArea,          ///< "facet_area": A_f below min_facet_area_m2 (§6.4.4.2)
-  kTooNarrow,          ///< "too_narrow": dist_a below min_separation_m (§6.4.4.1a)
-  kTooWide,            ///< "too_wide": dist_a, or dist_b less the contact band, above max_separation_m (§6.4.4.1b, c)
-  kContactBand,        ///< "contact_band": dist_b − dist_a above contact_band_m (§6.4.4.1c, Figure 6-34)
-  kOutsideFacet,       ///< "outside_facet": p_facet not inside the facet (6-32 … 6-38)
-  kGraspAngle,         ///< "grasp_angle": normal inside the no-grasp cone about z_w (6-48, 6-49)
-  kModellingErrorBand, ///< "modelling_error_band": α < γ < α + β (§6.4.4.4)
-  kTableCollision,     ///< "table_collision": z_tc − d1 sin θ ≤ 0 (6-50 … 6-56)
-  kTipHeight,          ///< "tip_height": z_tc below min_tip_height_m (§6.4.4.6)
+  kFacetArea,           ///< "facet_area": A_f below min_facet_area_m2 (§6.4.4.2)
+  kTooNarrow,           ///< "too_narrow": dist_a below min_separation_m (§6.4.4.1a)
+  kTooWide,             ///< "too_wide": dist_a, or dist_b less the contact band, above max_separation_m (§6.4.4.1b, c)
+  kContactBand,         ///< "contact_band": dist_b − dist_a above contact_band_m (§6.4.4.1c, Figure 6-34)
+  kOutsideFacet,        ///< "outside_facet": p_facet not inside the facet (6-32 … 6-38)
+  kGraspAngle,          ///< "grasp_angle": normal inside the no-grasp cone about z_w (6-48, 6-49)
+  kModellingErrorBand,  ///< "modelling_error_band": α < γ < α + β (§6.4.4.4)
+  kTableCollision,      ///< "table_collision": z_tc − d1 sin θ ≤ 0 (6-50 … 6-56)
+  kTipHeight,           ///< "tip_height": z_tc below min_tip_height_m (§6.4.4.6)
+  kSupportCollision,    ///< "support_collision": jaws or housing, swept along the approach, within
+                        ///< support_clearance_m of PlannerOptions::support (ours; only with a support)
 };
-inline constexpr std::size_t kConstraintCount = 9;
+inline constexpr std::size_t kConstraintCount = 10;
 /// The snake_case name used in JSON output and docs.
 const char* ConstraintName(Constraint constraint);
 /// True for the constraints that belong to the object, not its pose.
@@ -87,7 +92,10 @@ struct GraspCandidate {
   double dist_centre_m = 0.0;         ///< (6-42) [m]
   GripTerms terms;
   double grip_val = 0.0;              ///< (6-43); for antipodal grasps, its own quality
-  Eigen::Vector3d tip_centre = Eigen::Vector3d::Zero();  ///< tc (6-44 … 6-47) [m]
+  Eigen::Vector3d tip_centre = Eigen::Vector3d::Zero();  ///< tc (6-44 … 6-47), raised by support_raise_m [m]
+  /// How far tc was moved back along the approach (−a) from (6-47) so that the
+  /// gripper clears PlannerOptions::support; 0 without a support. [m]
+  double support_raise_m = 0.0;
   int class_id = -1;                  ///< index into PlanResult::classes, -1 if none
 };
 

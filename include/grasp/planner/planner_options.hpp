@@ -7,8 +7,11 @@
 // the thesis gives no number (minimum separation, finger width, contact-band
 // threshold, modelling-error band, the grip_val weights) the default is ours
 // and docs/planner.md says why. Every field is in SI units.
+#include <Eigen/Core>
 #include <numbers>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "grasp/core/options.hpp"
 
@@ -31,6 +34,28 @@ struct GripperOptions {
   double jaw_width_m = 0.102;
   /// Closing force (§3.1: ~26 N at 40 psi). Used by simulators, not by the planner. [N]
   double grip_force_n = 26.0;
+  /// Height of the gripper body above the jaws, along −z_G, as wide as the
+  /// open jaws (not in the thesis; 50 mm, the simulated hand). Used only by
+  /// the support-collision check. [m]
+  double housing_height_m = 0.050;
+};
+
+/// One spherical obstacle of a support surface (a playfield bump), in w.
+struct SupportSphere {
+  Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();  ///< [m]
+  double radius_m = 0.0;                               ///< [m]
+};
+
+/// What the object rests on when that is more than the table plane z_w = 0:
+/// a horizontal plane at plane_z_m (the table, or a raised playfield top —
+/// the thesis's "height of the playfield, stored as a variable", §6.4.6) and
+/// spherical obstacles standing on it (§3.1, Figure 3-2). Scene data, not a
+/// tunable: it has no YAML form. The upper surface is the highest of the
+/// plane and the spheres' upper caps (SupportHeightAt).
+struct SupportSurface {
+  /// Height of the support plane. [m]
+  double plane_z_m = 0.0;
+  std::vector<SupportSphere> spheres;
 };
 
 /// Weights of the grasp quality metric grip_val (6-43). §6.3.3 asks that it be
@@ -81,6 +106,26 @@ struct PlannerOptions {
   /// Table-collision check (6-50 … 6-56) on or off.
   bool check_table_collision = true;
 
+  /// The support surface under the object. Empty (the default): the table
+  /// plane z_w = 0 of the thesis, and the planner behaves exactly as the
+  /// thesis's. Given: the table collision (6-50 … 6-56) and the tip height
+  /// (§6.4.4.6) use the local support height, and the support-collision
+  /// constraint checks the jaw plates and the housing, swept along the
+  /// approach, against it (docs/planner.md).
+  std::optional<SupportSurface> support;
+  /// Support collision: the gripper volume must stay this far from the
+  /// support (ours: 3 mm, ten times the thesis robot's repeatability,
+  /// docs/sim.md). [m]
+  double support_clearance_m = 0.003;
+  /// Support collision: when the gripper at the tip centre tc (6-47) would
+  /// come within the clearance, raise tc back along the approach by the
+  /// smallest amount that clears (true), or reject the candidate (false).
+  bool support_raise_tip = true;
+  /// Support collision: a raised tc must leave both contact points (p_facet,
+  /// p_opposite) at least this far inside the jaw plates from their tips
+  /// (ours: 10 mm of the 60 mm jaw depth). [m]
+  double support_min_engagement_m = 0.010;
+
   /// Distance of the approach point from the tip centre, d_approach (6-69: 45 mm). [m]
   double approach_distance_m = 0.045;
   /// Laser-bracket rule (§6.5.1, Figures 6-50/6-51): when the tip centre's y_w
@@ -106,7 +151,13 @@ struct PlannerOptions {
 std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& options);
 
 /// Throws InvalidArgumentError naming the first out-of-range field, or a
-/// combination that cannot work (min_separation_m >= max_separation_m).
+/// combination that cannot work (min_separation_m >= max_separation_m), or a
+/// support with a non-finite plane or sphere or a radius that is not positive
+/// ("support.spheres[3].radius_m = …").
 void ValidatePlannerOptions(const PlannerOptions& options);
+
+/// Height of the support's upper surface above (x_w, y_w): the plane or the
+/// highest sphere cap covering the point. [m]
+double SupportHeightAt(const SupportSurface& support, const Eigen::Vector2d& p_W);
 
 }  // namespace grasp

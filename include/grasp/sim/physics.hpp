@@ -14,7 +14,7 @@
 //
 // Playfield (§3.1: "obstacles" that stop objects resting flat): a square grid
 // (pitch 40 mm) of spherical bumps of radius 15 mm sunk into the table, each
-// protruding a different height (6 … 22 mm, drawn once from a fixed layout
+// protruding a different height (6 … 16 mm, drawn once from a fixed layout
 // seed) with ±5 mm jitter of position. The gaps (≈14 mm) are narrower than any
 // thesis object, so an object rests on three or more bumps of unequal height:
 // tilted. The flat-table variant has no bumps.
@@ -43,6 +43,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -147,6 +148,31 @@ struct GraspCommand {
   Eigen::Vector3d approach_point_W = Eigen::Vector3d::Zero();  ///< [m]
 };
 
+/// Robot repeatability (thesis §9.2): a seeded random rigid error of the
+/// executed tip frame. The defaults are the thesis's measured sizes, the
+/// standard deviations of the robot repeatability test (Table 9-3) less those
+/// of the stationary test (Table 9-2, the pose camera's own noise) in
+/// quadrature, the largest axis of each applied to every axis (docs/sim.md:
+/// Z translation sqrt(0.318² − 0.167²) = 0.27 mm, θx sqrt(0.008² − 0.004²) =
+/// 0.0069 rad). Zero both to switch the noise off.
+struct RepeatabilityOptions {
+  /// Standard deviation of the tip position error along each axis of G. [m]
+  double position_stddev_m = 0.27e-3;
+  /// Standard deviation of the rotation error about each axis of G. [rad]
+  double rotation_stddev_rad = 0.0069;
+};
+
+/// Throws InvalidArgumentError naming the field unless both are finite and >= 0.
+void ValidateRepeatabilityOptions(const RepeatabilityOptions& options);
+
+/// The command the robot actually executes: X_WG' = X_WG · δ with δ a
+/// translation of N(0, position_stddev_m) per axis and a rotation vector of
+/// N(0, rotation_stddev_rad) per axis, both in G, drawn from `rng` in the
+/// order δp_x, δp_y, δp_z, δθ_x, δθ_y, δθ_z; the approach point moves rigidly
+/// with the tip frame (the arm's error at the grasp, not along the path).
+/// With both deviations 0 nothing is drawn and the command is returned as is.
+GraspCommand PerturbGraspCommand(const GraspCommand& command, const RepeatabilityOptions& options, Rng& rng);
+
 /// The execution protocol (docs/sim.md).
 struct ExecutionOptions {
   /// Object at rest before the approach starts (gripper at the approach point). [s]
@@ -234,6 +260,8 @@ class PhysicsWorld {
   double Tilt(const Eigen::Isometry3d& X_WO) const;
   /// The generated MJCF (for inspection and the renderer).
   const std::string& Mjcf() const;
+  /// The scene it was built with (surface, playfield, contact, gripper).
+  const SceneOptions& Scene() const;
 
  private:
   struct Impl;
@@ -246,5 +274,30 @@ std::vector<DropResult> RunDrops(const SimObject& object, const SceneOptions& sc
 /// The tilt_rad of RunDrops. [rad]
 std::vector<double> RestingTilts(const SimObject& object, const SceneOptions& scene, std::uint64_t seed, int count,
                                  const DropOptions& options = {});
+
+/// Distribution of resting tilts (DropResult::tilt_rad) over a set of drops:
+/// the "a dropped block comes to rest tilted most of the time".
+struct TiltDistribution {
+  int drops = 0;
+  int settled = 0;
+  /// Drops with tilt_rad > tilted_threshold_rad: resting more than that from every face.
+  int tilted = 0;
+  double tilted_threshold_rad = 0.0;  ///< [rad]
+  /// Minimum, 10th, 25th, 50th, 75th, 90th percentile and maximum (linear
+  /// interpolation between order statistics); all 0 for no drops. [rad]
+  double min_rad = 0.0, p10_rad = 0.0, p25_rad = 0.0, median_rad = 0.0, p75_rad = 0.0, p90_rad = 0.0, max_rad = 0.0;
+  double mean_rad = 0.0;  ///< [rad]
+  /// Histogram: counts[i] drops with tilt in [i, i + 1) × bin_width_rad (the
+  /// last bin also takes everything above).
+  double bin_width_rad = 0.0;  ///< [rad]
+  std::vector<int> counts;
+};
+
+/// Summarises `drops`. Throws InvalidArgumentError unless tilted_threshold_rad
+/// >= 0, bin_width_rad > 0 and bins >= 1.
+/// Defaults: 5° threshold, 5° bins, 10 bins (0 … 45° and above).
+TiltDistribution SummarizeTilts(const std::vector<DropResult>& drops,
+                                double tilted_threshold_rad = std::numbers::pi / 36.0,
+                                double bin_width_rad = std::numbers::pi / 36.0, int bins = 10);
 
 }  // namespace grasp

@@ -27,9 +27,11 @@ struct PlayfieldOptions {
   double bump_pitch_m = 0.040;
   /// Radius of the spherical bumps. [m]
   double bump_radius_m = 0.015;
-  /// Protrusion above the table, uniform in [min, max] per bump. [m]
+  /// Protrusion above the table, uniform in [min, max] per bump. 6–16 mm:
+  /// most blocks rest tilted (> 5°), and the 25 mm thin L- and T-blocks still
+  /// stand far enough above the bumps for the jaw plates (docs/sim.md). [m]
   double bump_height_min_m = 0.006;
-  double bump_height_max_m = 0.022;
+  double bump_height_max_m = 0.016;
   /// Uniform jitter of each bump's x and y, ±. [m]
   double bump_jitter_m = 0.005;
   /// Seed of the fixed bump layout (heights, jitter).

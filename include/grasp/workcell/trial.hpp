@@ -11,10 +11,18 @@
 //  3. hull with 2 mm facet merging (§6.2), then the thesis planner (§6.4,
 //     §6.5) or the antipodal baseline;
 //  4. execute the best grasp only (the thesis never retries a second class)
-//     with the protocol of docs/sim.md (§3.2 steps 7–8).
+//     with the protocol of docs/sim.md (§3.2 steps 7–8), perturbed by the
+//     robot's repeatability (RepeatabilityOptions, drawn from the same Rng
+//     after the last cloud).
+// The planner is told the support by default (planner_knows_support): the
+// table plane and the playfield's bumps as PlannerOptions::support, and the
+// cloud cut §6.4.5-style 5 mm above the local support instead of above
+// z_w = 0 — the perfect model includes the known playfield, as the thesis's
+// program kept "the height of the playfield, stored as a variable" (§6.4.6).
 // When the planner finds no grasp the trial's status is no_grasp and its
-// reason is the constraint that removed the most candidates (§6.4.6 names
-// the reasons). Tumbling (§6.4.6: re-drop the object and try again) is
+// reason is the pose constraint that removed the most candidates, or, when
+// no candidate passed the object's own constraints, the object constraint
+// that removed the most (§6.4.6 names the reasons). Tumbling (§6.4.6: re-drop the object and try again) is
 // optional: with max_tumbles > 0 a no-grasp pose is followed by up to that
 // many further drops from the same Rng, and `attempts` counts the drops.
 //
@@ -62,6 +70,15 @@ struct TrialOptions {
   int max_alternatives = 2;
   /// Re-drops after a no-grasp pose (§6.4.6 tumbling); 0 = none (default).
   int max_tumbles = 0;
+  /// Give the planner the support (SupportSurfaceOf: the table plane and, on
+  /// the playfield, the bumps) and cut the cloud min_point_height_m above the
+  /// local support (§6.4.5 measured from the playfield). Default true: the
+  /// perfect model knows the playfield. false reproduces the thesis planner,
+  /// which knows only the table plane z_w = 0 and keeps no clearance from it.
+  bool planner_knows_support = true;
+  /// Robot repeatability noise on the executed grasp. Default: the thesis's
+  /// sizes (docs/sim.md); zero both deviations for a perfect robot.
+  RepeatabilityOptions repeatability;
 };
 
 enum class TrialStatus {
@@ -85,6 +102,10 @@ struct TrialRecord {
   std::string object;
   SimSurface surface = SimSurface::kPlayfield;
   TrialPlanner planner = TrialPlanner::kThesis;
+  /// Whether the planner was given the support (planner_knows_support).
+  bool planner_support = false;
+  /// The repeatability noise the execution used.
+  RepeatabilityOptions repeatability;
   /// The last drop (the pose that was planned on).
   DropResult drop;
   /// Drops made: 1 + tumbles.
@@ -94,7 +115,8 @@ struct TrialRecord {
   TrialStatus status = TrialStatus::kNoGrasp;
   bool held = false;
   /// Empty when held; ExecutionOutcomeName of a failed execution; for
-  /// no_grasp the ConstraintName that removed the most candidates.
+  /// no_grasp the ConstraintName that decided it (see the overview), or
+  /// "degenerate_model" when the cloud had no hull.
   std::string reason;
   /// PlanResult::Summary() of the last plan.
   std::string plan_summary;
@@ -105,13 +127,17 @@ struct TrialRecord {
   std::optional<PlannedGrasp> grasp;
   /// Ranks 2 … 1 + max_alternatives of the plan, not executed.
   std::vector<PlannedGrasp> alternatives;
+  /// The tip frame actually commanded (the planned X_WG with the
+  /// repeatability error); empty for no_grasp.
+  std::optional<Eigen::Isometry3d> X_WG_executed;
   /// The execution's result; empty for no_grasp.
   std::optional<ExecutionResult> execution;
   TrialTiming timing;
 };
 
-/// Drop (Rng(seed)) and oracle cloud (the same Rng, next) of one trial:
-/// what RunOracleTrial plans on at its first attempt.
+/// Drop (Rng(seed)) and oracle cloud (the same Rng, next) of one trial —
+/// cut above the playfield's support when planner_knows_support — i.e. what
+/// RunOracleTrial plans on at its first attempt.
 struct OracleObservation {
   DropResult drop;
   PointCloud cloud_W;
@@ -119,11 +145,14 @@ struct OracleObservation {
 OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                                  const TrialOptions& options = {});
 
+/// The support surface of a scene for PlannerOptions::support: the table
+/// plane z_w = 0 and, on the playfield, its bumps as spheres.
+SupportSurface SupportSurfaceOf(const SceneOptions& scene);
+
 /// One trial (see the overview) in `world`, which must have been built from
 /// `object` (reuse one world for many seeds: each Drop starts from a reset
-/// state). The world does not report its surface: record.surface stays
-/// kPlayfield unless the caller sets it. Throws InvalidArgumentError for bad
-/// options (naming the field).
+/// state). record.surface is the world's. Throws InvalidArgumentError for
+/// bad options (naming the field).
 TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                            const TrialOptions& options = {});
 /// The same, building the world from `scene` (and setting record.surface).
