@@ -18,7 +18,11 @@ option(GRASP_BUILD_APPS "Build the grasp command-line tool" ON)
 option(GRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GRASP_BUILD_CAMERA "Build grasp::camera and grasp::hardware (need OpenCV)" ON)
-option(GRASP_BUILD_SIM "Build grasp::sim and grasp::workcell (need MuJoCo)" ON)
+option(GRASP_BUILD_SIM "Build grasp::render, grasp::sim and grasp::workcell (need MuJoCo, Embree and GRASP_BUILD_CAMERA)" ON)
+if(GRASP_BUILD_SIM AND NOT GRASP_BUILD_CAMERA)
+  message(FATAL_ERROR "GRASP_BUILD_SIM=ON needs GRASP_BUILD_CAMERA=ON (the simulated cameras use grasp::camera's Tsai "
+                      "model); turn GRASP_BUILD_SIM off as well")
+endif()
 option(GRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRASP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
