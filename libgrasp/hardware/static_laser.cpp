@@ -11,22 +11,26 @@ StaticLaser::StaticLaser(const StaticLaserOptions& options) : X_FL_(options.X_FL
 
 namespace {
 StaticLaserOptions LaserOptionsFrom(const BackendContext& context) {
-  const BackendParams& params = context.params;
   StaticLaserOptions options;
-  const bool has_xyz = params.Has("xyz_m");
-  const bool has_rpy = params.Has("rpy_rad");
-  if (has_xyz != has_rpy) {
-    throw InvalidArgumentError(fmt::format("{}: give both xyz_m and rpy_rad (the laser frame in the flange) or neither "
-                                           "(eq. 4-4); only {} is given",
-                                           params.Source(), has_xyz ? "xyz_m" : "rpy_rad"));
-  }
-  const Eigen::Vector3d xyz_m = params.Vector3("xyz_m", Eigen::Vector3d::Zero());
-  const Eigen::Vector3d rpy_rad = params.Vector3("rpy_rad", Eigen::Vector3d::Zero());
-  if (has_xyz) options.X_FL = PoseFromXyzRpy(xyz_m, rpy_rad);
-  options.on = params.Flag("on", options.on);
+  options.X_FL = LaserPoseFromParams(context.params, options.X_FL);
+  options.on = context.params.Flag("on", options.on);
   return options;
 }
 }  // namespace
+
+Eigen::Isometry3d LaserPoseFromParams(const BackendParams& params, const Eigen::Isometry3d& default_X_FL) {
+  const bool has_xyz = params.Has("xyz_m");
+  const bool has_rpy = params.Has("rpy_rad");
+  if (has_xyz != has_rpy) {
+    throw InvalidArgumentError(
+        fmt::format("{}: give both xyz_m and rpy_rad (the laser frame in the flange) or neither "
+                    "(eq. 4-4); only {} is given",
+                    params.Source(), has_xyz ? "xyz_m" : "rpy_rad"));
+  }
+  if (!has_xyz) return default_X_FL;
+  return PoseFromXyzRpy(params.Vector3("xyz_m", Eigen::Vector3d::Zero()),
+                        params.Vector3("rpy_rad", Eigen::Vector3d::Zero()));
+}
 
 StaticLaser::StaticLaser(const BackendContext& context) : StaticLaser(LaserOptionsFrom(context)) {}
 

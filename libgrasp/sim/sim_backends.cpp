@@ -8,6 +8,7 @@
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/core/thesis_objects.hpp"
+#include "grasp/hardware/reference_backends.hpp"
 #include "grasp/hardware/thesis_poses.hpp"
 #include "grasp/sim/physics.hpp"
 #include "grasp/sim/render_scene_builder.hpp"
@@ -70,16 +71,7 @@ std::unique_ptr<Camera> MakeSimCamera(const BackendContext& context) {
 std::unique_ptr<Laser> MakeSimLaser(const BackendContext& context) {
   const BackendParams& p = context.params;
   SimLaserOptions options;
-  const bool has_xyz = p.Has("xyz_m"), has_rpy = p.Has("rpy_rad");
-  if (has_xyz != has_rpy) {
-    throw InvalidArgumentError(
-        fmt::format("{}: give both xyz_m and rpy_rad (the laser frame in the flange) or neither "
-                    "(eq. 4-4); only {} is given",
-                    p.Source(), has_xyz ? "xyz_m" : "rpy_rad"));
-  }
-  options.X_FL = has_xyz ? PoseFromXyzRpy(p.Vector3("xyz_m", Eigen::Vector3d::Zero()),
-                                          p.Vector3("rpy_rad", Eigen::Vector3d::Zero()))
-                         : ThesisLaserPose();
+  options.X_FL = LaserPoseFromParams(p, ThesisLaserPose());
   options.jitter_stddev_m = p.Number("jitter_stddev_m", options.jitter_stddev_m, 0.0, 0.1);
   options.jitter_seed = static_cast<std::uint64_t>(p.Integer("jitter_seed", 1, 0, 1 << 30));
   options.sheet.line_width_m = p.Number("line_width_m", options.sheet.line_width_m, 1e-6, 0.1);

@@ -14,10 +14,9 @@
 //                         max_angular_speed_radps, initial_xyz_m [m], initial_rpy_rad [rad]
 //   gripper "kinematic":  min_width_m, max_width_m, speed_mps, max_force_n
 //   laser "static":       xyz_m, rpy_rad (X_FL; both or neither), on
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "grasp/hardware/arm.hpp"
 #include "grasp/hardware/clock.hpp"
@@ -131,6 +130,12 @@ struct StaticLaserOptions {
 };
 
 /// A laser whose plane is fixed to the flange and which switches at once.
+/// X_FL from a laser backend's params `xyz_m` and `rpy_rad` (both or neither;
+/// neither: `default_X_FL`). Throws InvalidArgumentError naming the source if
+/// only one is given or a value is not 3 finite numbers. Shared by the static
+/// and the simulated laser.
+Eigen::Isometry3d LaserPoseFromParams(const BackendParams& params, const Eigen::Isometry3d& default_X_FL);
+
 class StaticLaser final : public Laser {
  public:
   explicit StaticLaser(const StaticLaserOptions& options);
