@@ -58,14 +58,4 @@ std::vector<PlayfieldBump> MakePlayfieldBumps(const PlayfieldOptions& p) {
   return bumps;
 }
 
-double SupportHeightAt(const std::vector<PlayfieldBump>& bumps, const Eigen::Vector2d& p_W) {
-  double z = 0.0;
-  for (const PlayfieldBump& b : bumps) {
-    const double d2 = (p_W - b.centre_W.head<2>()).squaredNorm();
-    const double r2 = b.radius_m * b.radius_m;
-    if (d2 < r2) z = std::max(z, b.centre_W.z() + std::sqrt(r2 - d2));
-  }
-  return z;
-}
-
 }  // namespace grasp

@@ -27,16 +27,6 @@ TEST(Playfield, LayoutIsDeterministicAndCoversTheGrid) {
   EXPECT_NE(MakePlayfieldBumps(other)[0].centre_W, a[0].centre_W);
 }
 
-TEST(Playfield, SupportHeightIsTheHighestSphereTop) {
-  const std::vector<PlayfieldBump> bumps = {{Eigen::Vector3d(0.0, 0.0, -0.005), 0.015},
-                                            {Eigen::Vector3d(0.01, 0.0, 0.0), 0.015}};
-  // Over the second bump's centre: its top at 0.015 (the first: sqrt(0.015² − 0.01²) − 0.005).
-  EXPECT_NEAR(SupportHeightAt(bumps, {0.01, 0.0}), 0.015, 1e-12);
-  EXPECT_NEAR(SupportHeightAt(bumps, {-0.005, 0.0}), std::sqrt(0.015 * 0.015 - 0.005 * 0.005) - 0.005, 1e-12);
-  EXPECT_EQ(SupportHeightAt(bumps, {0.5, 0.5}), 0.0);  // bare table
-  EXPECT_EQ(SupportHeightAt({}, {0.0, 0.0}), 0.0);
-}
-
 TEST(Playfield, BadOptionsNameTheField) {
   PlayfieldOptions options;
   options.bump_height_max_m = 0.05;  // above the sphere's diameter

@@ -9,7 +9,9 @@
 // variant has no bumps.
 //
 //   const std::vector<grasp::PlayfieldBump> bumps = grasp::MakePlayfieldBumps({});
-//   const double z = grasp::SupportHeightAt(bumps, {-0.545, 0.0});   // top of the bumps there
+//
+// The planner sees the same bumps as a SupportSurface (grasp/planner/planner_options.hpp,
+// built by the workcell), whose SupportHeightAt gives the surface's height.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -50,9 +52,5 @@ void ValidatePlayfieldOptions(const PlayfieldOptions& options);
 /// The bumps of a playfield: deterministic for PlayfieldOptions::layout_seed.
 /// Validates the options first.
 std::vector<PlayfieldBump> MakePlayfieldBumps(const PlayfieldOptions& options);
-
-/// Height of the scene's upper surface above the point (x_w, y_w): the table
-/// (0) or the highest bump covering it. [m]
-double SupportHeightAt(const std::vector<PlayfieldBump>& bumps, const Eigen::Vector2d& p_W);
 
 }  // namespace grasp
