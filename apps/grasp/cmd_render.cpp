@@ -126,8 +126,9 @@ int RunRender(const RenderArgs& args) {
   SceneOptions scene = MakeScene(args.object);
   nlohmann::json out = {{"view", args.view}, {"out", args.out}, {"target", args.target}};
   RenderScene render_scene;
-  Eigen::Vector2d centre_W = DropOptions{}.x_min_m * Eigen::Vector2d::UnitX();
-  centre_W.x() = 0.5 * (DropOptions{}.x_min_m + DropOptions{}.x_max_m);  // the drop region's middle, (8-1, 8-2)
+  const DropOptions drop_region;  // (8-1, 8-2): the dot-grid card lies in its middle
+  Eigen::Vector2d centre_W(0.5 * (drop_region.x_min_m + drop_region.x_max_m),
+                           0.5 * (drop_region.y_min_m + drop_region.y_max_m));
   const ViewOptions views;
   if (dot_grid) {
     // §4.4: the pattern lies flat on the bare table (the pose camera's is held at the pose position).
@@ -207,8 +208,10 @@ int RunRender(const RenderArgs& args) {
   if (view.nine) {
     // Figure 5-4: the overhead view and the eight slanted views, each at half size, in a 3 × 3 sheet.
     std::vector<cv::Mat> tiles;
+    nlohmann::json cameras = nlohmann::json::array();
     for (int k = 0; k <= kSlantedViewCount; ++k) {
       camera.SetPoseInWorld(k == 0 ? OverheadCameraPose(centre_W, views) : SlantedCameraPose(k, centre_W, views));
+      cameras.push_back(CameraJson(camera));
       cv::Mat tile;
       cv::resize(ToBgr(render_one(camera, nullptr, RingLight(camera))), tile, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
       tiles.push_back(tile);
@@ -220,7 +223,7 @@ int RunRender(const RenderArgs& args) {
       rows.push_back(row);
     }
     cv::vconcat(rows, picture);
-    out["camera"] = CameraJson(camera);
+    out["cameras"] = cameras;  // overhead, then slanted:1 … 8, in the sheet's reading order
   } else {
     LaserSheet sheet;
     const LaserSheet* laser = nullptr;

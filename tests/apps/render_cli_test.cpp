@@ -75,6 +75,10 @@ TEST(RenderCli, NineViewsMakeFigure54sContactSheet) {
       {"render", "--object", "t_block", "--seed", "2", "--view", "nine", "--out", png.string(), "--samples", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(PngSize(png), std::make_pair(3u * 324u, 3u * 244u));
+  const auto cameras = nlohmann::json::parse(r.out)["cameras"];
+  ASSERT_EQ(cameras.size(), 9u);
+  // The overhead camera is higher (h = 309 mm over the view centre) than the slanted ones (h_c = 267.6 mm).
+  EXPECT_NEAR(cameras[0]["X_WC"][2][3].get<double>() - cameras[1]["X_WC"][2][3].get<double>(), 0.309 - 0.2676, 1e-3);
 }
 
 // Calibration in the loop: a 9 × 7 card of the Figure 4-8 dots 15 mm apart on the bare table seen from slanted
