@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "grasp/core/error.hpp"
@@ -222,8 +223,14 @@ TEST(OracleTrial, PlayfieldSupportIsTheBumps) {
   const std::optional<SupportSurface> support = SupportSurfaceOf(SceneOptions{});
   const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(PlayfieldOptions{});
   ASSERT_EQ(support->spheres.size(), bumps.size());
+  // The planner's height over two points against the bumps' own sphere tops, computed here.
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(-0.545, 0.0), Eigen::Vector2d(-0.53, 0.013)}) {
-    EXPECT_EQ(SupportHeightAt(*support, p), SupportHeightAt(bumps, p));
+    double top = 0.0;
+    for (const PlayfieldBump& b : bumps) {
+      const double d2 = (p - b.centre_W.head<2>()).squaredNorm();
+      if (d2 < b.radius_m * b.radius_m) top = std::max(top, b.centre_W.z() + std::sqrt(b.radius_m * b.radius_m - d2));
+    }
+    EXPECT_NEAR(SupportHeightAt(*support, p), top, 1e-15);
   }
   EXPECT_EQ(support->plane_z_m, 0.0);
   SceneOptions flat;
