@@ -6,22 +6,11 @@
 #include <utility>
 
 #include "grasp/core/error.hpp"
+#include "grasp/hardware/arm.hpp"  // CheckRigidTransform
 
 namespace grasp {
-namespace {
-
-void RequireRigid(const Eigen::Isometry3d& X, const char* what) {
-  const Eigen::Matrix3d R = X.linear();
-  if (!X.matrix().allFinite() || !((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6) ||
-      !(R.determinant() > 0.0)) {
-    throw InvalidArgumentError(fmt::format("{}: not a finite rigid transform", what));
-  }
-}
-
-}  // namespace
-
 SimLaser::SimLaser(SimLaserOptions options) : options_(std::move(options)), jitter_rng_(options_.jitter_seed) {
-  RequireRigid(options_.X_FL, "SimLaserOptions.X_FL");
+  CheckRigidTransform(options_.X_FL, "SimLaserOptions.X_FL");
   ValidateLaserSheet(options_.sheet);
   if (!(options_.jitter_stddev_m >= 0.0 && std::isfinite(options_.jitter_stddev_m))) {
     throw InvalidArgumentError(
@@ -30,12 +19,12 @@ SimLaser::SimLaser(SimLaserOptions options) : options_(std::move(options)), jitt
 }
 
 void SimLaser::SetFlangePose(const Eigen::Isometry3d& X_WF) {
-  RequireRigid(X_WF, "SimLaser flange pose X_WF");
+  CheckRigidTransform(X_WF, "SimLaser flange pose X_WF");
   X_WF_ = X_WF;
 }
 
 void SimLaser::SetPlaneInWorld(const Eigen::Isometry3d& X_WL) {
-  RequireRigid(X_WL, "SimLaser plane pose X_WL");
+  CheckRigidTransform(X_WL, "SimLaser plane pose X_WL");
   X_WF_ = X_WL * options_.X_FL.inverse();
 }
 
@@ -70,7 +59,7 @@ SimCamera::SimCamera(std::shared_ptr<const Renderer> renderer, SimCameraOptions 
 }
 
 void SimCamera::SetPose(const Eigen::Isometry3d& X_WC) {
-  RequireRigid(X_WC, "SimCamera pose X_WC");
+  CheckRigidTransform(X_WC, "SimCamera pose X_WC");
   options_.camera.SetPoseInWorld(X_WC);
 }
 
