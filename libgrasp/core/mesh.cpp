@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <unordered_map>
+#include <utility>
 
 #include "grasp/core/error.hpp"
 #include "grasp/core/point_cloud.hpp"
@@ -152,6 +153,56 @@ MeshEdgeReport AnalyzeEdges(const TriangleMesh& mesh) {
     }
   }
   return report;
+}
+
+TriangleMesh FlipTriangles(TriangleMesh mesh) {
+  for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
+  return mesh;
+}
+
+ClosedSolid RequireClosedSolid(const TriangleMesh& mesh, const std::string& what) {
+  CheckMesh(mesh, what);
+  ClosedSolid out;
+  out.mesh.vertices = mesh.vertices;
+  out.mesh.triangles.reserve(mesh.triangles.size());
+  for (const auto& tri : mesh.triangles) {
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0]) {
+      ++out.removed_degenerate_triangles;
+    } else {
+      out.mesh.triangles.push_back(tri);
+    }
+  }
+  if (out.mesh.triangles.size() < 4) {
+    throw DegenerateInputError(fmt::format("{}: {} triangles; a closed surface needs at least 4", what,
+                                           out.mesh.triangles.size()));
+  }
+  const MeshEdgeReport edges = AnalyzeEdges(out.mesh);
+  if (edges.boundary_edges > 0 || edges.non_manifold_edges > 0) {
+    throw DegenerateInputError(fmt::format(
+        "{}: not a closed, edge-manifold mesh: {} of {} edges are bad ({} on the boundary, used by one triangle; "
+        "{} used by three or more); every edge must be shared by exactly two triangles",
+        what, edges.boundary_edges + edges.non_manifold_edges, edges.edges, edges.boundary_edges,
+        edges.non_manifold_edges));
+  }
+  if (edges.misoriented_edges > 0) {
+    throw DegenerateInputError(fmt::format(
+        "{}: triangles are not consistently oriented: {} of {} edges are used twice in the same direction; every "
+        "edge must be used once in each direction",
+        what, edges.misoriented_edges, edges.edges));
+  }
+  const Eigen::AlignedBox3d box = BoundingBox(out.mesh);
+  const double extent = box.sizes().maxCoeff();
+  const double volume = SignedVolume(out.mesh);
+  if (!(std::abs(volume) >= kMinRelativeSolidVolume * extent * extent * extent && extent > 0.0)) {
+    throw DegenerateInputError(fmt::format(
+        "{}: encloses no volume ({:.3g} m^3 for a largest extent of {:.3g} m; need at least {:g} x extent^3)", what,
+        volume, extent, kMinRelativeSolidVolume));
+  }
+  if (volume < 0.0) {
+    out.mesh = FlipTriangles(std::move(out.mesh));
+    out.flipped = true;
+  }
+  return out;
 }
 
 Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

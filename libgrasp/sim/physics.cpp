@@ -8,6 +8,8 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <mutex>
+#include <string_view>
 #include <tuple>
 #include <utility>
 
@@ -27,6 +29,53 @@ constexpr int kMaxConstraintRows = 1200;
 constexpr int kMaxContacts = 300;
 // Where the gripper waits while an object drops: far above the playfield. [m]
 const Eigen::Vector3d kParkPosition_W(0.0, 0.0, 1.5);
+// Half the side of the table plane of the model (size="2 2 ..."). [m]
+constexpr double kTableHalfSize = 2.0;
+// Poses, grasps and drop regions must lie within this of the world origin:
+// the table is 4 × 4 m, the park position 1.5 m up. [m]
+constexpr double kWorkspaceRadius = 5.0;
+// The longest phase of an execution and the longest settling time. [s]
+constexpr double kMaxPhaseTime = 600.0;
+// An object this far below the table top has gone through it. [m]
+constexpr double kBelowTable = 0.1;
+
+// ---- MuJoCo's warning and error handlers ----
+
+// Text of MuJoCo's latest warning on this thread (cleared at each reset); the
+// warnings that matter are also counted in mjData::warning and checked after
+// every step, so the text is only for the message.
+thread_local std::string t_last_mujoco_warning;
+
+std::string OneLine(std::string_view text) {
+  std::string out;
+  for (const char ch : text) {
+    if (ch == '\n' || ch == '\r' || ch == '\t') {
+      if (!out.empty() && out.back() != ' ') out += ' ';
+    } else {
+      out += ch;
+    }
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  constexpr std::size_t kMaxLength = 300;
+  if (out.size() > kMaxLength) out = out.substr(0, kMaxLength) + "…";
+  return out;
+}
+
+void OnMujocoWarning(const char* message) { t_last_mujoco_warning = OneLine(message != nullptr ? message : ""); }
+
+// MuJoCo calls this instead of printing, logging and exit(1); it must not
+// return. Its own compiler throws C++ exceptions through the engine the same way.
+void OnMujocoError(const char* message) {
+  throw SimulationError(fmt::format("MuJoCo error: {}", OneLine(message != nullptr ? message : "")));
+}
+
+void InstallMujocoHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_warning = OnMujocoWarning;
+    mju_user_error = OnMujocoError;
+  });
+}
 
 struct ModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
@@ -51,32 +100,70 @@ void RequirePositive(double value, const char* field) {
   }
 }
 
-void ValidateScene(const SceneOptions& o) {
-  RequirePositive(o.contact.timestep_s, "contact.timestep_s");
-  RequirePositive(o.contact.solref_timeconst_s, "contact.solref_timeconst_s");
-  RequirePositive(o.contact.solref_dampratio, "contact.solref_dampratio");
-  RequirePositive(o.contact.impratio, "contact.impratio");
-  if (o.contact.noslip_iterations < 0) {
-    throw InvalidArgumentError(fmt::format("contact.noslip_iterations = {}; must be >= 0", o.contact.noslip_iterations));
+// value in [lo, hi] (lo_open: (lo, hi]); NaN and ±Inf fail.
+void RequireRange(double value, double lo, double hi, const char* field, const char* unit, bool lo_open = false) {
+  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
+  if (!ok) {
+    throw InvalidArgumentError(
+        fmt::format("{} = {}; must be in {}{}, {}] {}", field, value, lo_open ? "(" : "[", lo, hi, unit));
   }
-  RequirePositive(o.contact.table_friction, "contact.table_friction");
-  RequirePositive(o.contact.object_friction, "contact.object_friction");
-  RequirePositive(o.contact.jaw_friction, "contact.jaw_friction");
-  RequirePositive(o.contact.jaw_torsional_friction_m, "contact.jaw_torsional_friction_m");
-  RequirePositive(o.gripper.max_opening_m, "gripper.max_opening_m");
-  RequirePositive(o.gripper.jaw_depth_m, "gripper.jaw_depth_m");
-  RequirePositive(o.gripper.jaw_width_m, "gripper.jaw_width_m");
-  RequirePositive(o.gripper.jaw_thickness_m, "gripper.jaw_thickness_m");
-  RequirePositive(o.gripper.grip_force_n, "gripper.grip_force_n");
-  RequirePositive(o.gripper.jaw_gain_n_per_m, "gripper.jaw_gain_n_per_m");
-  RequirePositive(o.gripper.jaw_damping_n_s_per_m, "gripper.jaw_damping_n_s_per_m");
-  RequirePositive(o.gripper.jaw_mass_kg, "gripper.jaw_mass_kg");
-  RequirePositive(o.gripper.hand_mass_kg, "gripper.hand_mass_kg");
+}
+
+void ValidateScene(const SceneOptions& o) {
+  const ContactOptions& c = o.contact;
+  RequireRange(c.timestep_s, 1e-5, 0.01, "contact.timestep_s", "s");
+  RequireRange(c.solref_timeconst_s, 0.0, 1.0, "contact.solref_timeconst_s", "s", true);
+  RequireRange(c.solref_dampratio, 0.0, 100.0, "contact.solref_dampratio", "", true);
+  RequireRange(c.impratio, 0.0, 1000.0, "contact.impratio", "", true);
+  if (!(c.noslip_iterations >= 0 && c.noslip_iterations <= 1000)) {
+    throw InvalidArgumentError(
+        fmt::format("contact.noslip_iterations = {}; must be in [0, 1000]", c.noslip_iterations));
+  }
+  RequireRange(c.table_friction, 0.0, 10.0, "contact.table_friction", "", true);
+  RequireRange(c.object_friction, 0.0, 10.0, "contact.object_friction", "", true);
+  RequireRange(c.jaw_friction, 0.0, 10.0, "contact.jaw_friction", "", true);
+  RequireRange(c.jaw_torsional_friction_m, 0.0, 0.1, "contact.jaw_torsional_friction_m", "m", true);
+  const SimGripperOptions& g = o.gripper;
+  RequireRange(g.max_opening_m, 0.005, 0.3, "gripper.max_opening_m", "m");
+  RequireRange(g.jaw_depth_m, 0.005, 0.3, "gripper.jaw_depth_m", "m");
+  RequireRange(g.jaw_width_m, 0.005, 0.3, "gripper.jaw_width_m", "m");
+  RequireRange(g.jaw_thickness_m, 0.001, 0.05, "gripper.jaw_thickness_m", "m");
+  RequireRange(g.grip_force_n, 0.0, 500.0, "gripper.grip_force_n", "N", true);
+  RequireRange(g.jaw_gain_n_per_m, 0.0, 1e6, "gripper.jaw_gain_n_per_m", "N/m", true);
+  RequireRange(g.jaw_damping_n_s_per_m, 0.0, 1e5, "gripper.jaw_damping_n_s_per_m", "N s/m", true);
+  RequireRange(g.jaw_mass_kg, 0.001, 10.0, "gripper.jaw_mass_kg", "kg");
+  RequireRange(g.hand_mass_kg, 0.01, 100.0, "gripper.hand_mass_kg", "kg");
   if (o.surface == SimSurface::kPlayfield) ValidatePlayfieldOptions(o.playfield);
+}
+
+void ValidateSettle(const SettleOptions& o) {
+  RequireRange(o.max_time_s, 0.0, kMaxPhaseTime, "settle.max_time_s", "s", true);
+  RequireRange(o.quiet_time_s, 0.0, kMaxPhaseTime, "settle.quiet_time_s", "s");
+  RequirePositive(o.linear_speed_tol_mps, "settle.linear_speed_tol_mps");
+  RequirePositive(o.angular_speed_tol_radps, "settle.angular_speed_tol_radps");
+}
+
+void ValidateDrop(const DropOptions& o) {
+  const auto interval = [](double lo, double hi, double bound_lo, double bound_hi, const char* name,
+                           const char* unit) {
+    if (!(std::isfinite(lo) && std::isfinite(hi) && bound_lo <= lo && lo <= hi && hi <= bound_hi)) {
+      throw InvalidArgumentError(fmt::format("{}_min = {}, {}_max = {}; need {} <= min <= max <= {} {}", name, lo,
+                                             name, hi, bound_lo, bound_hi, unit));
+    }
+  };
+  interval(o.x_min_m, o.x_max_m, -kWorkspaceRadius, kWorkspaceRadius, "drop.x", "m");
+  interval(o.y_min_m, o.y_max_m, -kWorkspaceRadius, kWorkspaceRadius, "drop.y", "m");
+  interval(o.z_min_m, o.z_max_m, 0.0, kWorkspaceRadius, "drop.z", "m");
+  interval(o.theta_z_min_rad, o.theta_z_max_rad, -2.0 * kPi, 2.0 * kPi, "drop.theta_z", "rad");
+  RequireRange(o.initial_tilt_max_rad, 0.0, kPi, "drop.initial_tilt_max_rad", "rad");
 }
 
 void CheckPose(const Eigen::Isometry3d& X, const char* what) {
   if (!X.matrix().allFinite()) throw InvalidArgumentError(fmt::format("{} has non-finite entries", what));
+  if (!(X.translation().norm() <= kWorkspaceRadius)) {
+    throw InvalidArgumentError(fmt::format("{}: position {:.4g} m from the world origin; must be within {} m", what,
+                                           X.translation().norm(), kWorkspaceRadius));
+  }
   const Eigen::Matrix3d R = X.linear();
   if (!((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0)) {
     throw InvalidArgumentError(fmt::format("{}: rotation is not orthonormal (|RᵀR − 1| = {})", what,
@@ -180,7 +267,43 @@ Eigen::Quaterniond QuatOf(const Eigen::Matrix3d& R) { return Eigen::Quaterniond(
 
 double SmoothStep(double t) { return t * t * (3.0 - 2.0 * t); }
 
+// Steps of a phase of `seconds`; refuses more than kMaxPhaseTime.
+int WaitSteps(double seconds, double dt, const std::string& phase) {
+  if (!(seconds <= kMaxPhaseTime)) {
+    throw InvalidArgumentError(
+        fmt::format("the {} phase would last {:.4g} s of simulated time; at most {} s", phase, seconds, kMaxPhaseTime));
+  }
+  return static_cast<int>(std::ceil(seconds / dt));
+}
+
+// Steps of a smooth-step move (peak speed = 1.5 × mean speed).
+int MoveSteps(const Eigen::Vector3d& displacement, double angle, double speed_mps, double angular_radps, double dt,
+              const std::string& phase) {
+  const double duration = std::max({1.5 * displacement.norm() / speed_mps, 1.5 * angle / angular_radps, dt});
+  if (!(duration <= kMaxPhaseTime)) {
+    throw InvalidArgumentError(fmt::format(
+        "the {} move ({:.4g} m at <= {} m/s, {:.4g} rad at <= {} rad/s) would last {:.4g} s of simulated time; at "
+        "most {} s",
+        phase, displacement.norm(), speed_mps, angle, angular_radps, duration, kMaxPhaseTime));
+  }
+  return static_cast<int>(std::ceil(duration / dt));
+}
+
 }  // namespace
+
+const char* DropStatusName(DropStatus status) {
+  switch (status) {
+    case DropStatus::kSettled:
+      return "settled";
+    case DropStatus::kNotSettled:
+      return "not_settled";
+    case DropStatus::kOffPlayfield:
+      return "off_playfield";
+    case DropStatus::kOffTable:
+      return "off_table";
+  }
+  return "unknown";
+}
 
 const char* ExecutionOutcomeName(ExecutionOutcome outcome) {
   switch (outcome) {
@@ -231,7 +354,10 @@ struct PhysicsWorld::Impl {
     std::memcpy(vfs->filedata[index], mjcf.data(), mjcf.size());
     std::array<char, 1000> error{};
     model.reset(mj_loadXML(kFile, vfs.get(), error.data(), static_cast<int>(error.size())));
-    if (!model) throw InvalidArgumentError(fmt::format("MuJoCo rejected the workcell model: {}", error.data()));
+    if (!model) {
+      throw InvalidArgumentError(
+          fmt::format("object '{}': MuJoCo rejected the workcell model: {}", object.name, OneLine(error.data())));
+    }
     data.reset(mj_makeData(model.get()));
     GRASP_CHECK(data != nullptr, "mj_makeData failed");
     const mjModel* m = model.get();
@@ -316,7 +442,35 @@ struct PhysicsWorld::Impl {
       data->ctrl[jaw_actuator[s]] = 0.0;
     }
     contact_log.clear();
+    t_last_mujoco_warning.clear();
     mj_forward(model.get(), data.get());
+  }
+
+  // After a step that started at `time_before`: MuJoCo flags a NaN, Inf or
+  // huge value (> 1e10) in qpos, qvel, qacc or ctrl, then resets the state,
+  // clock included. Either is the end of the simulation.
+  void CheckStable(double time_before) const {
+    static constexpr std::array<std::pair<int, const char*>, 4> kBad = {{{mjWARN_BADQPOS, "position"},
+                                                                       {mjWARN_BADQVEL, "velocity"},
+                                                                       {mjWARN_BADQACC, "acceleration"},
+                                                                       {mjWARN_BADCTRL, "control"}}};
+    for (const auto& [warning, what] : kBad) {
+      if (data->warning[warning].number > 0) {
+        throw SimulationError(fmt::format(
+            "object '{}': the simulation became unstable in the {} phase after {:.4g} s of simulated time (a bad {} "
+            "of degree of freedom {}{}{}); the object, its pose or the options are outside what the simulator "
+            "handles",
+            object.name, phase, time_before, what, data->warning[warning].lastinfo,
+            t_last_mujoco_warning.empty() ? "" : "; MuJoCo: ", t_last_mujoco_warning));
+      }
+    }
+    if (data->time < time_before) {
+      throw SimulationError(fmt::format(
+          "object '{}': the simulation clock went back from {:.4g} s to {:.4g} s in the {} phase (MuJoCo reset an "
+          "unstable state{}{})",
+          object.name, time_before, data->time, phase, t_last_mujoco_warning.empty() ? "" : ": ",
+          t_last_mujoco_warning));
+    }
   }
 
   double ObjectSpeed() const { return Eigen::Vector3d(data->qvel + object_qvel).norm(); }
@@ -351,7 +505,9 @@ struct PhysicsWorld::Impl {
   }
 
   void Step() {
+    const double time_before = data->time;
     mj_step(model.get(), data.get());
+    CheckStable(time_before);
     LogContacts();
   }
 
@@ -388,12 +544,8 @@ struct PhysicsWorld::Impl {
     const Eigen::Vector3d p_start(data->mocap_pos + 3 * mocap);
     const mjtNum* mq = data->mocap_quat + 4 * mocap;
     const Eigen::Quaterniond q_start(mq[0], mq[1], mq[2], mq[3]);
-    const double distance = (p_end - p_start).norm();
-    const double angle = q_start.angularDistance(q_end);
     const double dt = model->opt.timestep;
-    // Smooth-step peak speed is 1.5 × mean speed.
-    const double duration = std::max({1.5 * distance / speed_mps, 1.5 * angle / angular_radps, dt});
-    const int steps = static_cast<int>(std::ceil(duration / dt));
+    const int steps = MoveSteps(p_end - p_start, q_start.angularDistance(q_end), speed_mps, angular_radps, dt, phase);
     for (int k = 1; k <= steps; ++k) {
       const double s = SmoothStep(static_cast<double>(k) / steps);
       SetMocap(p_start + s * (p_end - p_start), q_start.slerp(s, q_end));
@@ -404,12 +556,20 @@ struct PhysicsWorld::Impl {
   }
 
   bool Wait(double seconds, double hit_force_n) {
-    const int steps = static_cast<int>(std::ceil(seconds / model->opt.timestep));
+    const int steps = WaitSteps(seconds, model->opt.timestep, phase);
     for (int k = 0; k < steps; ++k) {
       Step();
       if (max_surface_force_n > hit_force_n) return false;
     }
     return true;
+  }
+
+  // Whether p_W is over the bump grid (its extent plus half a pitch around it).
+  bool OverPlayfield(const Eigen::Vector3d& p_W) const {
+    const PlayfieldOptions& pf = options.playfield;
+    const Eigen::Vector2d offset = (p_W.head<2>() - pf.centre_W).cwiseAbs();
+    const Eigen::Vector2d half = 0.5 * pf.size_m + Eigen::Vector2d::Constant(0.5 * pf.bump_pitch_m);
+    return offset.x() <= half.x() && offset.y() <= half.y();
   }
 
   double TiltOf(const Eigen::Isometry3d& X_WO) const {
@@ -423,6 +583,7 @@ struct PhysicsWorld::Impl {
 };
 
 PhysicsWorld::PhysicsWorld(const SimObject& object, const SceneOptions& options) : impl_(std::make_unique<Impl>()) {
+  InstallMujocoHandlers();
   ValidateScene(options);
   if (object.collision_pieces_O.empty()) {
     throw InvalidArgumentError(fmt::format("SimObject '{}' has no collision pieces", object.name));
@@ -444,6 +605,8 @@ const std::string& PhysicsWorld::Mjcf() const { return impl_->mjcf; }
 double PhysicsWorld::Tilt(const Eigen::Isometry3d& X_WO) const { return impl_->TiltOf(X_WO); }
 
 DropResult PhysicsWorld::Drop(Rng& rng, const DropOptions& o) {
+  ValidateDrop(o);
+  ValidateSettle(o.settle);
   const double x = rng.Uniform(o.x_min_m, o.x_max_m);
   const double y = rng.Uniform(o.y_min_m, o.y_max_m);
   const double z = rng.Uniform(o.z_min_m, o.z_max_m);
@@ -461,9 +624,7 @@ DropResult PhysicsWorld::Drop(Rng& rng, const DropOptions& o) {
 
 DropResult PhysicsWorld::DropFrom(const Eigen::Isometry3d& X_WO_initial, const SettleOptions& o) {
   CheckPose(X_WO_initial, "X_WO_initial");
-  RequirePositive(o.max_time_s, "settle.max_time_s");
-  RequirePositive(o.linear_speed_tol_mps, "settle.linear_speed_tol_mps");
-  RequirePositive(o.angular_speed_tol_radps, "settle.angular_speed_tol_radps");
+  ValidateSettle(o);
   Impl& w = *impl_;
   Eigen::Isometry3d X_park = Eigen::Isometry3d::Identity();
   X_park.translation() = kParkPosition_W;
@@ -473,8 +634,20 @@ DropResult PhysicsWorld::DropFrom(const Eigen::Isometry3d& X_WO_initial, const S
   out.X_WO_initial = X_WO_initial;
   double quiet = 0.0;
   const double dt = w.model->opt.timestep;
-  while (w.data->time < o.max_time_s) {
+  // The clock bounds the loop; the step count bounds it too (with a margin
+  // for the rounding of the summed time), so that no state of MuJoCo can
+  // keep it going.
+  const long long max_steps = static_cast<long long>(std::ceil(o.max_time_s / dt)) + 2;
+  bool off_table = false;
+  for (long long step = 0; step < max_steps && w.data->time < o.max_time_s; ++step) {
+    const double time_before = w.data->time;
     mj_step(w.model.get(), w.data.get());
+    w.CheckStable(time_before);
+    const mjtNum* p = w.data->qpos + w.object_qpos;
+    if (!(std::abs(p[0]) <= kTableHalfSize && std::abs(p[1]) <= kTableHalfSize && p[2] >= -kBelowTable)) {
+      off_table = true;
+      break;
+    }
     const bool slow = w.ObjectSpeed() < o.linear_speed_tol_mps && w.ObjectAngularSpeed() < o.angular_speed_tol_radps;
     quiet = slow ? quiet + dt : 0.0;
     if (quiet >= o.quiet_time_s) {
@@ -487,6 +660,15 @@ DropResult PhysicsWorld::DropFrom(const Eigen::Isometry3d& X_WO_initial, const S
   out.X_WO = w.ObjectPoseFromQpos();
   out.tilt_rad = w.TiltOf(out.X_WO);
   out.z_axis_tilt_rad = std::acos(std::clamp(out.X_WO.linear()(2, 2), -1.0, 1.0));
+  if (off_table) {
+    out.status = DropStatus::kOffTable;
+  } else if (!out.settled) {
+    out.status = DropStatus::kNotSettled;
+  } else if (w.options.surface == SimSurface::kPlayfield && !w.OverPlayfield(out.X_WO * w.object.mass.p_OCm)) {
+    out.status = DropStatus::kOffPlayfield;
+  } else {
+    out.status = DropStatus::kSettled;
+  }
   return out;
 }
 
@@ -495,18 +677,37 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   CheckPose(X_WO, "X_WO");
   CheckPose(grasp.X_WG, "grasp.X_WG");
   if (!grasp.approach_point_W.allFinite()) throw InvalidArgumentError("grasp.approach_point_W is not finite");
-  RequirePositive(o.approach_speed_mps, "approach_speed_mps");
-  RequirePositive(o.lift_speed_mps, "lift_speed_mps");
-  RequirePositive(o.transit_speed_mps, "transit_speed_mps");
-  RequirePositive(o.angular_speed_radps, "angular_speed_radps");
-  RequirePositive(o.close_time_s, "close_time_s");
-  RequirePositive(o.table_hit_force_n, "table_hit_force_n");
-  if (!(o.lift_m >= 0.0 && o.hold_time_s >= 0.0 && o.pre_settle_s >= 0.0 && o.pose_position_W.allFinite())) {
-    throw InvalidArgumentError(fmt::format("lift_m = {}, hold_time_s = {}, pre_settle_s = {}: must be >= 0 (and "
-                                           "pose_position_W finite)",
-                                           o.lift_m, o.hold_time_s, o.pre_settle_s));
+  if (!(grasp.approach_point_W.norm() <= kWorkspaceRadius)) {
+    throw InvalidArgumentError(fmt::format("grasp.approach_point_W: {:.4g} m from the world origin; must be within {} m",
+                                           grasp.approach_point_W.norm(), kWorkspaceRadius));
+  }
+  RequireRange(o.approach_speed_mps, 0.0, 10.0, "approach_speed_mps", "m/s", true);
+  RequireRange(o.lift_speed_mps, 0.0, 10.0, "lift_speed_mps", "m/s", true);
+  RequireRange(o.transit_speed_mps, 0.0, 10.0, "transit_speed_mps", "m/s", true);
+  RequireRange(o.angular_speed_radps, 0.0, 100.0, "angular_speed_radps", "rad/s", true);
+  RequireRange(o.pre_settle_s, 0.0, kMaxPhaseTime, "pre_settle_s", "s");
+  RequireRange(o.close_time_s, 0.0, kMaxPhaseTime, "close_time_s", "s", true);
+  RequireRange(o.hold_time_s, 0.0, kMaxPhaseTime, "hold_time_s", "s");
+  RequireRange(o.lift_m, 0.0, 2.0, "lift_m", "m");
+  RequireRange(o.table_hit_force_n, 0.0, 1e4, "table_hit_force_n", "N", true);
+  if (!(o.pose_position_W.allFinite() && o.pose_position_W.norm() <= kWorkspaceRadius)) {
+    throw InvalidArgumentError(fmt::format("pose_position_W = ({}, {}, {}); must be within {} m of the world origin",
+                                           o.pose_position_W.x(), o.pose_position_W.y(), o.pose_position_W.z(),
+                                           kWorkspaceRadius));
   }
   Impl& w = *impl_;
+  {
+    // Every phase's length is known now: refuse an endless one before the first step.
+    const double dt = w.model->opt.timestep;
+    const Eigen::Vector3d p_lift = grasp.X_WG.translation() + Eigen::Vector3d(0.0, 0.0, o.lift_m);
+    WaitSteps(o.pre_settle_s, dt, "pre_settle");
+    MoveSteps(grasp.X_WG.translation() - grasp.approach_point_W, 0.0, o.approach_speed_mps, o.angular_speed_radps,
+              dt, "approach");
+    WaitSteps(o.close_time_s, dt, "close");
+    MoveSteps(p_lift - grasp.X_WG.translation(), 0.0, o.lift_speed_mps, o.angular_speed_radps, dt, "lift");
+    MoveSteps(o.pose_position_W - p_lift, 0.0, o.transit_speed_mps, o.angular_speed_radps, dt, "transit");
+    WaitSteps(o.hold_time_s, dt, "hold");
+  }
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::Isometry3d X_WA = grasp.X_WG;  // gripper at the approach point
   X_WA.translation() = grasp.approach_point_W;

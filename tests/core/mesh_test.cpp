@@ -110,6 +110,66 @@ TEST(MeshGeometry, EdgeReportFindsHolesFlipsAndExtraSheets) {
   EXPECT_FALSE(AnalyzeEdges(degenerate).closed_and_oriented());
 }
 
+// ------------------------------------------------------------ closed solids (docs/formats.md)
+
+TEST(ClosedSolid, AcceptsAnOutwardCubeAsIs) {
+  const ClosedSolid solid = RequireClosedSolid(UnitCube(), "cube.obj");
+  EXPECT_FALSE(solid.flipped);
+  EXPECT_EQ(solid.removed_degenerate_triangles, 0u);
+  EXPECT_EQ(solid.mesh.triangles, UnitCube().triangles);
+  EXPECT_EQ(solid.mesh.vertices, UnitCube().vertices);
+}
+
+TEST(ClosedSolid, TurnsAnInsideOutCubeOutward) {
+  const ClosedSolid solid = RequireClosedSolid(FlipTriangles(UnitCube()), "inverted.obj");
+  EXPECT_TRUE(solid.flipped);
+  EXPECT_NEAR(SignedVolume(solid.mesh), 1.0, kRelativeTolerance);
+  EXPECT_EQ(solid.mesh.triangles, UnitCube().triangles);  // flipping twice is the identity
+}
+
+TEST(ClosedSolid, DropsTrianglesWithARepeatedVertex) {
+  TriangleMesh cube = UnitCube();
+  cube.triangles.push_back({0, 0, 1});
+  const ClosedSolid solid = RequireClosedSolid(cube, "sliver.stl");
+  EXPECT_EQ(solid.removed_degenerate_triangles, 1u);
+  EXPECT_EQ(solid.mesh.triangles, UnitCube().triangles);
+}
+
+TEST(ClosedSolid, RefusesOpenMixedFinnedAndFlatMeshesNamingTheFileAndTheEdges) {
+  TriangleMesh open_box = UnitCube();
+  open_box.triangles.resize(10);  // the x = 1 side missing
+  EXPECT_THAT([&] { RequireClosedSolid(open_box, "open_box.obj"); },
+              ThrowsMessage<DegenerateInputError>(
+                  AllOf(StartsWith("open_box.obj: not a closed"), HasSubstr("4 of 17 edges are bad (4 on the boundary"))));
+
+  TriangleMesh two = UnitCube();
+  two.triangles.resize(2);
+  EXPECT_THAT([&] { RequireClosedSolid(two, "two.obj"); },
+              ThrowsMessage<DegenerateInputError>(StartsWith("two.obj: 2 triangles; a closed surface needs at least 4")));
+
+  TriangleMesh mixed = UnitCube();
+  std::swap(mixed.triangles[0][1], mixed.triangles[0][2]);
+  EXPECT_THAT([&] { RequireClosedSolid(mixed, "mixed.ply"); },
+              ThrowsMessage<DegenerateInputError>(AllOf(StartsWith("mixed.ply: triangles are not consistently oriented"),
+                                                        HasSubstr("3 of 18 edges"))));
+
+  TriangleMesh fin = UnitCube();
+  fin.vertices.conservativeResize(3, 9);
+  fin.vertices.col(8) << 0.5, 0.5, 2.0;
+  fin.triangles.push_back({4, 5, 8});
+  EXPECT_THAT([&] { RequireClosedSolid(fin, "fin.obj"); },
+              ThrowsMessage<DegenerateInputError>(HasSubstr("1 used by three or more")));
+
+  // A tetrahedron with its four corners in one plane: closed and oriented, no volume.
+  TriangleMesh flat;
+  flat.vertices.resize(3, 4);
+  flat.vertices << 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0;
+  flat.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  ASSERT_TRUE(AnalyzeEdges(flat).closed_and_oriented());
+  EXPECT_THAT([&] { RequireClosedSolid(flat, "flat.stl"); },
+              ThrowsMessage<DegenerateInputError>(StartsWith("flat.stl: encloses no volume")));
+}
+
 TEST(MeshGeometry, TransformKeepsVolumeAndMovesCentroid) {
   const TriangleMesh cube = UnitCube();
   Eigen::Isometry3d X_AB = Eigen::Isometry3d::Identity();

@@ -1,5 +1,9 @@
+# hostile_input_test.cpp calls MuJoCo's mju_warning / mju_error directly to
+# check the handlers grasp::sim installs.
+find_package(mujoco 2.2.2 REQUIRED CONFIG)
 grasp_add_test(NAME test_sim
   SRCS
+    hostile_input_test.cpp
     mass_properties_test.cpp
     physics_test.cpp
     scene_test.cpp
@@ -7,4 +11,4 @@ grasp_add_test(NAME test_sim
     sim_conformance_test.cpp
     sim_devices_test.cpp
     views_test.cpp
-  LIBS grasp::sim grasp::render grasp::camera grasp::hardware grasp::core opencv_core opencv_imgproc)
+  LIBS grasp::sim grasp::render grasp::camera grasp::hardware grasp::core opencv_core opencv_imgproc mujoco::mujoco)

@@ -93,6 +93,38 @@ struct MeshEdgeReport {
 };
 MeshEdgeReport AnalyzeEdges(const TriangleMesh& mesh);
 
+/// The mesh with every triangle reversed, (a, b, c) -> (a, c, b): inside out.
+TriangleMesh FlipTriangles(TriangleMesh mesh);
+
+/// A mesh accepted as the surface of a solid (docs/formats.md, "Meshes for
+/// the simulator and the renderer").
+struct ClosedSolid {
+  /// The surface, oriented outward (positive SignedVolume).
+  TriangleMesh mesh;
+  /// The input was consistently oriented inward (negative volume): every
+  /// triangle was reversed.
+  bool flipped = false;
+  /// Triangles with a repeated vertex index (zero area, no edges) that were removed.
+  std::size_t removed_degenerate_triangles = 0;
+};
+
+/// The rule for meshes the simulator and the renderer treat as solids:
+///  - closed and edge-manifold: every edge shared by exactly two triangles
+///    (AnalyzeEdges: no boundary and no non-manifold edges);
+///  - consistently oriented: each edge used once in each direction;
+///  - enclosing a volume: |SignedVolume| >= kMinRelativeSolidVolume × L³,
+///    L the largest extent of the bounding box (below that it is zero up to
+///    rounding, or a flat sheet);
+///  - a consistently oriented mesh with negative volume (inside out) is
+///    turned outward (`flipped`); triangles with a repeated vertex index are
+///    dropped.
+/// Throws DegenerateInputError starting with `what` (e.g. the file) and
+/// giving the count of bad edges; InvalidArgumentError / DegenerateInputError
+/// from CheckMesh for bad indices or non-finite vertices.
+ClosedSolid RequireClosedSolid(const TriangleMesh& mesh, const std::string& what);
+/// Relative volume floor of RequireClosedSolid. [-]
+inline constexpr double kMinRelativeSolidVolume = 1e-6;
+
 /// The point of triangle (a, b, c) closest to p (also for degenerate triangles).
 Eigen::Vector3d ClosestPointOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                        const Eigen::Vector3d& c);

@@ -47,11 +47,33 @@
 #include <string>
 #include <vector>
 
+#include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/sim/scene.hpp"
 #include "grasp/sim/sim_object.hpp"
 
 namespace grasp {
+
+/// The simulation cannot go on: MuJoCo's state became unstable (a NaN, Inf or
+/// huge value in qpos, qvel, qacc or ctrl — MuJoCo then resets its state and
+/// clock —) or MuJoCo reported an error. The message is one line naming the
+/// object, the phase, the simulated time and MuJoCo's warning. It derives from
+/// InvalidArgumentError: with the options in their stated ranges it means the
+/// input (object, pose, grasp) is beyond what the simulator handles.
+///
+/// MuJoCo's own warning and error handlers are replaced (once per process,
+/// when the first PhysicsWorld is built) so that MuJoCo never writes
+/// MUJOCO_LOG.TXT, never prints and never calls exit(): warnings are
+/// collected and checked after every step, errors are thrown as this class.
+class SimulationError : public InvalidArgumentError {
+ public:
+  using InvalidArgumentError::InvalidArgumentError;
+};
+
+// Valid ranges of the options (checked when a world is built or a call
+// starts, before any MuJoCo model exists; InvalidArgumentError naming the
+// field, the value and the range; NaN and ±Inf are outside every range).
+// docs/sim.md, "Valid ranges", gives the reasons.
 
 /// Contact and solver settings (DEPENDENCIES.md, "MuJoCo traps for grasping").
 struct ContactOptions {
@@ -76,15 +98,16 @@ struct ContactOptions {
 };
 
 struct SimGripperOptions {
-  /// Widest opening between the jaw plates (§10.2: about 70 mm). [m]
+  /// Widest opening between the jaw plates (§10.2: about 70 mm; the thesis
+  /// gripper spans 42–70 mm). Valid: [0.005, 0.3] m. [m]
   double max_opening_m = 0.070;
-  /// Jaw extent along the approach z_G (§3.1). [m]
+  /// Jaw extent along the approach z_G (§3.1). Valid: [0.005, 0.3] m. [m]
   double jaw_depth_m = 0.060;
-  /// Jaw extent along y_G (§3.1). [m]
+  /// Jaw extent along y_G (§3.1). Valid: [0.005, 0.3] m. [m]
   double jaw_width_m = 0.102;
-  /// Jaw plate thickness along x_G (not in the thesis). [m]
+  /// Jaw plate thickness along x_G (not in the thesis). Valid: [0.001, 0.05] m. [m]
   double jaw_thickness_m = 0.010;
-  /// Squeeze force of each jaw (§3.1: 40 psi, ~26 N). [N]
+  /// Squeeze force of each jaw (§3.1: 40 psi, ~26 N). Valid: (0, 500] N. [N]
   double grip_force_n = 26.0;
   /// Position-actuator gain (saturates at grip_force_n well before contact). [N/m]
   double jaw_gain_n_per_m = 2000.0;
@@ -132,12 +155,22 @@ struct DropOptions {
   SettleOptions settle;
 };
 
+/// How a drop ended.
+enum class DropStatus {
+  kSettled,       ///< "settled": at rest (on the playfield when there is one)
+  kNotSettled,    ///< "not_settled": still moving after SettleOptions::max_time_s
+  kOffPlayfield,  ///< "off_playfield": at rest, but beside the playfield's bumps on the bare table
+  kOffTable,      ///< "off_table": left the 4 × 4 m table (or went through it); the drop stopped there
+};
+const char* DropStatusName(DropStatus status);
+
 struct DropResult {
   Eigen::Isometry3d X_WO_initial = Eigen::Isometry3d::Identity();  ///< pose at release
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();          ///< resting pose
   double tilt_rad = 0.0;         ///< smallest support-normal angle to −z_w [rad]
   double z_axis_tilt_rad = 0.0;  ///< angle between z_o and z_w [rad]
   bool settled = false;          ///< at rest before SettleOptions::max_time_s
+  DropStatus status = DropStatus::kNotSettled;
   double sim_time_s = 0.0;       ///< simulated time to rest (or the cap) [s]
 };
 
@@ -206,6 +239,7 @@ enum class ExecutionOutcome {
   kSlipped,            ///< "slipped": lost during the lift or the hold
   kDroppedInTransit,   ///< "dropped_in_transit": lost on the way to the pose position
 };
+// Instability during an execution is not an outcome: it throws SimulationError.
 const char* ExecutionOutcomeName(ExecutionOutcome outcome);
 
 /// A gripper geom touching the table or playfield, aggregated per phase.
@@ -239,7 +273,7 @@ struct ExecutionResult {
 class PhysicsWorld {
  public:
   /// Builds the MuJoCo model. Throws InvalidArgumentError for bad options
-  /// (naming the field) or if MuJoCo rejects the model.
+  /// (naming the field and its range) or if MuJoCo rejects the model (one line).
   PhysicsWorld(const SimObject& object, const SceneOptions& options);
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
@@ -250,9 +284,15 @@ class PhysicsWorld {
   /// Random placement (8-1 … 8-4) drawn from `rng` (x, y, z, θz, tip axis
   /// direction, tip angle, in that order), then DropFrom.
   DropResult Drop(Rng& rng, const DropOptions& options = {});
-  /// Releases the object at rest from X_WO_initial and lets it settle.
+  /// Releases the object at rest from X_WO_initial and lets it settle: at most
+  /// ceil(max_time_s / timestep) + 2 steps. Throws InvalidArgumentError for a
+  /// pose or options out of range, SimulationError if the simulation goes unstable.
   DropResult DropFrom(const Eigen::Isometry3d& X_WO_initial, const SettleOptions& options = {});
-  /// Places the object at X_WO (at rest) and runs the execution protocol.
+  /// Places the object at X_WO (at rest) and runs the execution protocol. Every
+  /// phase's length is known before the first step; a phase of more than
+  /// 600 s of simulated time (or poses farther than 5 m from the origin) is
+  /// refused with InvalidArgumentError naming it. Throws SimulationError if
+  /// the simulation goes unstable.
   ExecutionResult ExecuteGrasp(const Eigen::Isometry3d& X_WO, const GraspCommand& grasp,
                                const ExecutionOptions& options = {});
 

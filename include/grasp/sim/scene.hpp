@@ -46,7 +46,18 @@ struct PlayfieldBump {
   double radius_m = 0.0;                               ///< [m]
 };
 
-/// Throws InvalidArgumentError naming the field (playfield.…) for bad options.
+/// Valid playfields (ValidatePlayfieldOptions; docs/sim.md, "Valid ranges"):
+/// centre within ±kMaxPlayfieldCentreM, size in (0, kMaxPlayfieldSizeM] per
+/// axis (the table is 4 × 4 m), at most kMaxPlayfieldBumps bumps (the pitch
+/// bounds the count), 0 < radius <= pitch / 2 (neighbours on the grid do not
+/// overlap), 0 < height_min <= height_max <= 2 × radius (a bump is at most a
+/// whole sphere on the table), 0 <= jitter <= pitch / 2.
+inline constexpr double kMaxPlayfieldCentreM = 2.0;
+inline constexpr double kMaxPlayfieldSizeM = 4.0;
+inline constexpr int kMaxPlayfieldBumps = 10000;
+
+/// Throws InvalidArgumentError naming the field (playfield.…), its value and
+/// its range for bad options; NaN and ±Inf are refused.
 void ValidatePlayfieldOptions(const PlayfieldOptions& options);
 
 /// The bumps of a playfield: deterministic for PlayfieldOptions::layout_seed.
