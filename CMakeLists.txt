@@ -25,6 +25,23 @@ if(GRASP_BUILD_SIM AND NOT GRASP_BUILD_CAMERA)
 endif()
 option(GRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRASP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(GRASP_FUZZ "Build only the libFuzzer targets of tests/fuzz and the libraries they need (clang only; docs/fuzzing.md)" OFF)
+if(GRASP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GRASP_FUZZ=ON needs clang for libFuzzer, but the C++ compiler is ${CMAKE_CXX_COMPILER_ID} "
+                        "(${CMAKE_CXX_COMPILER}): configure a fresh build folder with CC=clang CXX=clang++ "
+                        "(scripts/fuzz.sh does)")
+  endif()
+  if(GRASP_SANITIZE)
+    message(FATAL_ERROR "GRASP_FUZZ=ON already builds with ASan + UBSan: leave GRASP_SANITIZE off")
+  endif()
+  # Only what the fuzz targets need: core, hull, planner, hardware, camera.
+  set(GRASP_BUILD_APPS OFF)
+  set(GRASP_BUILD_TESTS OFF)
+  set(GRASP_BUILD_BENCHMARKS OFF)
+  set(GRASP_BUILD_SIM OFF)
+  set(GRASP_BUILD_CAMERA ON)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -36,6 +53,14 @@ if(GRASP_CCACHE)
   set(CMAKE_C_COMPILER_LAUNCHER "${GRASP_CCACHE}")
 endif()
 
+if(GRASP_FUZZ)
+  # Every library is instrumented for libFuzzer's coverage and checked by ASan
+  # + UBSan; the fuzz executables add -fsanitize=fuzzer (tests/fuzz).
+  # -O1 (after the build type's -O3) as libFuzzer recommends: fast to build, fast enough to run.
+  add_compile_options(-O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -gline-tables-only)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(GRASP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -59,10 +84,23 @@ if(GRASP_BUILD_APPS)
 endif()
 
 add_subdirectory(libgrasp)
+if(GRASP_FUZZ)
+  # Code that no reader runs — the hull and planner, whose option tables the
+  # options target needs — is compiled at -O0 without instrumentation: linked
+  # in, never fuzzed, and CGAL under sanitizers would take minutes per file.
+  # The camera readers link only their own sources (tests/fuzz), so the
+  # calibration numerics are not built at all.
+  target_compile_options(grasp_hull PRIVATE -O0 -fno-sanitize=all)
+  target_compile_options(grasp_planner PRIVATE -O0 -fno-sanitize=all)
+  set_target_properties(grasp_camera PROPERTIES EXCLUDE_FROM_ALL ON)
+endif()
 if(GRASP_BUILD_APPS)
   add_subdirectory(apps)
 endif()
 
+if(GRASP_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(GRASP_BUILD_TESTS)
   enable_testing()
   find_package(GTest 1.12 REQUIRED)

@@ -42,7 +42,13 @@ YAML::Node ParseYaml(const std::string& text, const std::string& source) {
 void CheckKeys(const YAML::Node& node, const std::string& where, std::initializer_list<const char*> allowed) {
   if (!node.IsMap()) throw InvalidArgumentError(fmt::format("{}: expected a mapping", where));
   for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
+    // A key that is a mapping, a list or null (`{[a]: 1}`) is refused here
+    // rather than left to yaml-cpp's "bad conversion".
+    if (!item.first.IsScalar()) {
+      const char* colon = (!where.empty() && where.back() == ' ') ? "" : ": ";
+      throw InvalidArgumentError(fmt::format("{}{}expected text keys", where, colon));
+    }
+    const std::string key = item.first.Scalar();
     bool known = false;
     std::string names;
     for (const char* a : allowed) {
@@ -278,7 +284,10 @@ std::vector<NamedCalibration> CalibrationsFromYaml(const std::string& text, cons
     throw InvalidArgumentError(fmt::format("{}: viewpoints: expected a non-empty mapping of name to camera", source));
   }
   for (const auto& item : set) {
-    const std::string name = item.first.as<std::string>();
+    if (!item.first.IsScalar()) {
+      throw InvalidArgumentError(fmt::format("{}: viewpoints: expected text names", source));
+    }
+    const std::string name = item.first.Scalar();
     if (name.empty()) throw InvalidArgumentError(fmt::format("{}: viewpoints: empty name", source));
     out.push_back(ParseCamera(item.second, fmt::format("{}: viewpoints.{}", source, name), name));
   }

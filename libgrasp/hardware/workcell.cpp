@@ -26,9 +26,19 @@ void RequireMap(const YAML::Node& node, const Where& where) {
   if (!node.IsMap()) throw InvalidArgumentError(fmt::format("{}: expected a mapping", where.Text()));
 }
 
+// A mapping key as text; a key that is itself a mapping or a list (`{[a]: 1}`,
+// `? {a: 1}`) or null is refused by name rather than left to yaml-cpp's
+// "bad conversion".
+std::string KeyText(const YAML::Node& key, const Where& where) {
+  if (!key.IsScalar()) {
+    throw InvalidArgumentError(fmt::format("{}: expected text keys", where.key.empty() ? where.source : where.Text()));
+  }
+  return key.Scalar();
+}
+
 void RejectUnknownKeys(const YAML::Node& node, const Where& where, std::initializer_list<const char*> known) {
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = KeyText(entry.first, where);
     if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) {
       throw InvalidArgumentError(fmt::format("{}: unknown key (expected one of: {})", where.Child(key).Text(),
                                              fmt::join(known, ", ")));
@@ -48,7 +58,7 @@ BackendParams ReadParams(const YAML::Node& device, const Where& where) {
   if (!node || node.IsNull()) return params;
   RequireMap(node, params_where);
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = KeyText(entry.first, params_where);
     const Where key_where = params_where.Child(key);
     const YAML::Node& value = entry.second;
     if (value.IsScalar()) {
@@ -170,7 +180,7 @@ Workcell LoadWorkcellString(const std::string& text, const std::string& source, 
     const Where cameras_where = where.Child("cameras");
     RequireMap(cameras, cameras_where);
     for (const auto& entry : cameras) {
-      const std::string camera_name = entry.first.as<std::string>();
+      const std::string camera_name = KeyText(entry.first, cameras_where);
       const Where device = cameras_where.Child(camera_name);
       const std::string name = ReadBackendName(entry.second, device, backends.CameraNames(), "camera");
       const BackendParams params = ReadParams(entry.second, device);

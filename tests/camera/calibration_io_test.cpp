@@ -106,6 +106,13 @@ TEST(CalibrationFile, RejectsMalformedFilesByName) {
   EXPECT_THAT(InvalidMessage(parse("format: grasp-tsai-calibration\nversion: 1\n")), HasSubstr("exactly one of"));
   EXPECT_THAT(InvalidMessage(parse("just text")), HasSubstr("expected a calibration file"));
   EXPECT_THROW(CalibrationsFromYaml("camera: [unclosed", "c.yaml"), FileError);
+  // Found by the calibration_yaml fuzz target (tests/fuzz/regressions/calibration_yaml/):
+  // a key that is a list or a mapping escaped as yaml-cpp's "bad conversion".
+  EXPECT_THAT(InvalidMessage(parse("format: grasp-tsai-calibration\nversion: 1\n[camera]: {}\n")),
+              HasSubstr("c.yaml: expected text keys"));
+  EXPECT_THAT(InvalidMessage(parse("format: grasp-tsai-calibration\nversion: 1\nviewpoints:\n  ? {a: 1}\n  : {}\n")),
+              HasSubstr("c.yaml: viewpoints: expected text names"));
+  EXPECT_THAT(InvalidMessage(parse(replace("  f_m:", "  [f_m]:"))), HasSubstr("c.yaml: camera: expected text keys"));
   EXPECT_THROW(LoadCalibrationFile("/nonexistent/cal.yaml"), FileError);
   // A matrix that is not a rotation: R's first row replaced by (1.5, 0, 0).
   std::string bad_r = good;

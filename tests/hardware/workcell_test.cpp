@@ -105,6 +105,19 @@ TEST(Workcell, BadValuesAreRejectedByName) {
   EXPECT_THAT(ErrorOf("- 1"), HasSubstr("cell.yaml: expected a mapping with the key 'workcell'"));
 }
 
+// Found by the workcell_yaml fuzz target (tests/fuzz/regressions/workcell_yaml/):
+// a key that is a mapping or a list escaped as yaml-cpp's "bad conversion".
+TEST(Workcell, KeysThatAreNotTextAreRejectedByName) {
+  EXPECT_THAT(ErrorOf("{{}}"), HasSubstr("cell.yaml: expected text keys"));
+  EXPECT_THAT(ErrorOf("workcell: {cameras: {[eye]: {backend: replay}}}"),
+              HasSubstr("cell.yaml: workcell.cameras: expected text keys"));
+  EXPECT_THAT(ErrorOf("workcell: {arm: {backend: kinematic, params: {? [a]: 1}}}"),
+              HasSubstr("cell.yaml: workcell.arm.params: expected text keys"));
+  EXPECT_THROW((void)LoadWorkcellString("workcell: {clock: steady, {a: 1}: {backend: kinematic}}", "cell.yaml", "/tmp",
+                                        BuiltinBackends()),
+               InvalidArgumentError);
+}
+
 TEST(Workcell, FileProblemsAreFileErrors) {
   EXPECT_THROW((void)LoadWorkcell("/no/such/cell.yaml"), FileError);
   EXPECT_THAT(ErrorOf("workcell: {arm: [unclosed"), HasSubstr("cell.yaml: YAML error at line 1"));

@@ -1,0 +1,4 @@
+format: grasp-tsai-calibration
+version: 1
+camera: {}
+viewpoints: {}

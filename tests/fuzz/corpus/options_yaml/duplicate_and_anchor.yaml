@@ -1,0 +1,4 @@
+weights: &w
+  area: 1
+  area: 2
+planner: *w

@@ -1,0 +1,2 @@
+gripper:
+  max_sep_m: 0.07

@@ -1,0 +1,9 @@
+Ncx: 648
+Nfx: 648
+dx_m: 7.4e-06
+dy_m: 7.4e-06
+Cx_px: 323.5
+Cy_px: 243.5
+sx: 1
+width_px: 648
+height_px: 488

@@ -1,0 +1,1 @@
+{Ncx: 1, Nfx: 1, dx_m: 1e-5, dy_m: 1e-5, Cx_px: 1, Cy_px: 1, sx: 1}

@@ -1,0 +1,1 @@
+workcell: {laser: {backend: static}}

@@ -1,0 +1,1 @@
+workcell: {clock: steady, gripper: {backend: kinematic}}

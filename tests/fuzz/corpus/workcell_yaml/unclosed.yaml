@@ -1,0 +1,1 @@
+workcell: {arm: [unclosed

@@ -1,0 +1,1 @@
+workcell: {arm: {backend: mujoco}, cameras: {eye: {backend: replay}}}

@@ -1,0 +1,5 @@
+format: grasp-tsai-calibration
+version: 1
+viewpoints:
+  ? {a: 1}
+  : {}

@@ -1,0 +1,3 @@
+format: grasp-tsai-calibration
+version: 1
+[camera]: {}

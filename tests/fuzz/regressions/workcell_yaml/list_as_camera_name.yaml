@@ -1,0 +1,1 @@
+workcell: {cameras: {[eye]: {backend: replay}}}

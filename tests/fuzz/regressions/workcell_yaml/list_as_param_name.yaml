@@ -1,0 +1,1 @@
+workcell: {arm: {backend: kinematic, params: {? [a]: 1}}}
