@@ -1,11 +1,14 @@
 #include "cli_common.hpp"
 
-#include <fstream>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <iostream>
 
 #include <fmt/format.h>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 
 namespace grasp::cli {
 
@@ -29,10 +32,46 @@ void WriteOutput(const std::string& path, const std::string& text) {
     std::cout << text << '\n';
     return;
   }
-  std::ofstream out(path);
-  if (!out) throw FileError(fmt::format("{}: cannot open for writing", path));
-  out << text << '\n';
-  if (!out) throw FileError(fmt::format("{}: write failed", path));
+  WriteFileAtomically(path, text + '\n', "output");
+}
+
+void CheckStdout() {
+  std::cout.flush();
+  if (!std::cout) throw FileError("standard output: write failed (disk full or closed?); the output is incomplete");
+}
+
+CLI::Validator FiniteNumber(double min, double max, const std::string& unit, bool min_open) {
+  const std::string range =
+      fmt::format("{}{}, {}]{}{}", min_open ? "(" : "[", min, max, unit.empty() ? "" : " ", unit);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double value = 0.0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value)) {
+          return fmt::format("{}: expected a finite number in {}", QuoteForMessage(text), range);
+        }
+        if (value < min || value > max || (min_open && value == min)) {
+          return fmt::format("{}: expected a value in {}", QuoteForMessage(text), range);
+        }
+        return {};
+      },
+      "NUMBER in " + range);
+}
+
+CLI::Validator SeedNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec != std::errc() || ptr != end) {
+          return fmt::format("{}: expected an unsigned 64-bit integer (0 … 18446744073709551615)",
+                             QuoteForMessage(text));
+        }
+        return {};
+      },
+      "UINT64");
 }
 
 }  // namespace grasp::cli
@@ -95,14 +134,6 @@ nlohmann::json HullSummaryJson(const ConvexHull& hull) {
       {"com", ToJson(hull.solid_centroid)},
       {"surface_centroid", ToJson(hull.surface_centroid)},
   };
-}
-
-void CheckNotSameFile(const std::string& input, const std::string& output, const char* option) {
-  if (output.empty()) return;
-  std::error_code ec;
-  if (std::filesystem::exists(output, ec) && std::filesystem::equivalent(input, output, ec)) {
-    throw InvalidArgumentError(fmt::format("{} {}: is the input file; refusing to overwrite it", option, output));
-  }
 }
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {

@@ -33,8 +33,24 @@ nlohmann::json ToJson(const Eigen::Vector3d& v);
 nlohmann::json ToJson(const Eigen::Isometry3d& X);
 nlohmann::json ToJsonRowMajor(const Eigen::Matrix3d& R);
 
-/// Writes text to `path`, or to stdout when `path` is empty. Throws FileError.
+/// Writes text and a newline to `path` by the output rule (grasp/core/file_io.hpp:
+/// temporary, fsync, rename), or to stdout when `path` is empty. Throws FileError.
 void WriteOutput(const std::string& path, const std::string& text);
+
+/// Flushes stdout; throws FileError when anything written to it was lost
+/// (`grasp plan … > /dev/full`).
+void CheckStdout();
+
+// ---- the numeric rule (docs/cli.md): every number a user gives has a stated
+// range; NaN and Inf are refused by name; integers never wrap around. ----
+
+/// CLI11 check: the option's text is a finite number in [min, max] (or
+/// (min, max] with `min_open`), e.g. `->check(FiniteNumber(0.0, 1.0, "m", true))`.
+CLI::Validator FiniteNumber(double min, double max, const std::string& unit = "", bool min_open = false);
+
+/// CLI11 check for a seed: an unsigned 64-bit integer written in decimal
+/// digits only (no sign, no wrap-around: "-1" and 2^64 are refused).
+CLI::Validator SeedNumber();
 
 }  // namespace grasp::cli
 
@@ -64,10 +80,6 @@ nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis);
 
 /// The "hull" object of `grasp plan` / `grasp hull` output.
 nlohmann::json HullSummaryJson(const ConvexHull& hull);
-
-/// Throws InvalidArgumentError when `output` names the same file as `input`:
-/// no command overwrites its own input.
-void CheckNotSameFile(const std::string& input, const std::string& output, const char* option);
 
 /// Seconds since `start` on the steady clock.
 double SecondsSince(std::chrono::steady_clock::time_point start);

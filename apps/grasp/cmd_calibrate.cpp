@@ -17,6 +17,7 @@
 #include "grasp/camera/calibration_io.hpp"
 #include "grasp/camera/dot_grid.hpp"
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 
 namespace grasp::cli {
 namespace {
@@ -53,6 +54,12 @@ std::pair<int, int> ParseGrid(const std::string& text) {
 
 int RunCalibrate(const CalibrateArgs& args) {
   const double unit_m = args.units == "mm" ? 1e-3 : 1.0;
+  OutputFiles outputs;
+  for (const std::string* input : {&args.points, &args.image, &args.sensor, &args.options}) outputs.AddInput(*input);
+  const std::string output = args.output.empty() ? std::string() : outputs.Add(args.output, "--output").string();
+  if (args.spacing * unit_m > 1.0) {
+    throw InvalidArgumentError(fmt::format("--spacing {} {}: expected at most 1 m", args.spacing, args.units));
+  }
 
   CalibrationOptions options;
   DotGridOptions dots;
@@ -115,7 +122,9 @@ int RunCalibrate(const CalibrateArgs& args) {
                  {"ambiguous_orientation", found.ambiguous_orientation}};
   }
 
-  const CalibrationResult result = CalibrateCoplanarTsai(points, initial, options);
+  const CalibrationResult result = WithErrorContext(args.points.empty() ? args.image : args.points, [&] {
+    return CalibrateCoplanarTsai(points, initial, options);
+  });
   const TsaiCamera& c = result.camera;
 
   nlohmann::json out;
@@ -140,7 +149,8 @@ int RunCalibrate(const CalibrateArgs& args) {
   if (!args.output.empty()) {
     NamedCalibration entry{args.name, c, true, result.errors};
     std::vector<NamedCalibration> set;
-    if (!args.name.empty() && std::filesystem::exists(args.output)) {
+    std::error_code ec;
+    if (!args.name.empty() && std::filesystem::is_regular_file(args.output, ec)) {
       // Add or replace one viewpoint of an existing set (§4.4: one calibration per viewpoint).
       set = LoadCalibrationFile(args.output);
       if (set.size() == 1 && set.front().name.empty()) {
@@ -159,8 +169,9 @@ int RunCalibrate(const CalibrateArgs& args) {
     } else {
       set.push_back(entry);
     }
-    SaveCalibrationFile(args.output, set);
+    SaveCalibrationFile(output, set);
   }
+  outputs.Commit();
   WriteOutput("", out.dump(2));
   return kExitOk;
 }
@@ -185,8 +196,9 @@ Command CalibrateCommand() {
             sub.add_option("--pattern", args->pattern, "target in --image: dots (Figure 4-8) or chessboard")
                 ->check(CLI::IsMember({"dots", "chessboard"}));
             sub.add_option("--grid", args->grid, "COLSxROWS: dots (default 5x5) or chessboard inner corners");
-            sub.add_option("--spacing", args->spacing, "dot spacing or square size in --units (dots default 20 mm)")
-                ->check(CLI::PositiveNumber);
+            sub.add_option("--spacing", args->spacing,
+                           "dot spacing or square size in --units (dots default 20 mm), at most 1 m")
+                ->check(FiniteNumber(0.0, 1000.0, "(in --units)", /*min_open=*/true));
             sub.add_option("--mode", args->mode, "tsai (f, T_z, kappa1; §4.3.3 step 5) or full (also C, R, T)")
                 ->check(CLI::IsMember({"tsai", "full"}));
             sub.add_option("--objective", args->objective,
@@ -194,7 +206,7 @@ Command CalibrateCommand() {
                 ->check(CLI::IsMember({"undistorted", "distorted"}));
             sub.add_option("--known-f-m", args->known_f_m,
                            "known focal length in metres (for a target parallel to the image plane)")
-                ->check(CLI::PositiveNumber);
+                ->check(FiniteNumber(0.0, 1.0, "m", /*min_open=*/true));
             sub.add_option("--camera-side", args->camera_side,
                            "side of the target plane the camera is on: 1 (+z, world z up; default), -1, 0 (either)")
                 ->check(CLI::IsMember({-1, 0, 1}));

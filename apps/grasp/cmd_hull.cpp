@@ -2,6 +2,8 @@
 // The merged convex hull of a cloud (thesis §6.2) as JSON, and optionally as a mesh.
 #include "cli_common.hpp"
 #include "grasp/core/cloud_io.hpp"
+#include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 #include "grasp/core/mesh.hpp"
 
 namespace grasp::cli {
@@ -16,11 +18,15 @@ struct HullArgs {
 
 int RunHull(const HullArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  CheckNotSameFile(args.cloud, args.output, "--output");
-  CheckNotSameFile(args.cloud, args.mesh, "--mesh");
+  OutputFiles outputs;
+  outputs.AddInput(args.cloud);
+  outputs.AddInput(args.config);
+  const std::string mesh_path = args.mesh.empty() ? std::string() : outputs.Add(args.mesh, "--mesh").string();
+  const std::string output = args.output.empty() ? std::string() : outputs.Add(args.output, "--output").string();
+  if (!args.mesh.empty()) MeshFormatFromPath(args.mesh);  // a bad extension fails before the work
   const PlanningConfig config = LoadPlanningConfig(args.config);
   const PointCloud cloud = ReadPointCloud(args.cloud);
-  const ConvexHull hull = ComputeConvexHull(cloud.points, config.hull);
+  const ConvexHull hull = WithErrorContext(args.cloud, [&] { return ComputeConvexHull(cloud.points, config.hull); });
   const double hull_s = SecondsSince(start);
 
   nlohmann::json out = HullSummaryJson(hull);
@@ -38,11 +44,12 @@ int RunHull(const HullArgs& args) {
     TriangleMesh mesh;
     mesh.vertices = hull.points;
     mesh.triangles = hull.triangles;
-    WriteMesh(args.mesh, mesh);
+    WriteMesh(mesh_path, mesh);
     out["mesh"] = args.mesh;
   }
   out["timing_s"] = {{"hull", hull_s}, {"total", SecondsSince(start)}};
-  WriteOutput(args.output, out.dump(2));
+  WriteOutput(output, out.dump(2));
+  outputs.Commit();  // both outputs or neither
   return kExitOk;
 }
 

@@ -5,6 +5,7 @@
 #include "cli_common.hpp"
 #include "grasp/core/cloud_io.hpp"
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 
 namespace grasp::cli {
@@ -24,17 +25,21 @@ int RunPlan(const PlanArgs& args) {
   if (args.cloud.empty() && !args.print_config) {
     throw InvalidArgumentError("plan: CLOUD is required: a .ply, .pcd or .xyz file (see --help)");
   }
-  CheckNotSameFile(args.cloud, args.output, "--output");
+  OutputFiles outputs;
+  outputs.AddInput(args.cloud);
+  outputs.AddInput(args.config);
+  const std::string output = args.output.empty() ? std::string() : outputs.Add(args.output, "--output").string();
   PlanningConfig config = LoadPlanningConfig(args.config);
   if (args.print_config) {
-    WriteOutput(args.output, PlanningConfigYaml(config));
+    WriteOutput(output, PlanningConfigYaml(config));
+    outputs.Commit();
     return kExitOk;
   }
   config.planner.max_grasps = args.top;
   const PointCloud cloud = ReadPointCloud(args.cloud);
 
   const auto hull_start = std::chrono::steady_clock::now();
-  const ConvexHull hull = ComputeConvexHull(cloud.points, config.hull);
+  const ConvexHull hull = WithErrorContext(args.cloud, [&] { return ComputeConvexHull(cloud.points, config.hull); });
   const double hull_s = SecondsSince(hull_start);
 
   const bool thesis = args.planner == "thesis";
@@ -64,7 +69,8 @@ int RunPlan(const PlanArgs& args) {
   out["feasible"] = result.feasible;
   out["hull"] = HullSummaryJson(hull);
   out["timing_s"] = {{"hull", hull_s}, {"plan", plan_s}, {"total", SecondsSince(start)}};
-  WriteOutput(args.output, out.dump(2));
+  WriteOutput(output, out.dump(2));
+  outputs.Commit();
   return kExitOk;
 }
 

@@ -21,7 +21,9 @@
 
 #include "cli_common.hpp"
 #include "grasp/camera/calibration_io.hpp"
+#include "grasp/camera/dot_grid.hpp"
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 #include "grasp/render/renderer.hpp"
 #include "grasp/sim/render_scene_builder.hpp"
 #include "grasp/sim/views.hpp"
@@ -80,16 +82,6 @@ cv::Mat ToBgr(const Image& image) {
   return bgr;
 }
 
-void WritePng(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception& e) {
-    throw FileError(fmt::format("{}: cannot write the image ({})", path, e.what()));
-  }
-  if (!ok) throw FileError(fmt::format("{}: cannot write the image (is the folder there, is it .png?)", path));
-}
-
 nlohmann::json CameraJson(const TsaiCamera& c) {
   return {{"f_m", c.f_m},
           {"kappa1_per_m2", c.kappa1_per_m2},
@@ -117,11 +109,18 @@ int RunRender(const RenderArgs& args) {
   if (view.nine && !args.labels_out.empty()) {
     throw InvalidArgumentError("--labels-out needs a single view, not nine");
   }
-  CheckNotSameFile(ObjectFile(args.object), args.out, "--out");
-  const std::string extension = std::filesystem::path(args.out).extension().string();
-  if (extension != ".png" && extension != ".PNG") {
-    throw InvalidArgumentError(fmt::format("--out {}: expected a .png file", args.out));
+  for (const auto& [option, path] : {std::pair{"--out", &args.out}, std::pair{"--labels-out", &args.labels_out}}) {
+    const std::string extension = std::filesystem::path(*path).extension().string();
+    if (!path->empty() && extension != ".png" && extension != ".PNG") {
+      throw InvalidArgumentError(fmt::format("{} {}: expected a .png file", option, *path));
+    }
   }
+  // All outputs are written to temporaries and renamed together at the end: a failed render leaves none.
+  OutputFiles outputs;
+  outputs.AddInput(ObjectFile(args.object));
+  const std::string out_path = outputs.Add(args.out, "--out").string();
+  const std::string labels_path = args.labels_out.empty() ? std::string() : outputs.Add(args.labels_out, "--labels-out").string();
+  const std::string camera_path = args.camera_out.empty() ? std::string() : outputs.Add(args.camera_out, "--camera-out").string();
 
   SceneOptions scene = MakeScene(args.object);
   nlohmann::json out = {{"view", args.view}, {"out", args.out}, {"target", args.target}};
@@ -241,26 +240,25 @@ int RunRender(const RenderArgs& args) {
     picture = ToBgr(render_one(camera, laser, lights));
     out["camera"] = CameraJson(camera);
     if (!args.labels_out.empty()) {
-      CheckNotSameFile(args.out, args.labels_out, "--labels-out");
       const std::vector<std::int32_t> labels = renderer.Labels(camera);
       cv::Mat grey(camera.sensor.height_px, camera.sensor.width_px, CV_8UC1);
       for (int i = 0; i < grey.rows * grey.cols; ++i) {
         const std::int32_t l = labels[static_cast<std::size_t>(i)];
         grey.data[i] = static_cast<std::uint8_t>(l == kLabelNone ? 0 : l == kLabelTable ? 40 : l == 1 ? 255 : 120);
       }
-      WritePng(args.labels_out, grey);
+      SaveImageFile(labels_path, grey);
       out["labels_out"] = args.labels_out;
     }
     if (!args.camera_out.empty()) {
-      CheckNotSameFile(args.out, args.camera_out, "--camera-out");
       NamedCalibration truth;
       truth.name = args.view;
       truth.camera = camera;
-      SaveCalibrationFile(args.camera_out, {truth});
+      SaveCalibrationFile(camera_path, {truth});
       out["camera_out"] = args.camera_out;
     }
   }
-  WritePng(args.out, picture);
+  SaveImageFile(out_path, picture);
+  outputs.Commit();
   out["image"] = {{"width_px", picture.cols}, {"height_px", picture.rows}};
   out["timing_s"] = SecondsSince(start);
   WriteOutput("", out.dump(2) + "\n");
@@ -276,7 +274,8 @@ Command RenderCommand() {
         auto args = std::make_shared<RenderArgs>();
         AddObjectOptions(sub, args->object, /*object_required=*/false);
         sub.add_option("--seed", args->seed, "seed of the drop (8-1 … 8-4) that places the object")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(SeedNumber());
         sub.add_option("--view", args->view,
                        "overhead | slanted:K (K = 1 … 8, §5.2.2) | overview | laser:X (plane X m from the "
                        "object's centre along x_w, §5.3.2) | pose (Figure 7-2) | nine (Figure 5-4's nine views)")
@@ -287,12 +286,15 @@ Command RenderCommand() {
             ->capture_default_str();
         sub.add_option("--grid", args->grid, "dot grid COLSxROWS (Figure 4-8: 5x5)")->capture_default_str();
         sub.add_option("--spacing-m", args->spacing_m, "dot spacing [m] (§4.3.3: 0.020)")
-            ->check(CLI::Range(0.002, 0.2))
+            ->check(FiniteNumber(0.002, 0.2, "m"))
             ->capture_default_str();
-        sub.add_option("--pixel-noise", args->pixel_noise, "Gaussian pixel noise [grey levels]")->capture_default_str();
-        sub.add_option("--noise-seed", args->noise_seed, "seed of the pixel noise")->capture_default_str();
+        sub.add_option("--pixel-noise", args->pixel_noise, "Gaussian pixel noise [grey levels]")
+            ->capture_default_str()
+            ->check(FiniteNumber(0.0, 100.0, "grey levels"));
+        sub.add_option("--noise-seed", args->noise_seed, "seed of the pixel noise")->capture_default_str()->check(SeedNumber());
         sub.add_option("--samples", args->samples, "supersampling per pixel axis (anti-aliasing)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(CLI::Range(1, 8));
         sub.add_option("--labels-out", args->labels_out,
                        "also write what each pixel sees (0 nothing, 40 table, 255 object, 120 other) as a PNG");
         sub.add_option("--camera-out", args->camera_out,

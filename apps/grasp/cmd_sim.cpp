@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "grasp/planner/grasp_planner.hpp"
 #include "grasp/planner/planner_options.hpp"
@@ -19,9 +20,11 @@
 #include "grasp/sim/sim_object.hpp"
 // Then the rest.
 #include "cli_common.hpp"
+#include "grasp_json.hpp"
 #include "sim_args.hpp"
 #include "grasp/core/cloud_io.hpp"
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/workcell/oracle_cloud.hpp"
 #include "grasp/workcell/trial.hpp"
@@ -136,13 +139,17 @@ struct BumpArgs {  // 0: PlayfieldOptions's defaults
 void AddBumpOptions(CLI::App& app, BumpArgs& args) {
   const PlayfieldOptions playfield;
   app.add_option("--bump-pitch-m", args.pitch_m,
-                 fmt::format("playfield grid pitch [m] (default {})", playfield.bump_pitch_m));
+                 fmt::format("playfield grid pitch [m] (default {})", playfield.bump_pitch_m))
+      ->check(FiniteNumber(0.0, 1.0, "m", /*min_open=*/true));
   app.add_option("--bump-radius-m", args.radius_m,
-                 fmt::format("playfield bump radius [m] (default {})", playfield.bump_radius_m));
+                 fmt::format("playfield bump radius [m] (default {})", playfield.bump_radius_m))
+      ->check(FiniteNumber(0.0, 0.5, "m", /*min_open=*/true));
   app.add_option("--bump-height-min-m", args.height_min_m,
-                 fmt::format("lowest bump protrusion [m] (default {})", playfield.bump_height_min_m));
+                 fmt::format("lowest bump protrusion [m] (default {})", playfield.bump_height_min_m))
+      ->check(FiniteNumber(0.0, 0.5, "m", /*min_open=*/true));
   app.add_option("--bump-height-max-m", args.height_max_m,
-                 fmt::format("highest bump protrusion [m] (default {})", playfield.bump_height_max_m));
+                 fmt::format("highest bump protrusion [m] (default {})", playfield.bump_height_max_m))
+      ->check(FiniteNumber(0.0, 0.5, "m", /*min_open=*/true));
 }
 
 void ApplyBumpArgs(const BumpArgs& args, SceneOptions& scene) {
@@ -161,6 +168,7 @@ struct TiltsArgs {
   double bin_deg = 5.0;
   int bins = 10;
   BumpArgs bumps;
+  bool quiet = false;
 };
 
 int RunTilts(const TiltsArgs& args) {
@@ -178,9 +186,14 @@ int RunTilts(const TiltsArgs& args) {
   PhysicsWorld world(object, scene);  // validates the playfield, naming the field
   // One Rng(seed) per drop, as `sim drop --seed` and the first drop of `sim trial`.
   std::vector<DropResult> drops;
+  const std::uint64_t count = last - first + 1;
   for (std::uint64_t seed = first;; ++seed) {
     Rng rng(seed);
     drops.push_back(world.Drop(rng));
+    if (!args.quiet) {
+      std::cerr << fmt::format("drop {}/{} (seed {}): tilt {:.1f} deg{}\n", seed - first + 1, count, seed,
+                               drops.back().tilt_rad / kDeg, drops.back().settled ? "" : " (not settled)");
+    }
     if (seed == last) break;
   }
   const TiltDistribution d = SummarizeTilts(drops, args.threshold_deg * kDeg, args.bin_deg * kDeg, args.bins);
@@ -222,7 +235,9 @@ struct CloudArgs {
 };
 
 int RunCloud(const CloudArgs& args) {
-  CheckNotSameFile(ObjectFile(args.object), args.output, "--output");
+  OutputFiles outputs;
+  outputs.AddInput(ObjectFile(args.object));
+  const std::filesystem::path output = outputs.Add(args.output, "--output");
   CloudFormatFromPath(args.output);  // a bad extension fails before the simulation runs
   const SimObject object = ResolveObject(args.object);
   PhysicsWorld world(object, MakeScene(args.object));
@@ -230,7 +245,8 @@ int RunCloud(const CloudArgs& args) {
   options.cloud.num_points = args.points;
   options.planner_knows_support = false;  // the whole cloud above the table, not cut above the bumps
   const OracleObservation observation = DropAndObserve(world, object, args.seed, options);
-  WritePointCloud(args.output, observation.cloud_W, {.binary = args.binary});
+  WritePointCloud(output, observation.cloud_W, {.binary = args.binary});
+  outputs.Commit();
   nlohmann::json out = DropJson(observation.drop);
   out["object"] = object.name;
   out["seed"] = args.seed;
@@ -248,44 +264,8 @@ struct GraspArgs {
   std::string plan;
 };
 
-Eigen::Isometry3d IsometryFromJson(const nlohmann::json& rows, const std::string& what) {
-  if (!rows.is_array() || rows.size() != 4) throw InvalidArgumentError(what + ": expected a 4x4 array");
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r) {
-    if (!rows[r].is_array() || rows[r].size() != 4) throw InvalidArgumentError(what + ": expected a 4x4 array");
-    for (int c = 0; c < 4; ++c) m(r, c) = rows[r][c].get<double>();
-  }
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.matrix() = m;
-  return X;
-}
-
-GraspCommand ReadBestGrasp(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw FileError(fmt::format("--grasp {}: cannot open", path));
-  nlohmann::json plan;
-  try {
-    plan = nlohmann::json::parse(in);
-    if (!plan.contains("grasps") || !plan["grasps"].is_array()) {
-      throw InvalidArgumentError(fmt::format("--grasp {}: no \"grasps\" array (expected `grasp plan` output)", path));
-    }
-    if (plan["grasps"].empty()) {
-      throw InvalidArgumentError(fmt::format("--grasp {}: the plan has no grasp (status {})", path,
-                                             plan.value("status", std::string("?"))));
-    }
-    const auto& best = plan["grasps"][0];
-    GraspCommand command;
-    command.X_WG = IsometryFromJson(best.at("X_WG"), fmt::format("--grasp {}: grasps[0].X_WG", path));
-    const auto& a = best.at("approach_point");
-    command.approach_point_W = Eigen::Vector3d(a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>());
-    return command;
-  } catch (const nlohmann::json::exception& e) {
-    throw FileError(fmt::format("--grasp {}: not a `grasp plan` JSON file: {}", path, e.what()));
-  }
-}
-
 int RunGrasp(const GraspArgs& args) {
-  const GraspCommand command = ReadBestGrasp(args.plan);
+  const GraspCommand command = ReadGraspCommand(args.plan);
   const SimObject object = ResolveObject(args.object);
   PhysicsWorld world(object, MakeScene(args.object));
   Rng rng(args.seed);
@@ -318,8 +298,10 @@ struct TrialArgs {
 
 int RunTrials(const TrialArgs& args) {
   const auto [first, last] = ParseSeedRange(args.seeds);
-  CheckNotSameFile(ObjectFile(args.object), args.output, "--output");
-  CheckNotSameFile(args.config, args.output, "--output");
+  const std::vector<std::filesystem::path> inputs = {ObjectFile(args.object), args.config};
+  // A run that fails midway leaves the old --output untouched (the JSONL goes to a temporary, renamed at the end).
+  std::optional<AtomicOutputStream> file;
+  if (!args.output.empty()) file.emplace(args.output, "--output", inputs);
   const SimObject object = ResolveObject(args.object);
   SceneOptions scene = MakeScene(args.object);
   ApplyBumpArgs(args.bumps, scene);
@@ -335,20 +317,9 @@ int RunTrials(const TrialArgs& args) {
   options.planner_knows_support = args.planner_support == "on";
   options.repeatability = {args.position_stddev_m, args.rotation_stddev_rad};
   if (args.repeatability == "off") options.repeatability = {0.0, 0.0};
-  if (!(std::isfinite(args.position_stddev_m) && args.position_stddev_m >= 0.0)) {
-    throw InvalidArgumentError(fmt::format("--position-stddev-m {}: must be >= 0", args.position_stddev_m));
-  }
-  if (!(std::isfinite(args.rotation_stddev_rad) && args.rotation_stddev_rad >= 0.0)) {
-    throw InvalidArgumentError(fmt::format("--rotation-stddev-rad {}: must be >= 0", args.rotation_stddev_rad));
-  }
   PhysicsWorld world(object, scene);
 
-  std::ofstream file;
-  if (!args.output.empty()) {
-    file.open(args.output, std::ios::binary | std::ios::trunc);
-    if (!file) throw FileError(fmt::format("--output {}: cannot open for writing", args.output));
-  }
-  std::ostream& jsonl = args.output.empty() ? std::cout : file;
+  std::ostream& jsonl = file ? file->stream() : std::cout;
   const std::uint64_t count = last - first + 1;
   TrialSummary summary;
   for (std::uint64_t seed = first;; ++seed) {
@@ -356,6 +327,10 @@ int RunTrials(const TrialArgs& args) {
     record.surface = scene.surface;
     summary.Add(record);
     jsonl << TrialJson(record).dump() << '\n' << std::flush;
+    if (!jsonl) {
+      throw FileError(fmt::format("{}: write failed after {} trials", args.output.empty() ? "standard output" : args.output,
+                                  seed - first + 1));
+    }
     if (!args.quiet) {
       const std::string outcome = record.status == TrialStatus::kNoGrasp ? "no_grasp (" + record.reason + ")"
                                   : record.held                          ? std::string("held")
@@ -364,10 +339,7 @@ int RunTrials(const TrialArgs& args) {
     }
     if (seed == last) break;
   }
-  if (!args.output.empty()) {
-    file.close();
-    if (!file) throw FileError(fmt::format("--output {}: write failed", args.output));
-  }
+  if (file) file->Commit();
   std::cout << summary.Line(object.name + " " + args.object.surface) << '\n';
   return kExitOk;
 }
@@ -383,7 +355,7 @@ Command SimCommand() {
             auto drop_args = std::make_shared<DropArgs>();
             CLI::App* drop = sub.add_subcommand("drop", "drop the object (8-1 … 8-4) and print its resting pose as JSON");
             AddObjectOptions(*drop, drop_args->object);
-            drop->add_option("--seed", drop_args->seed, "seed of the drop")->required();
+            drop->add_option("--seed", drop_args->seed, "seed of the drop")->required()->check(SeedNumber());
             drop->callback([chosen, drop_args] { *chosen = [drop_args] { return RunDrop(*drop_args); }; });
 
             auto tilts_args = std::make_shared<TiltsArgs>();
@@ -401,15 +373,18 @@ Command SimCommand() {
                 ->capture_default_str()
                 ->check(CLI::Range(1, 1000));
             AddBumpOptions(*tilts, tilts_args->bumps);
+            tilts->add_flag("--quiet", tilts_args->quiet, "no progress lines on stderr");
             tilts->callback([chosen, tilts_args] { *chosen = [tilts_args] { return RunTilts(*tilts_args); }; });
 
             auto cloud_args = std::make_shared<CloudArgs>();
             CLI::App* cloud =
                 sub.add_subcommand("cloud", "write the oracle cloud of the settled object (above the table)");
             AddObjectOptions(*cloud, cloud_args->object);
-            cloud->add_option("--seed", cloud_args->seed, "seed of the drop and the sampling")->required();
+            cloud->add_option("--seed", cloud_args->seed, "seed of the drop and the sampling")->required()->check(SeedNumber());
             cloud->add_option("--points", cloud_args->points,
-                              "points drawn over the whole surface before the table cut (default: thesis density)");
+                              "points drawn over the whole surface before the table cut (default: thesis density; "
+                              "at most 10^7, about 0.5 GB)")
+                ->check(CLI::Range(std::size_t{1}, std::size_t{10'000'000}));
             cloud->add_option("--output", cloud_args->output, "cloud file (.ply, .pcd, .xyz)")->required();
             cloud->add_flag("--binary", cloud_args->binary, "binary PLY/PCD");
             cloud->callback([chosen, cloud_args] { *chosen = [cloud_args] { return RunCloud(*cloud_args); }; });
@@ -417,7 +392,7 @@ Command SimCommand() {
             auto grasp_args = std::make_shared<GraspArgs>();
             CLI::App* grasp = sub.add_subcommand("grasp", "drop the object and execute the best grasp of a `grasp plan` output");
             AddObjectOptions(*grasp, grasp_args->object);
-            grasp->add_option("--seed", grasp_args->seed, "seed of the drop (as for `sim cloud`)")->required();
+            grasp->add_option("--seed", grasp_args->seed, "seed of the drop (as for `sim cloud`)")->required()->check(SeedNumber());
             grasp->add_option("--grasp", grasp_args->plan, "JSON written by `grasp plan`")->required();
             grasp->callback([chosen, grasp_args] { *chosen = [grasp_args] { return RunGrasp(*grasp_args); }; });
 
@@ -445,14 +420,18 @@ Command SimCommand() {
                              "robot repeatability noise on the executed grasp (thesis Tables 9-2, 9-3)")
                 ->capture_default_str()
                 ->check(CLI::IsMember({"on", "off"}));
+            // Bounds far above any arm's repeatability (the thesis measured 0.27 mm, 0.0069 rad) that keep
+            // the perturbed grasp a pose near the object.
             trial
                 ->add_option("--position-stddev-m", trial_args->position_stddev_m,
                              "repeatability: tip position error per axis, 1 sigma [m]")
-                ->capture_default_str();
+                ->capture_default_str()
+                ->check(FiniteNumber(0.0, 0.05, "m"));
             trial
                 ->add_option("--rotation-stddev-rad", trial_args->rotation_stddev_rad,
                              "repeatability: tip rotation error per axis, 1 sigma [rad]")
-                ->capture_default_str();
+                ->capture_default_str()
+                ->check(FiniteNumber(0.0, 0.5, "rad"));
             AddBumpOptions(*trial, trial_args->bumps);
             trial->add_option("--output", trial_args->output, "write the JSONL here (summary line on stdout)");
             trial->add_flag("--quiet", trial_args->quiet, "no progress lines on stderr");

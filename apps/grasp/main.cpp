@@ -66,7 +66,9 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   try {
-    return run();
+    const int code = run();
+    CheckStdout();  // `grasp plan … > /dev/full` is an error, not a silent loss
+    return code;
   } catch (const grasp::Error& e) {
     std::cerr << "grasp: " << e.what() << '\n';
     return kExitBadInput;

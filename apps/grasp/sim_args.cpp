@@ -7,6 +7,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "cli_common.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/workcell/trial.hpp"
@@ -20,13 +21,14 @@ void AddObjectOptions(CLI::App& app, ObjectArgs& args, bool object_required) {
       ->required(object_required);
   app.add_option("--ycb-dir", args.ycb_dir, "folder of the YCB objects (masses.json, NAME.xml, NAME/)")
       ->capture_default_str();
-  app.add_option("--mass-kg", args.mass_kg, "mass of a mesh-file object [kg]");
+  app.add_option("--mass-kg", args.mass_kg, "mass of a mesh-file object [kg]")->check(FiniteNumber(0.0, 100.0, "kg", true));
   app.add_option("--surface", args.surface, "what the object is dropped on")
       ->capture_default_str()
       ->check(CLI::IsMember({"playfield", "flat"}));
   app.add_option("--gripper-max-opening-m", args.gripper_max_opening_m,
                  "widest jaw opening [m], for the planner's max separation and the simulated gripper alike "
-                 "(default 0.070, §10.2); widen it for large YCB objects");
+                 "(default 0.070, §10.2); widen it for large YCB objects")
+      ->check(FiniteNumber(0.0, kMaxGripperOpeningM, "m", /*min_open=*/true));
 }
 
 SimObject ResolveObject(const ObjectArgs& args) {
@@ -62,12 +64,7 @@ SimObject ResolveObject(const ObjectArgs& args) {
 SceneOptions MakeScene(const ObjectArgs& args) {
   SceneOptions scene;
   scene.surface = SimSurfaceFromName(args.surface);
-  if (args.gripper_max_opening_m != 0.0) {
-    if (!(args.gripper_max_opening_m > 0.0)) {
-      throw InvalidArgumentError(fmt::format("--gripper-max-opening-m {}: must be > 0", args.gripper_max_opening_m));
-    }
-    scene.gripper.max_opening_m = args.gripper_max_opening_m;
-  }
+  if (args.gripper_max_opening_m != 0.0) scene.gripper.max_opening_m = args.gripper_max_opening_m;
   return scene;
 }
 
@@ -81,7 +78,8 @@ std::uint64_t ParseSeed(const std::string& text, const std::string& what) {
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (text.empty() || ec != std::errc() || ptr != end) {
-    throw InvalidArgumentError(fmt::format("{} '{}': expected a non-negative integer", what, text));
+    throw InvalidArgumentError(fmt::format("{} {}: expected an unsigned 64-bit integer (0 … 18446744073709551615)",
+                                           what, QuoteForMessage(text)));
   }
   return value;
 }
@@ -95,6 +93,12 @@ std::pair<std::uint64_t, std::uint64_t> ParseSeedRange(const std::string& text) 
   const std::uint64_t first = ParseSeed(text.substr(0, dots), "--seeds " + text + ": start");
   const std::uint64_t last = ParseSeed(text.substr(dots + 2), "--seeds " + text + ": end");
   if (last < first) throw InvalidArgumentError(fmt::format("--seeds {}: the end is before the start", text));
+  if (last - first >= kMaxSeedsPerRun) {
+    throw InvalidArgumentError(fmt::format("--seeds {}: names {} seeds; at most {} per run (split longer runs)",
+                                           text, last - first == UINT64_MAX ? std::string("2^64")
+                                                                            : std::to_string(last - first + 1),
+                                           kMaxSeedsPerRun));
+  }
   return {first, last};
 }
 

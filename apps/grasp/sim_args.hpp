@@ -12,6 +12,11 @@
 
 namespace grasp::cli {
 
+/// Widest jaw opening a command accepts [m]: the thesis's gripper opens 42–70 mm
+/// (§6.4.3); 0.3 m covers any parallel-jaw gripper for table-top objects
+/// while keeping MuJoCo's jaws stable.
+inline constexpr double kMaxGripperOpeningM = 0.3;
+
 /// Options every simulated-workcell command shares: which object, on which surface.
 struct ObjectArgs {
   std::string object;
@@ -32,7 +37,13 @@ SceneOptions MakeScene(const ObjectArgs& args);
 std::string ObjectFile(const ObjectArgs& args);
 /// A non-negative integer; `what` names the option in the error.
 std::uint64_t ParseSeed(const std::string& text, const std::string& what);
-/// "A..B" (inclusive, A <= B) or a single "N".
+/// The most seeds one `--seeds A..B` may name: a trial takes 0.2–0.7 s on the
+/// 2-core reference machine (docs/performance.md), so 10^5 trials are 6–20
+/// hours — longer runs are split into several commands (or shards). The
+/// bound keeps a typo such as 0..18446744073709551615 from running for ever.
+inline constexpr std::uint64_t kMaxSeedsPerRun = 100000;
+
+/// "A..B" (inclusive, A <= B, at most kMaxSeedsPerRun seeds) or a single "N".
 std::pair<std::uint64_t, std::uint64_t> ParseSeedRange(const std::string& text);
 
 }  // namespace grasp::cli

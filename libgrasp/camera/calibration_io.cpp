@@ -4,30 +4,25 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "grasp/camera/tsai_model.hpp"
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 
 namespace grasp {
 namespace {
 
 std::string ReadText(const std::filesystem::path& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError(fmt::format("{}: cannot open {}", path.string(), what));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw FileError(fmt::format("{}: read failed", path.string()));
-  return buffer.str();
+  FileReadLimits limits;
+  limits.max_bytes = kMaxTextFileBytes;
+  limits.text = true;
+  return ReadFileBytes(path, what, limits);
 }
 
 void WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw FileError(fmt::format("{}: cannot open for writing", path.string()));
-  out << text;
-  if (!out) throw FileError(fmt::format("{}: write failed", path.string()));
+  WriteFileAtomically(path, text, "calibration");
 }
 
 YAML::Node ParseYaml(const std::string& text, const std::string& source) {
@@ -299,7 +294,7 @@ void SaveCalibrationFile(const std::filesystem::path& path, const std::vector<Na
 }
 
 std::vector<NamedCalibration> LoadCalibrationFile(const std::filesystem::path& path) {
-  return CalibrationsFromYaml(ReadText(path, "calibration file"), path.string());
+  return CalibrationsFromYaml(ReadText(path, "calibration"), path.string());
 }
 
 TsaiCamera LoadCamera(const std::filesystem::path& path, const std::string& name) {
@@ -346,7 +341,7 @@ TsaiCamera SensorFromYaml(const std::string& text, const std::string& source) {
 }
 
 TsaiCamera LoadSensorFile(const std::filesystem::path& path) {
-  return SensorFromYaml(ReadText(path, "sensor file"), path.string());
+  return SensorFromYaml(ReadText(path, "sensor"), path.string());
 }
 
 std::string SensorToYaml(const TsaiCamera& camera) {
@@ -409,7 +404,7 @@ std::vector<Correspondence> CorrespondencesFromText(const std::string& text, con
 }
 
 std::vector<Correspondence> LoadCorrespondenceFile(const std::filesystem::path& path, double world_unit_m) {
-  return CorrespondencesFromText(ReadText(path, "points file"), path.string(), world_unit_m);
+  return CorrespondencesFromText(ReadText(path, "points"), path.string(), world_unit_m);
 }
 
 std::string CorrespondencesToText(const std::vector<Correspondence>& points, double world_unit_m) {

@@ -1,5 +1,8 @@
 #include "grasp/camera/dot_grid.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,12 +12,16 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <mutex>
+#include <cstdio>
+#include <cstdint>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 
 namespace grasp {
 namespace {
@@ -588,25 +595,111 @@ cv::Mat DrawDotGridImage(const TsaiCamera& camera, const DotGridOptions& grid, c
   return out;
 }
 
+namespace {
+
+// The most pixels an image file may declare: 64 MP (8000 x 8000), far above
+// any camera of the workcell (648 x 488) and below what 24 GB holds decoded.
+constexpr std::uint64_t kMaxImagePixels = std::uint64_t{64} << 20;
+
+std::uint32_t BigEndian32(std::string_view b, std::size_t at) {
+  return (std::uint32_t{static_cast<unsigned char>(b[at])} << 24) |
+         (std::uint32_t{static_cast<unsigned char>(b[at + 1])} << 16) |
+         (std::uint32_t{static_cast<unsigned char>(b[at + 2])} << 8) | std::uint32_t{static_cast<unsigned char>(b[at + 3])};
+}
+
+// Width and height a PNG or JPEG header declares; {0, 0} for other formats
+// or when the header gives none (the decoder then decides).
+std::pair<std::uint64_t, std::uint64_t> DeclaredSize(std::string_view b) {
+  if (b.size() >= 24 && b.substr(0, 8) == "\x89PNG\r\n\x1a\n" && b.substr(12, 4) == "IHDR") {
+    return {BigEndian32(b, 16), BigEndian32(b, 20)};
+  }
+  if (b.size() >= 4 && static_cast<unsigned char>(b[0]) == 0xFF && static_cast<unsigned char>(b[1]) == 0xD8) {
+    std::size_t i = 2;
+    while (i + 9 < b.size()) {
+      if (static_cast<unsigned char>(b[i]) != 0xFF) return {0, 0};
+      const auto marker = static_cast<unsigned char>(b[i + 1]);
+      const std::size_t length = (std::size_t{static_cast<unsigned char>(b[i + 2])} << 8) | static_cast<unsigned char>(b[i + 3]);
+      const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+      if (sof) {
+        const std::uint64_t h = (std::uint64_t{static_cast<unsigned char>(b[i + 5])} << 8) | static_cast<unsigned char>(b[i + 6]);
+        const std::uint64_t w = (std::uint64_t{static_cast<unsigned char>(b[i + 7])} << 8) | static_cast<unsigned char>(b[i + 8]);
+        return {w, h};
+      }
+      if (length < 2) return {0, 0};
+      i += 2 + length;
+    }
+  }
+  return {0, 0};
+}
+
+// Silences the codec libraries' own stderr lines (libpng's warnings) while
+// OpenCV decodes or encodes: our one-line error is the only message. Process-
+// wide (file descriptor 2), so serialised.
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(Mutex()) {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& Mutex() {
+    static std::mutex mutex;
+    return mutex;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
+
+}  // namespace
+
 cv::Mat LoadImageFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw FileError(fmt::format("{}: no such image file", path));  // before OpenCV logs its own warning
   }
-  const cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-  if (image.empty())
-    throw FileError(fmt::format("{}: cannot read the image (missing, or not an image OpenCV reads)", path));
+  const std::string bytes = ReadFileBytes(path, "image");
+  const auto [width, height] = DeclaredSize(bytes);
+  if (width * height > kMaxImagePixels) {
+    throw FileError(fmt::format("{}: the image declares {} x {} pixels; at most {} pixels are read", path, width,
+                                height, kMaxImagePixels));
+  }
+  cv::Mat image;
+  try {
+    const QuietStderr quiet;
+    const cv::Mat buffer(1, static_cast<int>(std::min<std::size_t>(bytes.size(), INT32_MAX)), CV_8UC1,
+                         const_cast<char*>(bytes.data()));
+    image = cv::imdecode(buffer, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    image.release();  // OpenCV's own size limit or a corrupt stream: our message below
+  }
+  if (image.empty()) throw FileError(fmt::format("{}: cannot read the image (not a PNG, JPEG or other image OpenCV decodes, or corrupt)", path));
   return image;
 }
 
 void SaveImageFile(const std::string& path, const cv::Mat& image) {
+  std::vector<std::uint8_t> encoded;
   bool ok = false;
   try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception& e) {
-    throw FileError(fmt::format("{}: cannot write the image: {}", path, e.what()));
+    const QuietStderr quiet;
+    ok = cv::imencode(std::filesystem::path(path).extension().string(), image, encoded);
+  } catch (const cv::Exception&) {
+    throw FileError(fmt::format("{}: cannot encode the image (is the extension .png?)", path));
   }
-  if (!ok) throw FileError(fmt::format("{}: cannot write the image", path));
+  if (!ok) throw FileError(fmt::format("{}: cannot encode the image (is the extension .png?)", path));
+  WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()), "image");
 }
 
 }  // namespace grasp

@@ -2,6 +2,7 @@ grasp_add_library(NAME core
   SRCS
     cloud_io.cpp
     error.cpp
+    file_io.cpp
     io_util.cpp
     mesh.cpp
     mesh_io.cpp

@@ -459,8 +459,26 @@ CloudFormat CloudFormatFromPath(const std::filesystem::path& path) {
 
 CloudReadResult ReadPointCloudDetailed(const std::filesystem::path& path) {
   const CloudFormat format = CloudFormatFromPath(path);
-  const std::string bytes = internal::ReadFileBytes(path, "point-cloud");
   const std::string name = path.string();
+  // The magic line (PLY) or text (PCD header, XYZ) is checked before the rest is read.
+  FileReadLimits limits;
+  limits.text = format == CloudFormat::kXyz;
+  if (format == CloudFormat::kPly) {
+    limits.check_head = [&name](std::string_view head) {
+      if (internal::Trim(internal::FirstLine(head)) != "ply") {
+        throw FileError(fmt::format("{}: not a PLY file: the first line is not 'ply'", name));
+      }
+    };
+  } else if (format == CloudFormat::kPcd) {
+    limits.check_head = [&name](std::string_view head) {
+      const std::string_view first = head.substr(0, head.find('\n'));
+      if (first.find('\0') != std::string_view::npos || (!first.empty() && first.front() != '#' &&
+                                                          first.rfind("VERSION", 0) != 0 && first.rfind("FIELDS", 0) != 0)) {
+        throw FileError(fmt::format("{}: not a PCD file: it does not start with a '# .PCD' comment or VERSION", name));
+      }
+    };
+  }
+  const std::string bytes = internal::ReadFileBytes(path, "point-cloud", limits);
   switch (format) {
     case CloudFormat::kPly:
       return ReadPly(name, bytes);

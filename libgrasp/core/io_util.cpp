@@ -4,45 +4,20 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <system_error>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 
 namespace grasp::internal {
 
-std::string ReadFileBytes(const std::filesystem::path& path, const char* what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw FileError(fmt::format("{}: cannot open {} file: it is a directory", path.string(), what));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw FileError(fmt::format("{}: cannot open {} file (missing or unreadable)", path.string(), what));
-  }
-  std::string bytes;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw FileError(fmt::format("{}: cannot read {} file", path.string(), what));
-  bytes.resize(static_cast<std::size_t>(size));
-  in.seekg(0, std::ios::beg);
-  in.read(bytes.data(), size);
-  if (!in || in.gcount() != size) {
-    throw FileError(fmt::format("{}: cannot read {} file", path.string(), what));
-  }
-  if (bytes.empty()) throw FileError(fmt::format("{}: {} file is empty (0 bytes)", path.string(), what));
-  return bytes;
+std::string ReadFileBytes(const std::filesystem::path& path, const char* what, const FileReadLimits& limits) {
+  return grasp::ReadFileBytes(path, what, limits);
 }
 
 void WriteFileBytes(const std::filesystem::path& path, std::string_view bytes, const char* what) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw FileError(fmt::format("{}: cannot open {} file for writing (does the folder exist?)", path.string(), what));
-  }
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw FileError(fmt::format("{}: writing the {} file failed", path.string(), what));
+  WriteFileAtomically(path, bytes, what);
 }
 
 bool LineCursor::Next(std::string_view& line) {
@@ -69,6 +44,12 @@ std::vector<std::string_view> SplitTokens(std::string_view line, bool commas) {
   return tokens;
 }
 
+std::string_view FirstLine(std::string_view text) {
+  std::string_view line = text.substr(0, text.find('\n'));
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  return line;
+}
+
 std::string_view Trim(std::string_view text) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
   while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
@@ -83,16 +64,7 @@ std::string Lowercase(std::string_view text) {
   return out;
 }
 
-std::string Quote(std::string_view token) {
-  constexpr std::size_t kMaxShown = 40;
-  std::string out = "'";
-  for (std::size_t i = 0; i < token.size() && i < kMaxShown; ++i) {
-    const auto c = static_cast<unsigned char>(token[i]);
-    out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
-  }
-  if (token.size() > kMaxShown) out += "...";
-  return out + "'";
-}
+std::string Quote(std::string_view token) { return QuoteForMessage(token); }
 
 namespace {
 // Strips one leading '+' (from_chars rejects it); "+-1" stays invalid.

@@ -13,15 +13,15 @@
 #include <string_view>
 #include <vector>
 
+#include "grasp/core/file_io.hpp"
+
 namespace grasp::internal {
 
-/// The whole file. Throws FileError "<path>: cannot open <what> file" when it
-/// is missing, a directory or unreadable, and "<path>: <what> file is empty"
-/// for 0 bytes.
-std::string ReadFileBytes(const std::filesystem::path& path, const char* what);
+/// grasp::ReadFileBytes (grasp/core/file_io.hpp): size limit, head check,
+/// FileError "<path>: …".
+std::string ReadFileBytes(const std::filesystem::path& path, const char* what, const FileReadLimits& limits = {});
 
-/// Writes `bytes` to the file, replacing it. Throws FileError naming the path
-/// when it cannot be opened or written.
+/// grasp::WriteFileAtomically: temporary, fsync, rename; FileError naming the path.
 void WriteFileBytes(const std::filesystem::path& path, std::string_view bytes, const char* what);
 
 /// Iterates over the lines of a buffer from a byte offset, with 1-based line
@@ -46,6 +46,9 @@ class LineCursor {
 
 /// Splits on spaces and tabs (and on commas when `commas` is true).
 std::vector<std::string_view> SplitTokens(std::string_view line, bool commas = false);
+
+/// The text up to the first '\n' (without a '\r' before it).
+std::string_view FirstLine(std::string_view text);
 
 /// Removes leading and trailing spaces and tabs.
 std::string_view Trim(std::string_view text);

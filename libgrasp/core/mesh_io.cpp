@@ -332,8 +332,17 @@ MeshFormat MeshFormatFromPath(const std::filesystem::path& path) {
 
 TriangleMesh ReadMesh(const std::filesystem::path& path) {
   const MeshFormat format = MeshFormatFromPath(path);
-  const std::string bytes = internal::ReadFileBytes(path, "mesh");
   const std::string name = path.string();
+  FileReadLimits limits;
+  limits.text = format == MeshFormat::kObj;  // STL may be binary; PLY's magic is checked by its reader
+  if (format == MeshFormat::kPly) {
+    limits.check_head = [&name](std::string_view head) {
+      if (internal::Trim(internal::FirstLine(head)) != "ply") {
+        throw FileError(fmt::format("{}: not a PLY file: the first line is not 'ply'", name));
+      }
+    };
+  }
+  const std::string bytes = internal::ReadFileBytes(path, "mesh", limits);
   switch (format) {
     case MeshFormat::kObj:
       return ReadObj(name, bytes);

@@ -1,13 +1,14 @@
 #include "grasp/core/options.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <set>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 
 namespace grasp {
 namespace {
@@ -68,14 +69,29 @@ void ApplyScalar(const std::string& where, const OptionField& field, const YAML:
       }
       std::string names;
       for (const auto& n : c->names) names += (names.empty() ? "" : ", ") + n;
-      throw InvalidArgumentError(fmt::format("{} = '{}': expected one of: {}", key, text, names));
+      throw InvalidArgumentError(fmt::format("{} = {}: expected one of: {}", key, QuoteForMessage(text), names));
     }
   } catch (const YAML::Exception&) {
     const char* expected = std::holds_alternative<double*>(field.value) ? "a number"
                            : std::holds_alternative<int*>(field.value)  ? "an integer"
                                                                         : "true or false";
-    throw InvalidArgumentError(fmt::format("{} = '{}': expected {}", key, text, expected));
+    throw InvalidArgumentError(fmt::format("{} = {}: expected {}", key, QuoteForMessage(text), expected));
   }
+}
+
+// A key for an error message: as written when it is short plain text, else quoted and shortened.
+std::string KeyForMessage(const std::string& key) {
+  const bool plain = key.size() <= 40 && std::all_of(key.begin(), key.end(), [](char c) {
+                       return c > 0x20 && c < 0x7f;
+                     });
+  return plain ? key : QuoteForMessage(key);
+}
+
+// A mapping key as text; a key that is not a scalar (`? [a, b]`) is refused.
+std::string KeyText(const YAML::Node& key, const std::string& where) {
+  if (!key.IsScalar()) throw InvalidArgumentError(fmt::format("{}: expected a plain key, found a {}", where,
+                                                              key.IsMap() ? "mapping" : key.IsSequence() ? "sequence" : "null"));
+  return key.Scalar();
 }
 
 }  // namespace
@@ -116,30 +132,38 @@ void LoadOptionsYamlString(const std::string& text, const std::string& source,
   if (!root.IsMap()) {
     throw InvalidArgumentError(fmt::format("{}: expected a mapping of groups ({})", source, GroupNames(groups)));
   }
+  std::set<std::string> seen_groups;
   for (const auto& entry : root) {
-    const std::string group_name = entry.first.as<std::string>();
+    const std::string group_name = KeyText(entry.first, source);
     const OptionGroup* group = nullptr;
     for (const auto& candidate : groups) {
       if (candidate.name == group_name) group = &candidate;
     }
     if (group == nullptr) {
-      throw InvalidArgumentError(fmt::format("{}: {}: unknown group; expected one of: {}", source, group_name,
-                                             GroupNames(groups)));
+      throw InvalidArgumentError(fmt::format("{}: {}: unknown group; expected one of: {}", source,
+                                             KeyForMessage(group_name), GroupNames(groups)));
+    }
+    if (!seen_groups.insert(group_name).second) {
+      throw InvalidArgumentError(fmt::format("{}: {}: the group appears twice; write each group once", source, group_name));
     }
     const std::string where = fmt::format("{}: {}.", source, group_name);
     if (entry.second.IsNull()) continue;
     if (!entry.second.IsMap()) {
       throw InvalidArgumentError(fmt::format("{}: {}: expected a mapping of fields", source, group_name));
     }
+    std::set<std::string> seen_keys;
     for (const auto& item : entry.second) {
-      const std::string key = item.first.as<std::string>();
+      const std::string key = KeyText(item.first, where);
       const OptionField* field = nullptr;
       for (const auto& candidate : group->fields) {
         if (candidate.name == key) field = &candidate;
       }
       if (field == nullptr) {
-        throw InvalidArgumentError(
-            fmt::format("{}{}: unknown key; expected one of: {}", where, key, FieldNames(*group)));
+        throw InvalidArgumentError(fmt::format("{}{}: unknown key; expected one of: {}", where, KeyForMessage(key),
+                                               FieldNames(*group)));
+      }
+      if (!seen_keys.insert(key).second) {
+        throw InvalidArgumentError(fmt::format("{}{}: the key appears twice; which value is meant?", where, key));
       }
       ApplyScalar(where, *field, item.second);
       ValidateField(where, *field);
@@ -148,11 +172,10 @@ void LoadOptionsYamlString(const std::string& text, const std::string& source,
 }
 
 void LoadOptionsYamlFile(const std::filesystem::path& path, std::span<const OptionGroup> groups) {
-  std::ifstream in(path);
-  if (!in) throw FileError(fmt::format("{}: cannot open options file", path.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  LoadOptionsYamlString(buffer.str(), path.string(), groups);
+  FileReadLimits limits;
+  limits.max_bytes = kMaxTextFileBytes;
+  limits.text = true;
+  LoadOptionsYamlString(ReadFileBytes(path, "options", limits), path.string(), groups);
 }
 
 std::string SaveOptionsYamlString(std::span<const OptionGroup> groups) {
@@ -160,7 +183,9 @@ std::string SaveOptionsYamlString(std::span<const OptionGroup> groups) {
   for (const auto& group : groups) {
     out += group.name + ":\n";
     for (const auto& field : group.fields) {
-      out += fmt::format("  # {}{}\n", field.doc, field.unit.empty() ? "" : fmt::format(" [{}]", field.unit));
+      const bool numeric = std::holds_alternative<double*>(field.value) || std::holds_alternative<int*>(field.value);
+      out += fmt::format("  # {}{}{}\n", field.doc, field.unit.empty() ? "" : fmt::format(" [{}]", field.unit),
+                         numeric ? ", valid " + RangeText(field) : std::string());
       std::string value;
       if (const auto* d = std::get_if<double*>(&field.value)) {
         if (std::isinf(**d)) {

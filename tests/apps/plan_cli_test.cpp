@@ -200,3 +200,47 @@ TEST(HullCli, PrintsFacetsAndWritesMeshes) {
 
 }  // namespace
 }  // namespace grasp
+
+namespace grasp {
+namespace {
+
+// Regression (issue 8): four points in general position are a valid hull;
+// `grasp plan` and `grasp hull` aborted on them (signal 6). Now: exit 0, and a
+// plan (a 30 mm tetrahedron has no facet of 250 mm², so no grasp).
+TEST(PlanCli, FourPointsOfATetrahedronArePlannedNotAborted) {
+  const auto dir = testing::ScratchDir();
+  const auto tetra = dir / "tetra.ply";
+  std::ofstream(tetra) << "ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\nproperty double y\n"
+                          "property double z\nend_header\n0 0 0.01\n0.03 0 0.01\n0 0.03 0.01\n0 0 0.04\n";
+  for (const char* planner : {"thesis", "antipodal"}) {
+    const auto r = testing::RunCli({"plan", tetra.string(), "--planner", planner});
+    ASSERT_EQ(r.exit_code, 0) << planner << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["hull"]["facets"], 4);
+    EXPECT_NEAR(j["hull"]["volume_m3"].get<double>(), 0.03 * 0.03 * 0.03 / 6.0, 1e-15);
+  }
+  const auto hull = testing::RunCli({"hull", tetra.string()});
+  ASSERT_EQ(hull.exit_code, 0) << hull.err;
+}
+
+// The output rule (docs/cli.md): an output is written to a temporary beside it
+// and renamed when complete; a run that fails leaves the old file untouched.
+TEST(PlanCli, AFailedRunLeavesTheOldOutputUntouched) {
+  const auto dir = testing::ScratchDir();
+  const auto out = dir / "plan.json";
+  std::ofstream(out) << "old contents\n";
+  const auto bad = dir / "bad.yaml";
+  std::ofstream(bad) << "planner:\n  max_grasps: -4\n";
+  const auto r = testing::RunCli({"plan", kBlockFlat, "--config", bad.string(), "--output", out.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(testing::ReadFile(out), "old contents\n");
+  const auto ok = testing::RunCli({"plan", kBlockFlat, "--output", out.string()});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(nlohmann::json::parse(testing::ReadFile(out))["status"], "ok");
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 2u) << "no temporary is left beside the output";
+}
+
+}  // namespace
+}  // namespace grasp

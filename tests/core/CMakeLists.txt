@@ -1,6 +1,7 @@
 grasp_add_test(NAME test_core
   SRCS
     cloud_io_test.cpp
+    file_io_test.cpp
     mesh_test.cpp
     options_test.cpp
     random_test.cpp

@@ -616,7 +616,7 @@ TEST(ReadXyzErrors, BadLines) {
   ExpectContentError("few.xyz", "1 2 3\n4 5\n", "line 2: point has 2 values; expected at least 3");
   ExpectContentError("nan.xyz", "1 2 3\nnan 5 6\n", "line 2: x = nan; expected a finite coordinate");
   ExpectContentError("inf.xyz", "1 2 -inf\n", "line 1: z = -inf");
-  ExpectContentError("binary.xyz", std::string("\x01\x02\x03\x00\xff", 5), "is this an XYZ text file?");
+  ExpectContentError("binary.xyz", std::string("\x01\x02\x03\x00\xff", 5), "not a point-cloud text file: it holds binary data");
 }
 
 }  // namespace

@@ -585,6 +585,33 @@ void ExpectDegenerate(const Eigen::Matrix3Xd& points, const HullOptions& options
   }
 }
 
+// Regression (issue 8): the 4 vertices of a tetrahedron aborted ("the hull
+// triangulation is not outward"): CGAL's special case for four points can
+// return every triangle inward. Every order of the four points, at the
+// thesis's scale (50 mm) and at 1 m, gives the exact volume and 4 facets.
+TEST(ConvexHullTetrahedron, EveryOrderOfFourPointsGivesTheOutwardHull) {
+  for (const double size : {0.05, 1.0}) {
+    std::array<Eigen::Vector3d, 4> corners = {Eigen::Vector3d(0, 0, 0.01), Eigen::Vector3d(size, 0, 0.01),
+                                              Eigen::Vector3d(0, size, 0.01), Eigen::Vector3d(0, 0, 0.01 + size)};
+    std::array<int, 4> order = {0, 1, 2, 3};
+    int permutations = 0;
+    do {
+      Eigen::Matrix3Xd points(3, 4);
+      for (int i = 0; i < 4; ++i) points.col(i) = corners[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])];
+      const ConvexHull hull = ComputeConvexHull(points);
+      const double volume = size * size * size / 6.0;
+      EXPECT_NEAR(hull.volume, volume, kExactRelative * volume) << "size " << size << ", permutation " << permutations;
+      EXPECT_EQ(hull.facets.size(), 4u);
+      for (const HullFacet& f : hull.facets) {
+        // Outward: the solid centroid lies behind every facet plane.
+        EXPECT_LT(f.normal.dot(hull.solid_centroid) + f.offset, 0.0);
+      }
+      ++permutations;
+    } while (std::next_permutation(order.begin(), order.end()));
+    EXPECT_EQ(permutations, 24);
+  }
+}
+
 TEST(ConvexHullDegenerate, TooFewPoints) {
   ExpectDegenerate(Eigen::Matrix3Xd(3, 0), test::NoFilter(), "cloud has 0 points (of 0 given, no height filter)");
   ExpectDegenerate(Eigen::Matrix3Xd::Constant(3, 1, 0.01), test::NoFilter(), "cloud has 1 points");

@@ -129,9 +129,12 @@ struct DotGridRenderOptions {
 cv::Mat DrawDotGridImage(const TsaiCamera& camera, const DotGridOptions& grid, const DotGridRenderOptions& render = {},
                          Rng* rng = nullptr);
 
-/// Reads an image file as 8-bit BGR; throws FileError naming the path.
+/// Reads an image file as 8-bit BGR; throws FileError naming the path (also for
+/// a PNG or JPEG that declares more than 64 MP, before decoding it). The codec
+/// libraries' own warnings are not printed.
 cv::Mat LoadImageFile(const std::string& path);
-/// Writes an image file (format from the extension); throws FileError.
+/// Writes an image file (format from the extension) by the output rule of
+/// grasp/core/file_io.hpp (temporary, fsync, rename); throws FileError.
 void SaveImageFile(const std::string& path, const cv::Mat& image);
 
 /// The target-frame position of dot (row, col).

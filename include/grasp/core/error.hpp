@@ -9,6 +9,7 @@
 //     result struct, never exceptions.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace grasp {
 
@@ -37,6 +38,27 @@ class DegenerateInputError : public Error {
  public:
   using Error::Error;
 };
+
+/// A user's text for an error message: at most 40 characters (then "..."),
+/// non-printable bytes as '?', in single quotes — so a 10 MB value in a
+/// config never floods the one-line error.
+std::string QuoteForMessage(std::string_view text);
+
+/// Throws a copy of `error`, of the same class, whose message starts with
+/// "<context>: " (unless it already does): a caller that knows the file or the
+/// option adds it to an error from a function that does not, e.g. the cloud's
+/// path to a degenerate-hull error.
+[[noreturn]] void RethrowWithContext(const Error& error, const std::string& context);
+
+/// Runs `f`; a grasp::Error it throws gets `context` (RethrowWithContext).
+template <typename F>
+decltype(auto) WithErrorContext(const std::string& context, F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    RethrowWithContext(e, context);
+  }
+}
 
 namespace internal {
 [[noreturn]] void AbortOnFailedCheck(const char* condition, const char* file, int line,

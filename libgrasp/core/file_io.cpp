@@ -1,0 +1,295 @@
+#include "grasp/core/file_io.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <system_error>
+
+#include "grasp/core/error.hpp"
+
+namespace grasp {
+namespace {
+
+constexpr std::size_t kHeadBytes = 64 * 1024;
+constexpr std::size_t kChunkBytes = 1 << 20;
+
+std::string ErrnoText(int error) { return std::generic_category().message(error); }
+
+// Closes a POSIX file descriptor on scope exit.
+struct Fd {
+  int fd = -1;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// What a path names now.
+enum class TargetKind { kMissing, kRegular, kDirectory, kOther };
+
+TargetKind KindOf(const std::filesystem::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return TargetKind::kMissing;
+  if (S_ISREG(st.st_mode)) return TargetKind::kRegular;
+  if (S_ISDIR(st.st_mode)) return TargetKind::kDirectory;
+  return TargetKind::kOther;
+}
+
+std::string FormatBytes(std::uint64_t bytes) {
+  if (bytes >= (std::uint64_t{1} << 30)) return fmt::format("{:.3g} GiB", static_cast<double>(bytes) / (1 << 30));
+  if (bytes >= (std::uint64_t{1} << 20)) return fmt::format("{:.3g} MiB", static_cast<double>(bytes) / (1 << 20));
+  return fmt::format("{} bytes", bytes);
+}
+
+// The folder a new file at `path` goes into must exist; a directory is no file.
+void CheckWritableTarget(const std::filesystem::path& path, const std::string& what) {
+  if (path.empty()) throw InvalidArgumentError(fmt::format("{}: empty path", what));
+  if (KindOf(path) == TargetKind::kDirectory) {
+    throw FileError(fmt::format("{}: is a directory, not a file", path.string()));
+  }
+  const std::filesystem::path parent = path.parent_path().empty() ? "." : path.parent_path();
+  if (KindOf(parent) != TargetKind::kDirectory) {
+    throw FileError(fmt::format("{}: cannot write {}: folder {} does not exist", path.string(), what, parent.string()));
+  }
+}
+
+// Writes all bytes to fd, retrying short writes; false (errno set) on failure.
+bool WriteAll(int fd, std::string_view bytes) {
+  while (!bytes.empty()) {
+    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    bytes.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+void SyncParentFolder(const std::filesystem::path& path) {
+  const std::filesystem::path parent = path.parent_path().empty() ? "." : path.parent_path();
+  Fd dir{::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)};
+  if (dir.fd >= 0) ::fsync(dir.fd);  // best effort: the rename is already visible
+}
+
+void RenameOver(const std::filesystem::path& temporary, const std::filesystem::path& target) {
+  if (std::rename(temporary.c_str(), target.c_str()) != 0) {
+    const int error = errno;
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw FileError(fmt::format("{}: cannot replace the file: {}", target.string(), ErrnoText(error)));
+  }
+  SyncParentFolder(target);
+}
+
+void CheckNotInput(const std::filesystem::path& input, const std::filesystem::path& output, const std::string& option) {
+  if (SameFile(input, output)) {
+    throw InvalidArgumentError(
+        fmt::format("{} {}: is an input of this command; refusing to overwrite it", option, output.string()));
+  }
+}
+
+}  // namespace
+
+namespace internal {
+
+std::filesystem::path TemporaryPathFor(const std::filesystem::path& target) {
+  static std::atomic<unsigned> counter{0};
+  const std::string name = fmt::format(".{}.{}-{}.tmp{}", target.filename().string(), ::getpid(), ++counter,
+                                       target.extension().string());
+  return target.parent_path() / name;
+}
+
+bool SyncFile(const std::filesystem::path& path) {
+  Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  return file.fd >= 0 && ::fsync(file.fd) == 0;
+}
+
+}  // namespace internal
+
+std::string ReadFileBytes(const std::filesystem::path& path, const char* what, const FileReadLimits& limits) {
+  const std::string name = path.string();
+  Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (file.fd < 0) {
+    const int error = errno;
+    throw FileError(fmt::format("{}: cannot open {} file ({})", name, what, ErrnoText(error)));
+  }
+  struct stat st {};
+  if (::fstat(file.fd, &st) != 0) throw FileError(fmt::format("{}: cannot read {} file", name, what));
+  if (S_ISDIR(st.st_mode)) throw FileError(fmt::format("{}: cannot open {} file: it is a directory", name, what));
+  const bool regular = S_ISREG(st.st_mode);
+  const auto too_large = [&] {
+    return FileError(fmt::format("{}: {} file is larger than the limit of {}", name, what, FormatBytes(limits.max_bytes)));
+  };
+  if (regular && static_cast<std::uint64_t>(st.st_size) > limits.max_bytes) throw too_large();
+
+  std::string bytes;
+  if (regular) bytes.reserve(static_cast<std::size_t>(st.st_size));
+  bool head_checked = false;
+  const auto check_head = [&] {
+    head_checked = true;
+    const std::string_view head = std::string_view(bytes).substr(0, kHeadBytes);
+    if (limits.text && head.find('\0') != std::string_view::npos) {
+      throw FileError(fmt::format("{}: not a {} text file: it holds binary data (a NUL byte at offset {})", name, what,
+                                  head.find('\0')));
+    }
+    if (limits.check_head) limits.check_head(head);
+  };
+  std::vector<char> chunk(kChunkBytes);
+  while (true) {
+    // Read the head first (so that it is checked before the rest), then whole chunks.
+    const std::size_t want = head_checked ? chunk.size() : kHeadBytes - bytes.size();
+    const ssize_t n = ::read(file.fd, chunk.data(), want);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      throw FileError(fmt::format("{}: cannot read {} file ({})", name, what, ErrnoText(error)));
+    }
+    if (n == 0) break;
+    if (bytes.size() + static_cast<std::size_t>(n) > limits.max_bytes) throw too_large();
+    bytes.append(chunk.data(), static_cast<std::size_t>(n));
+    if (!head_checked && bytes.size() >= kHeadBytes) check_head();
+  }
+  if (bytes.empty()) throw FileError(fmt::format("{}: {} file is empty (0 bytes)", name, what));
+  if (!head_checked) check_head();
+  return bytes;
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes, const char* what) {
+  CheckWritableTarget(path, what);
+  const std::string name = path.string();
+  if (KindOf(path) == TargetKind::kOther) {
+    // /dev/stdout, /dev/null, a FIFO: no rename possible; write in place and check every write.
+    Fd out{::open(path.c_str(), O_WRONLY | O_CLOEXEC)};
+    if (out.fd < 0) {
+      const int error = errno;
+      throw FileError(fmt::format("{}: cannot open for writing the {} file ({})", name, what, ErrnoText(error)));
+    }
+    if (!WriteAll(out.fd, bytes)) {
+      const int error = errno;
+      throw FileError(fmt::format("{}: writing the {} file failed ({})", name, what, ErrnoText(error)));
+    }
+    return;
+  }
+  const std::filesystem::path temporary = internal::TemporaryPathFor(path);
+  Fd out{::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666)};
+  if (out.fd < 0) {
+    const int error = errno;
+    throw FileError(fmt::format("{}: cannot create the {} file ({})", name, what, ErrnoText(error)));
+  }
+  const bool ok = WriteAll(out.fd, bytes) && ::fsync(out.fd) == 0;
+  const int error = errno;
+  const bool closed = ::close(out.fd) == 0;
+  out.fd = -1;
+  if (!ok || !closed) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw FileError(fmt::format("{}: writing the {} file failed ({}); the old file, if any, is unchanged", name, what,
+                                ErrnoText(ok ? EIO : error)));
+  }
+  RenameOver(temporary, path);
+}
+
+bool SameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
+  if (a.empty() || b.empty()) return false;
+  std::error_code ec;
+  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) {
+    return std::filesystem::equivalent(a, b, ec);
+  }
+  const auto ca = std::filesystem::weakly_canonical(a, ec);
+  if (ec) return a.lexically_normal() == b.lexically_normal();
+  const auto cb = std::filesystem::weakly_canonical(b, ec);
+  if (ec) return a.lexically_normal() == b.lexically_normal();
+  return ca == cb;
+}
+
+// ---- OutputFiles ----
+
+OutputFiles::~OutputFiles() {
+  if (committed_) return;
+  for (const Entry& e : entries_) {
+    if (e.temporary.empty()) continue;
+    std::error_code ignored;
+    std::filesystem::remove(e.temporary, ignored);
+  }
+}
+
+void OutputFiles::AddInput(const std::filesystem::path& path) {
+  if (!path.empty()) inputs_.push_back(path);
+}
+
+std::filesystem::path OutputFiles::Add(const std::filesystem::path& path, const std::string& option) {
+  GRASP_CHECK(!committed_, "OutputFiles::Add after Commit");
+  for (const auto& input : inputs_) CheckNotInput(input, path, option);
+  for (const Entry& e : entries_) {
+    if (SameFile(e.target, path)) {
+      throw InvalidArgumentError(
+          fmt::format("{} {}: is also given as {}; each output needs its own file", option, path.string(), e.option));
+    }
+  }
+  CheckWritableTarget(path, "output");
+  Entry entry{path, {}, option};
+  if (KindOf(path) != TargetKind::kOther) entry.temporary = internal::TemporaryPathFor(path);
+  entries_.push_back(entry);
+  return entry.temporary.empty() ? entry.target : entry.temporary;
+}
+
+void OutputFiles::Commit() {
+  GRASP_CHECK(!committed_, "OutputFiles::Commit twice");
+  // First make sure every temporary exists and is on disk, then rename: a
+  // failure before the first rename leaves every old output untouched.
+  for (const Entry& e : entries_) {
+    if (e.temporary.empty()) continue;
+    if (KindOf(e.temporary) != TargetKind::kRegular) {
+      throw FileError(fmt::format("{} {}: the output was not written", e.option, e.target.string()));
+    }
+    if (!internal::SyncFile(e.temporary)) {
+      throw FileError(fmt::format("{} {}: cannot flush the file to disk", e.option, e.target.string()));
+    }
+  }
+  for (const Entry& e : entries_) {
+    if (!e.temporary.empty()) RenameOver(e.temporary, e.target);
+  }
+  committed_ = true;
+}
+
+// ---- AtomicOutputStream ----
+
+AtomicOutputStream::AtomicOutputStream(const std::filesystem::path& path, const std::string& option,
+                                       const std::vector<std::filesystem::path>& inputs)
+    : target_(path), option_(option) {
+  for (const auto& input : inputs) CheckNotInput(input, path, option);
+  CheckWritableTarget(path, "output");
+  if (KindOf(path) != TargetKind::kOther) temporary_ = internal::TemporaryPathFor(path);
+  const std::filesystem::path& open_path = temporary_.empty() ? target_ : temporary_;
+  out_.open(open_path, std::ios::binary | std::ios::trunc);
+  if (!out_) throw FileError(fmt::format("{} {}: cannot open for writing", option_, target_.string()));
+}
+
+AtomicOutputStream::~AtomicOutputStream() {
+  if (committed_ || temporary_.empty()) return;
+  out_.close();
+  std::error_code ignored;
+  std::filesystem::remove(temporary_, ignored);
+}
+
+void AtomicOutputStream::Commit() {
+  GRASP_CHECK(!committed_, "AtomicOutputStream::Commit twice");
+  out_.close();
+  if (!out_) throw FileError(fmt::format("{} {}: write failed", option_, target_.string()));
+  if (!temporary_.empty()) {
+    if (!internal::SyncFile(temporary_)) {
+      throw FileError(fmt::format("{} {}: cannot flush the file to disk", option_, target_.string()));
+    }
+    RenameOver(temporary_, target_);
+  }
+  committed_ = true;
+}
+
+}  // namespace grasp
