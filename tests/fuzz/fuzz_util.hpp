@@ -7,7 +7,10 @@
 // a hang or a runaway allocation — is a bug: the exception escapes
 // LLVMFuzzerTestOneInput, std::terminate aborts, and libFuzzer (or the replay
 // runner) reports the input.
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <cstddef>
 #include <cstdint>
@@ -35,6 +38,16 @@ inline const std::filesystem::path& ProcessTempDir() {
     if (!std::filesystem::is_directory(base, ec) || access(base.c_str(), W_OK) != 0) {
       const char* tmp = std::getenv("TMPDIR");
       base = (tmp != nullptr && *tmp != '\0') ? std::filesystem::path(tmp) : std::filesystem::path("/tmp");
+    }
+    // Folders of earlier processes that crashed (no atexit then) are removed.
+    for (const auto& entry : std::filesystem::directory_iterator(base, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("grasp-fuzz-", 0) != 0) continue;
+      const long pid = std::strtol(name.c_str() + 11, nullptr, 10);
+      if (pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+        std::error_code ignored;
+        std::filesystem::remove_all(entry.path(), ignored);
+      }
     }
     std::filesystem::path d = base / ("grasp-fuzz-" + std::to_string(getpid()));
     std::filesystem::create_directories(d);
