@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -12,6 +13,7 @@
 #include <string_view>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -190,10 +192,10 @@ std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
   xml += "    <material name=\"playfield\" rgba=\"0.1 0.1 0.1 1\"/>\n";
   xml += "    <material name=\"object\" rgba=\"0.8 0.6 0.3 1\"/>\n    <material name=\"jaw\" rgba=\"0.6 0.6 0.6 1\"/>\n";
   for (std::size_t k = 0; k < object.collision_pieces_O.size(); ++k) {
-    const TriangleMesh& piece = object.collision_pieces_O[k];
+    const Eigen::Matrix3Xd points = internal::MujocoCollisionVertices(object.collision_pieces_O[k].vertices);
     std::string vertices;
-    for (Eigen::Index v = 0; v < piece.vertices.cols(); ++v) {
-      vertices += fmt::format("{} {} {} ", piece.vertices(0, v), piece.vertices(1, v), piece.vertices(2, v));
+    for (Eigen::Index v = 0; v < points.cols(); ++v) {
+      vertices += fmt::format("{} {} {} ", points(0, v), points(1, v), points(2, v));
     }
     xml += fmt::format("    <mesh name=\"object_piece_{}\" vertex=\"{}\"/>\n", k, vertices);
   }
@@ -867,4 +869,42 @@ TiltDistribution SummarizeTilts(const std::vector<DropResult>& drops, double til
   return d;
 }
 
+namespace internal {
+
+Eigen::Matrix3Xd MujocoCollisionVertices(const Eigen::Matrix3Xd& vertices, Eigen::Index max_vertices) {
+  if (vertices.cols() <= max_vertices) return vertices;  // every mesh of normal size: exactly as given
+  const Eigen::Vector3d lo = vertices.rowwise().minCoeff();
+  const Eigen::Vector3d hi = vertices.rowwise().maxCoeff();
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double extent = (hi - lo).maxCoeff();
+  // Vertex clustering: in each cubic cell keep the vertex farthest from the
+  // centre (the one that matters for the convex hull); grow the cell until at
+  // most max_vertices remain. The kept points are input vertices, so their
+  // hull lies inside the true hull, by less than a cell's diagonal.
+  double cell = extent / std::sqrt(static_cast<double>(max_vertices));  // a surface: cells ~ (extent / cell)^2
+  while (true) {
+    std::map<std::array<std::int64_t, 3>, Eigen::Index> best;
+    for (Eigen::Index v = 0; v < vertices.cols(); ++v) {
+      const Eigen::Vector3d q = (vertices.col(v) - lo) / cell;
+      const std::array<std::int64_t, 3> key = {static_cast<std::int64_t>(q.x()), static_cast<std::int64_t>(q.y()),
+                                               static_cast<std::int64_t>(q.z())};
+      const auto [it, inserted] = best.try_emplace(key, v);
+      if (!inserted && (vertices.col(v) - centre).squaredNorm() > (vertices.col(it->second) - centre).squaredNorm()) {
+        it->second = v;
+      }
+    }
+    if (static_cast<Eigen::Index>(best.size()) <= max_vertices) {
+      std::vector<Eigen::Index> kept;
+      kept.reserve(best.size());
+      for (const auto& entry : best) kept.push_back(entry.second);
+      std::sort(kept.begin(), kept.end());  // input order: deterministic, independent of the map
+      Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(kept.size()));
+      for (std::size_t i = 0; i < kept.size(); ++i) out.col(static_cast<Eigen::Index>(i)) = vertices.col(kept[i]);
+      return out;
+    }
+    cell *= 1.25;
+  }
+}
+
+}  // namespace internal
 }  // namespace grasp

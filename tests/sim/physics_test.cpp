@@ -8,6 +8,8 @@
 
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
+#include "grasp/core/random.hpp"
+#include "grasp/sim/sim_object.hpp"
 
 namespace grasp {
 namespace {
@@ -301,6 +303,51 @@ TEST(Tilts, SummaryCountsPercentilesAndHistogram) {
   EXPECT_EQ(SummarizeTilts({}).drops, 0);
   EXPECT_THROW(SummarizeTilts(drops, 0.1, 0.0), InvalidArgumentError);
   EXPECT_THROW(SummarizeTilts(drops, 0.1, 0.1, 0), InvalidArgumentError);
+}
+
+}  // namespace
+}  // namespace grasp
+
+namespace grasp {
+namespace {
+
+// MuJoCo 2.2.2 compiles a mesh in time quadratic in its vertices (a 10^6-
+// triangle sphere took hours in `sim drop`): a piece above the limit reaches
+// MuJoCo reduced to its own hull-relevant vertices, with the support function
+// (what collision uses) within a fraction of a millimetre; below the limit
+// the vertices are passed unchanged.
+TEST(MujocoCollisionVertices, ReducesAHugePieceKeepingItsSupportFunction) {
+  Rng rng(5);
+  constexpr Eigen::Index kCount = 100000;
+  constexpr double kRadius = 0.03;
+  Eigen::Matrix3Xd sphere(3, kCount);
+  for (Eigen::Index i = 0; i < kCount; ++i) sphere.col(i) = kRadius * rng.UnitVector();
+  const Eigen::Matrix3Xd kept = internal::MujocoCollisionVertices(sphere, 20000);
+  EXPECT_LE(kept.cols(), 20000);
+  EXPECT_GE(kept.cols(), 5000);  // not thrown away wholesale
+  // Every kept point is an input vertex (so the hull can only shrink).
+  for (Eigen::Index k = 0; k < kept.cols(); k += 97) {
+    EXPECT_NEAR(kept.col(k).norm(), kRadius, 1e-15);
+  }
+  // Support function: in any direction the kept hull reaches within 0.2 mm of the full one.
+  double worst = 0.0;
+  for (int d = 0; d < 300; ++d) {
+    const Eigen::Vector3d dir = rng.UnitVector();
+    const double full = (dir.transpose() * sphere).maxCoeff();
+    const double reduced = (dir.transpose() * kept).maxCoeff();
+    EXPECT_LE(reduced, full + 1e-15);
+    worst = std::max(worst, full - reduced);
+  }
+  EXPECT_LT(worst, 0.2e-3) << "support function lost " << worst * 1e3 << " mm";
+}
+
+TEST(MujocoCollisionVertices, LeavesANormalPieceExactlyAsGiven) {
+  const SimObject cube = MakeSimThesisObject(ThesisObject::kCube);
+  for (const TriangleMesh& piece : cube.collision_pieces_O) {
+    const Eigen::Matrix3Xd passed = internal::MujocoCollisionVertices(piece.vertices);
+    ASSERT_EQ(passed.cols(), piece.vertices.cols());
+    EXPECT_TRUE(passed == piece.vertices);
+  }
 }
 
 }  // namespace

@@ -340,4 +340,16 @@ TiltDistribution SummarizeTilts(const std::vector<DropResult>& drops,
                                 double tilted_threshold_rad = std::numbers::pi / 36.0,
                                 double bin_width_rad = std::numbers::pi / 36.0, int bins = 10);
 
+namespace internal {
+/// Vertices of one collision piece as MuJoCo gets them. MuJoCo collides a
+/// mesh through its convex hull, and MuJoCo 2.2.2's mesh compiler is
+/// quadratic in the vertex count (20k vertices 0.7 s, 80k 7.8 s, 10^6 hours).
+/// Pieces of at most `max_vertices` are passed unchanged (every thesis and
+/// YCB object); a larger one is reduced by vertex clustering to at most
+/// `max_vertices` of its own vertices, the one farthest from the centre per
+/// cell, so its hull shrinks by less than a cell's diagonal (under 0.2 mm for
+/// a 60 mm sphere of 10^6 triangles).
+Eigen::Matrix3Xd MujocoCollisionVertices(const Eigen::Matrix3Xd& vertices, Eigen::Index max_vertices = 20000);
+}  // namespace internal
+
 }  // namespace grasp
