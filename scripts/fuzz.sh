@@ -83,14 +83,18 @@ done
 wait
 
 failed=0
+passed_count=0
+failed_count=0
 for t in "${targets[@]}"; do
   rc=$(cat "$run_dir/$t.rc" 2>/dev/null || echo 1)
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$run_dir/$t.log" | grep -o '[0-9]*$' || echo "?")
   cov=$(grep -o 'cov: [0-9]*' "$run_dir/$t.log" | tail -1 | grep -o '[0-9]*' || echo "?")
   if [ "$rc" = 0 ]; then
     printf 'fuzz: %-18s ok      %8s runs, coverage %s\n' "$t" "$runs" "$cov"
+    passed_count=$((passed_count + 1))
   else
     failed=1
+    failed_count=$((failed_count + 1))
     printf 'fuzz: %-18s FAILED  (exit %s)\n' "$t" "$rc"
     grep -E 'ERROR: |SUMMARY: |runtime error|terminate called|fuzz invariant|what\(\)' "$run_dir/$t.log" | head -8 | sed 's/^/    /'
     grep -o "Test unit written to .*" "$run_dir/$t.log" | sed 's/^/    /' || true
@@ -98,6 +102,7 @@ for t in "${targets[@]}"; do
   fi
 done
 echo "fuzz: done in $(( $(date +%s) - start )) s"
+echo "fuzz: $passed_count passed, $failed_count failed"
 if [ "$failed" -ne 0 ]; then
   echo "fuzz: crashing inputs are in $crash_root/<target>/; docs/fuzzing.md says how to turn one into a regression" >&2
   exit 1

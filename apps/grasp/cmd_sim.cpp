@@ -38,6 +38,7 @@ nlohmann::json DropJson(const DropResult& drop) {
           {"tilt_rad", drop.tilt_rad},
           {"z_axis_tilt_rad", drop.z_axis_tilt_rad},
           {"settled", drop.settled},
+          {"status", DropStatusName(drop.status)},
           {"sim_time_s", drop.sim_time_s}};
 }
 
@@ -87,6 +88,7 @@ nlohmann::json TrialJson(const TrialRecord& r) {
       {"X_WO", ToJson(r.drop.X_WO)},
       {"tilt_rad", r.drop.tilt_rad},
       {"settled", r.drop.settled},
+      {"drop_status", DropStatusName(r.drop.status)},
       {"attempts", r.attempts},
       {"cloud_points", r.cloud_points},
       {"hull_facets", r.hull_facets},
@@ -121,6 +123,7 @@ int RunDrop(const DropArgs& args) {
   Rng rng(args.seed);
   nlohmann::json out = DropJson(world.Drop(rng));
   out["object"] = object.name;
+  out["object_notes"] = object.notes;  // e.g. an inside-out mesh file that was turned outward
   out["seed"] = args.seed;
   out["surface"] = args.object.surface;
   WriteOutput("", out.dump(2) + "\n");
