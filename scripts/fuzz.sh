@@ -22,20 +22,7 @@ packages=(
   clang-14 libfuzzer-14-dev cmake ninja-build ccache
   libeigen3-dev libopencv-dev libcgal-dev libqhull-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev
 )
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "fuzz: installing missing Debian packages: ${missing[*]}"
-  sudo_cmd=()
-  if [ "$(id -u)" -ne 0 ]; then
-    command -v sudo >/dev/null || { echo "fuzz: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
-    sudo_cmd=(sudo)
-  fi
-  "${sudo_cmd[@]}" apt-get update -q
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+scripts/install_missing.sh fuzz "${packages[@]}"
 
 build_dir=build/fuzz
 mkdir -p "$build_dir"

@@ -56,7 +56,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   const double unit_m = args.units == "mm" ? 1e-3 : 1.0;
   OutputFiles outputs;
   for (const std::string* input : {&args.points, &args.image, &args.sensor, &args.options}) outputs.AddInput(*input);
-  const std::string output = args.output.empty() ? std::string() : outputs.Add(args.output, "--output").string();
+  const std::string output = outputs.Add(args.output, "--output").string();
   if (args.spacing * unit_m > 1.0) {
     throw InvalidArgumentError(fmt::format("--spacing {} {}: expected at most 1 m", args.spacing, args.units));
   }

@@ -21,8 +21,8 @@ int RunHull(const HullArgs& args) {
   OutputFiles outputs;
   outputs.AddInput(args.cloud);
   outputs.AddInput(args.config);
-  const std::string mesh_path = args.mesh.empty() ? std::string() : outputs.Add(args.mesh, "--mesh").string();
-  const std::string output = args.output.empty() ? std::string() : outputs.Add(args.output, "--output").string();
+  const std::string mesh_path = outputs.Add(args.mesh, "--mesh").string();
+  const std::string output = outputs.Add(args.output, "--output").string();
   if (!args.mesh.empty()) MeshFormatFromPath(args.mesh);  // a bad extension fails before the work
   const PlanningConfig config = LoadPlanningConfig(args.config);
   const PointCloud cloud = ReadPointCloud(args.cloud);

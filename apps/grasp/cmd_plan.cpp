@@ -28,7 +28,7 @@ int RunPlan(const PlanArgs& args) {
   OutputFiles outputs;
   outputs.AddInput(args.cloud);
   outputs.AddInput(args.config);
-  const std::string output = args.output.empty() ? std::string() : outputs.Add(args.output, "--output").string();
+  const std::string output = outputs.Add(args.output, "--output").string();
   PlanningConfig config = LoadPlanningConfig(args.config);
   if (args.print_config) {
     WriteOutput(output, PlanningConfigYaml(config));

@@ -100,12 +100,6 @@ int RunRender(const RenderArgs& args) {
   if (!dot_grid && args.object.object.empty()) {
     throw InvalidArgumentError("--object is required (or --target dot_grid)");
   }
-  if (!(args.pixel_noise >= 0.0 && args.pixel_noise <= 100.0)) {
-    throw InvalidArgumentError(fmt::format("--pixel-noise {}: expected grey levels in [0, 100]", args.pixel_noise));
-  }
-  if (args.samples < 1 || args.samples > 8) {
-    throw InvalidArgumentError(fmt::format("--samples {}: expected 1 … 8 per axis", args.samples));
-  }
   if (view.nine && !args.labels_out.empty()) {
     throw InvalidArgumentError("--labels-out needs a single view, not nine");
   }
@@ -119,8 +113,8 @@ int RunRender(const RenderArgs& args) {
   OutputFiles outputs;
   outputs.AddInput(ObjectFile(args.object));
   const std::string out_path = outputs.Add(args.out, "--out").string();
-  const std::string labels_path = args.labels_out.empty() ? std::string() : outputs.Add(args.labels_out, "--labels-out").string();
-  const std::string camera_path = args.camera_out.empty() ? std::string() : outputs.Add(args.camera_out, "--camera-out").string();
+  const std::string labels_path = outputs.Add(args.labels_out, "--labels-out").string();
+  const std::string camera_path = outputs.Add(args.camera_out, "--camera-out").string();
 
   SceneOptions scene = MakeScene(args.object);
   nlohmann::json out = {{"view", args.view}, {"out", args.out}, {"target", args.target}};

@@ -177,12 +177,6 @@ struct TiltsArgs {
 int RunTilts(const TiltsArgs& args) {
   const auto [first, last] = ParseSeedRange(args.seeds);
   constexpr double kDeg = std::numbers::pi / 180.0;
-  if (!(args.threshold_deg >= 0.0 && args.threshold_deg < 90.0)) {
-    throw InvalidArgumentError(fmt::format("--threshold-deg {}: expected a value in [0, 90)", args.threshold_deg));
-  }
-  if (!(args.bin_deg > 0.0 && args.bin_deg <= 90.0)) {
-    throw InvalidArgumentError(fmt::format("--bin-deg {}: expected a value in (0, 90]", args.bin_deg));
-  }
   const SimObject object = ResolveObject(args.object);
   SceneOptions scene = MakeScene(args.object);
   ApplyBumpArgs(args.bumps, scene);
@@ -370,8 +364,11 @@ Command SimCommand() {
             tilts
                 ->add_option("--threshold-deg", tilts_args->threshold_deg,
                              "a rest counts as tilted above this angle from every face [deg]")
-                ->capture_default_str();
-            tilts->add_option("--bin-deg", tilts_args->bin_deg, "histogram bin width [deg]")->capture_default_str();
+                ->capture_default_str()
+                ->check(FiniteNumber(0.0, 90.0, "deg"));
+            tilts->add_option("--bin-deg", tilts_args->bin_deg, "histogram bin width [deg]")
+                ->capture_default_str()
+                ->check(FiniteNumber(0.0, 90.0, "deg", /*min_open=*/true));
             tilts->add_option("--bins", tilts_args->bins, "histogram bins (the last takes everything above)")
                 ->capture_default_str()
                 ->check(CLI::Range(1, 1000));

@@ -226,6 +226,7 @@ void OutputFiles::AddInput(const std::filesystem::path& path) {
 
 std::filesystem::path OutputFiles::Add(const std::filesystem::path& path, const std::string& option) {
   GRASP_CHECK(!committed_, "OutputFiles::Add after Commit");
+  if (path.empty()) return {};
   for (const auto& input : inputs_) CheckNotInput(input, path, option);
   for (const Entry& e : entries_) {
     if (SameFile(e.target, path)) {

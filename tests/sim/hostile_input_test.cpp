@@ -22,6 +22,7 @@
 #include "grasp/sim/physics.hpp"
 #include "grasp/sim/scene.hpp"
 #include "grasp/sim/sim_object.hpp"
+#include "test_meshes.hpp"
 
 namespace grasp {
 namespace {
@@ -44,16 +45,7 @@ std::filesystem::path ScratchDir() {
   return dir;
 }
 
-TriangleMesh Box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  TriangleMesh m;
-  m.vertices.resize(3, 8);
-  for (int i = 0; i < 8; ++i) {
-    m.vertices.col(i) = Eigen::Vector3d((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
-  }
-  m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                 {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return m;
-}
+using test::Box;
 
 TriangleMesh CentredBox(double a, double b, double c) {
   return Box(Eigen::Vector3d(-a / 2, -b / 2, -c / 2), Eigen::Vector3d(a / 2, b / 2, c / 2));

@@ -8,6 +8,7 @@
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/sim/sim_object.hpp"
+#include "test_meshes.hpp"
 
 namespace grasp {
 namespace {
@@ -15,17 +16,7 @@ namespace {
 // Sums of a few dozen products of O(0.1 m) coordinates: relative round-off ~1e-15.
 constexpr double kRelTol = 1e-12;
 
-TriangleMesh Box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  TriangleMesh m;
-  m.vertices.resize(3, 8);
-  for (int i = 0; i < 8; ++i) {
-    m.vertices.col(i) = Eigen::Vector3d((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
-  }
-  // Outward, counter-clockwise seen from outside.
-  m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                 {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return m;
-}
+using test::Box;
 
 TEST(MassProperties, BoxMatchesAnalyticInertia) {
   const double a = 0.085, b = 0.057, c = 0.040, mass = 0.057;

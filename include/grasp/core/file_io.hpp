@@ -85,7 +85,8 @@ class OutputFiles {
 
   /// Declares the output `path` given by `option` (for messages, e.g.
   /// "--output") and returns the path to write it to: a temporary beside it,
-  /// or `path` itself when it exists and is not a regular file. Throws
+  /// or `path` itself when it exists and is not a regular file; an empty path
+  /// (an optional output not asked for) is ignored and returns "". Throws
   /// InvalidArgumentError when it names an input or an earlier output, and
   /// FileError when its folder does not exist or it is a directory.
   std::filesystem::path Add(const std::filesystem::path& path, const std::string& option);
