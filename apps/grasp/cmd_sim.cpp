@@ -267,7 +267,9 @@ int RunGrasp(const GraspArgs& args) {
   PhysicsWorld world(object, MakeScene(args.object));
   Rng rng(args.seed);
   const DropResult drop = world.Drop(rng);
-  nlohmann::json out = ExecutionJson(world.ExecuteGrasp(drop.X_WO, command));
+  // A grasp the simulator refuses (a pose out of the workspace) names the file it came from.
+  nlohmann::json out =
+      ExecutionJson(WithErrorContext(args.plan, [&] { return world.ExecuteGrasp(drop.X_WO, command); }));
   out["X_WO"] = ToJson(drop.X_WO);
   out["object"] = object.name;
   out["seed"] = args.seed;

@@ -667,8 +667,9 @@ class QuietStderr {
 
 cv::Mat LoadImageFile(const std::string& path) {
   std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(fmt::format("{}: no such image file", path));
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw FileError(fmt::format("{}: no such image file", path));  // before OpenCV logs its own warning
+    throw FileError(fmt::format("{}: not an image file (a directory or a device)", path));
   }
   const std::string bytes = ReadFileBytes(path, "image");
   const auto [width, height] = DeclaredSize(bytes);

@@ -273,6 +273,14 @@ std::vector<HostileCase> Cases() {
                    },
                    {"sim", "grasp", "--object", "cube", "--seed", "1", "--grasp", "plan.json"}, "X_WG"});
 
+  cases.push_back({"GraspAKilometreAway",
+                   [](const fs::path& dir) {
+                     WriteText(dir / "plan.json",
+                               R"({"grasps": [{"X_WG": [[1,0,0,1000],[0,1,0,0],[0,0,1,0.05],[0,0,0,1]],)"
+                               R"( "approach_point": [1000, 0, 0.1]}]})");
+                   },
+                   {"sim", "grasp", "--object", "cube", "--seed", "1", "--grasp", "plan.json"}, "plan.json"});
+
   // -- meshes: open, degenerate, absurd sizes are refused by our own one line --
   cases.push_back({"TwoTriangleMesh", [](const fs::path& dir) { WriteText(dir / "two.obj", CubeObj(0.025, true)); },
                    {"sim", "drop", "--object", "two.obj", "--mass-kg", "0.1", "--seed", "1"}, "two.obj"});
@@ -293,6 +301,7 @@ std::vector<HostileCase> Cases() {
                      WriteText(dir / "huge.png", PngHeader(100000, 100000) + PngChunk("IEND", ""));
                    },
                    {"calibrate", "--image", "huge.png"}, "huge.png"});
+  cases.push_back({"ImageFromDevZero", nothing, {"calibrate", "--image", "/dev/zero"}, "/dev/zero: not an image file"});
   cases.push_back({"PngWithACorruptAncillaryChunk",
                    [](const fs::path& dir) {
                      // libpng warns about the tEXt chunk's CRC on stderr, then the missing IDAT fails the decode.
