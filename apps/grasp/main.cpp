@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 
 namespace grasp::cli {
 Command PlanCommand();
@@ -22,6 +23,7 @@ Command RenderCommand();
 
 int main(int argc, char** argv) {
   using namespace grasp::cli;
+  grasp::RemoveTemporariesOnSignals();  // Ctrl-C leaves no temporary output behind
   const std::vector<Command> commands = {
       PlanCommand(),
       HullCommand(),

@@ -15,7 +15,6 @@
 #include <cstdint>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <string>
@@ -23,6 +22,7 @@
 
 #include "grasp/core/cloud_io.hpp"
 #include "grasp/core/error.hpp"
+#include "grasp/core/file_io.hpp"
 #include "grasp/core/mesh.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/core/resting_pose.hpp"
@@ -157,10 +157,7 @@ int Run(const std::filesystem::path& directory) {
     }
   }
   const std::filesystem::path readme = directory / "README.md";
-  std::ofstream out(readme, std::ios::binary | std::ios::trunc);
-  out << Readme(files, density);
-  out.close();
-  if (!out) throw grasp::FileError(fmt::format("{}: cannot write the README", readme.string()));
+  grasp::WriteFileAtomically(readme, Readme(files, density), "README");
   std::cout << fmt::format("{}: {} files listed\n", readme.string(), files.size());
   return 0;
 }

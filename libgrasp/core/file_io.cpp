@@ -6,8 +6,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <csignal>
+#include <mutex>
 #include <cstdio>
 #include <cstring>
 #include <system_error>
@@ -18,7 +21,7 @@ namespace grasp {
 namespace {
 
 constexpr std::size_t kHeadBytes = 64 * 1024;
-constexpr std::size_t kChunkBytes = 1 << 20;
+constexpr std::size_t kChunkBytes = 64 * 1024;  // per read of a pipe or device
 
 std::string ErrnoText(int error) { return std::generic_category().message(error); }
 
@@ -95,9 +98,48 @@ void CheckNotInput(const std::filesystem::path& input, const std::filesystem::pa
   }
 }
 
+// ---- temporaries removed when a terminating signal arrives ----
+// Fixed slots, so that the signal handler touches nothing but lock-free
+// atomics, a char array and unlink(2) (all async-signal-safe).
+constexpr int kTemporarySlots = 64;
+constexpr std::size_t kTemporaryPathMax = 4096;
+struct TemporarySlot {
+  std::atomic<bool> used{false};
+  char path[kTemporaryPathMax] = {};
+};
+TemporarySlot g_temporaries[kTemporarySlots];
+std::mutex g_temporaries_mutex;
+
+extern "C" void RemoveTemporariesAndDie(int signal_number) {
+  for (TemporarySlot& slot : g_temporaries) {
+    if (slot.used.load()) ::unlink(slot.path);
+  }
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
 }  // namespace
 
 namespace internal {
+
+int RegisterTemporary(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::string absolute = std::filesystem::absolute(path, ec).string();
+  if (ec || absolute.size() >= kTemporaryPathMax) return -1;
+  const std::lock_guard<std::mutex> lock(g_temporaries_mutex);
+  for (int i = 0; i < kTemporarySlots; ++i) {
+    if (!g_temporaries[i].used.load()) {
+      std::memcpy(g_temporaries[i].path, absolute.c_str(), absolute.size() + 1);
+      g_temporaries[i].used.store(true);
+      return i;
+    }
+  }
+  return -1;  // all slots taken: this temporary is not removed on a signal (it is on every other failure)
+}
+
+void UnregisterTemporary(int slot) {
+  if (slot >= 0 && slot < kTemporarySlots) g_temporaries[slot].used.store(false);
+}
 
 std::filesystem::path TemporaryPathFor(const std::filesystem::path& target) {
   static std::atomic<unsigned> counter{0};
@@ -130,7 +172,7 @@ std::string ReadFileBytes(const std::filesystem::path& path, const char* what, c
   if (regular && static_cast<std::uint64_t>(st.st_size) > limits.max_bytes) throw too_large();
 
   std::string bytes;
-  if (regular) bytes.reserve(static_cast<std::size_t>(st.st_size));
+  if (regular) bytes.reserve(static_cast<std::size_t>(st.st_size) + 1);  // + 1: the read that sees the end
   bool head_checked = false;
   const auto check_head = [&] {
     head_checked = true;
@@ -141,19 +183,27 @@ std::string ReadFileBytes(const std::filesystem::path& path, const char* what, c
     }
     if (limits.check_head) limits.check_head(head);
   };
-  std::vector<char> chunk(kChunkBytes);
+  // Straight into the string (no staging buffer): the head first, so that it
+  // is checked before the rest; then a regular file's remaining size (+1 to
+  // see its end), or chunks of a pipe or device.
   while (true) {
-    // Read the head first (so that it is checked before the rest), then whole chunks.
-    const std::size_t want = head_checked ? chunk.size() : kHeadBytes - bytes.size();
-    const ssize_t n = ::read(file.fd, chunk.data(), want);
+    std::size_t want = kHeadBytes - bytes.size();
+    if (head_checked) {
+      const std::size_t remaining =
+          regular && static_cast<std::size_t>(st.st_size) > bytes.size() ? static_cast<std::size_t>(st.st_size) - bytes.size() : 0;
+      want = std::max(remaining + 1, kChunkBytes);
+    }
+    const std::size_t old_size = bytes.size();
+    bytes.resize(old_size + want);
+    const ssize_t n = ::read(file.fd, bytes.data() + old_size, want);
+    bytes.resize(old_size + static_cast<std::size_t>(std::max<ssize_t>(n, 0)));
     if (n < 0) {
       if (errno == EINTR) continue;
       const int error = errno;
       throw FileError(fmt::format("{}: cannot read {} file ({})", name, what, ErrnoText(error)));
     }
     if (n == 0) break;
-    if (bytes.size() + static_cast<std::size_t>(n) > limits.max_bytes) throw too_large();
-    bytes.append(chunk.data(), static_cast<std::size_t>(n));
+    if (bytes.size() > limits.max_bytes) throw too_large();
     if (!head_checked && bytes.size() >= kHeadBytes) check_head();
   }
   if (bytes.empty()) throw FileError(fmt::format("{}: {} file is empty (0 bytes)", name, what));
@@ -178,6 +228,7 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
     return;
   }
   const std::filesystem::path temporary = internal::TemporaryPathFor(path);
+  const internal::TemporaryRegistration registration(temporary);
   Fd out{::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666)};
   if (out.fd < 0) {
     const int error = errno;
@@ -196,6 +247,13 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
   RenameOver(temporary, path);
 }
 
+void RemoveTemporariesOnSignals() {
+  struct sigaction action {};
+  action.sa_handler = RemoveTemporariesAndDie;
+  sigemptyset(&action.sa_mask);
+  for (const int signal_number : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(signal_number, &action, nullptr);
+}
+
 bool SameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
   if (a.empty() || b.empty()) return false;
   std::error_code ec;
@@ -212,11 +270,12 @@ bool SameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
 // ---- OutputFiles ----
 
 OutputFiles::~OutputFiles() {
-  if (committed_) return;
   for (const Entry& e : entries_) {
-    if (e.temporary.empty()) continue;
-    std::error_code ignored;
-    std::filesystem::remove(e.temporary, ignored);
+    if (!committed_ && !e.temporary.empty()) {
+      std::error_code ignored;
+      std::filesystem::remove(e.temporary, ignored);
+    }
+    internal::UnregisterTemporary(e.signal_slot);
   }
 }
 
@@ -235,8 +294,11 @@ std::filesystem::path OutputFiles::Add(const std::filesystem::path& path, const 
     }
   }
   CheckWritableTarget(path, "output");
-  Entry entry{path, {}, option};
-  if (KindOf(path) != TargetKind::kOther) entry.temporary = internal::TemporaryPathFor(path);
+  Entry entry{path, {}, option, -1};
+  if (KindOf(path) != TargetKind::kOther) {
+    entry.temporary = internal::TemporaryPathFor(path);
+    entry.signal_slot = internal::RegisterTemporary(entry.temporary);
+  }
   entries_.push_back(entry);
   return entry.temporary.empty() ? entry.target : entry.temporary;
 }
@@ -254,8 +316,10 @@ void OutputFiles::Commit() {
       throw FileError(fmt::format("{} {}: cannot flush the file to disk", e.option, e.target.string()));
     }
   }
-  for (const Entry& e : entries_) {
+  for (Entry& e : entries_) {
     if (!e.temporary.empty()) RenameOver(e.temporary, e.target);
+    internal::UnregisterTemporary(e.signal_slot);
+    e.signal_slot = -1;
   }
   committed_ = true;
 }
@@ -267,17 +331,22 @@ AtomicOutputStream::AtomicOutputStream(const std::filesystem::path& path, const 
     : target_(path), option_(option) {
   for (const auto& input : inputs) CheckNotInput(input, path, option);
   CheckWritableTarget(path, "output");
-  if (KindOf(path) != TargetKind::kOther) temporary_ = internal::TemporaryPathFor(path);
+  if (KindOf(path) != TargetKind::kOther) {
+    temporary_ = internal::TemporaryPathFor(path);
+    signal_slot_ = internal::RegisterTemporary(temporary_);
+  }
   const std::filesystem::path& open_path = temporary_.empty() ? target_ : temporary_;
   out_.open(open_path, std::ios::binary | std::ios::trunc);
   if (!out_) throw FileError(fmt::format("{} {}: cannot open for writing", option_, target_.string()));
 }
 
 AtomicOutputStream::~AtomicOutputStream() {
-  if (committed_ || temporary_.empty()) return;
-  out_.close();
-  std::error_code ignored;
-  std::filesystem::remove(temporary_, ignored);
+  if (!committed_ && !temporary_.empty()) {
+    out_.close();
+    std::error_code ignored;
+    std::filesystem::remove(temporary_, ignored);
+  }
+  internal::UnregisterTemporary(signal_slot_);
 }
 
 void AtomicOutputStream::Commit() {
@@ -290,6 +359,8 @@ void AtomicOutputStream::Commit() {
     }
     RenameOver(temporary_, target_);
   }
+  internal::UnregisterTemporary(signal_slot_);
+  signal_slot_ = -1;
   committed_ = true;
 }
 

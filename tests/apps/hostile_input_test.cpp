@@ -364,3 +364,50 @@ INSTANTIATE_TEST_SUITE_P(EveryCommand, HostileInput, ::testing::ValuesIn(Cases()
 
 }  // namespace
 }  // namespace grasp
+
+#ifdef GRASP_TEST_SIM
+namespace grasp {
+namespace {
+
+// Ctrl-C in the middle of a long `sim trial --output`: the process ends by the
+// signal, the old output is untouched and no temporary is left (the CLI's
+// signal handler removes it; RemoveTemporariesOnSignals).
+TEST(InterruptedRun, CtrlCLeavesTheOldOutputAndNoTemporary) {
+  const fs::path dir = ScratchDir();
+  WriteText(dir / "t.jsonl", "old run\n");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    if (::chdir(dir.c_str()) != 0) ::_exit(127);
+    ::execl(GRASP_CLI_PATH, GRASP_CLI_PATH, "sim", "trial", "--object", "cube", "--seeds", "1..5000", "--quiet",
+            "--output", "t.jsonl", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  // Wait until the temporary holds at least one trial, then interrupt.
+  bool started = false;
+  for (int i = 0; i < 1200 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      started = started || (name.rfind(".t.jsonl.", 0) == 0 && entry.file_size() > 0);
+    }
+  }
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(started) << "the run never wrote its temporary";
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << "status " << status;
+  const auto files = Snapshot(dir);
+  std::string names;
+  for (const auto& entry : files) names += " " + entry.first;
+  ASSERT_EQ(files.size(), 1u) << "files now:" << names;
+  EXPECT_EQ(files.at("t.jsonl"), "old run\n");
+}
+
+}  // namespace
+}  // namespace grasp
+#endif

@@ -58,6 +58,13 @@ std::string ReadFileBytes(const std::filesystem::path& path, const char* what, c
 /// Writes `bytes` to `path` by the rule above. Throws FileError naming the path.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes, const char* what);
 
+/// For programs (the `grasp` CLI calls it first): SIGINT, SIGTERM and SIGHUP
+/// remove the temporaries of unfinished outputs (OutputFiles,
+/// AtomicOutputStream, WriteFileAtomically), then end the process by the same
+/// signal — so an interrupted `sim trial` leaves no temporary behind and the
+/// old output untouched. A library user who handles these signals keeps its own.
+void RemoveTemporariesOnSignals();
+
 /// True when two paths name the same file: the same inode when both exist,
 /// else the same path after resolving the existing part (symlinks, "..").
 bool SameFile(const std::filesystem::path& a, const std::filesystem::path& b);
@@ -100,6 +107,7 @@ class OutputFiles {
     std::filesystem::path target;
     std::filesystem::path temporary;  // empty: written in place
     std::string option;
+    int signal_slot = -1;  // internal::RegisterTemporary
   };
   std::vector<std::filesystem::path> inputs_;
   std::vector<Entry> entries_;
@@ -128,6 +136,7 @@ class AtomicOutputStream {
   std::filesystem::path temporary_;  // empty: written in place
   std::string option_;
   std::ofstream out_;
+  int signal_slot_ = -1;  // internal::RegisterTemporary
   bool committed_ = false;
 };
 
@@ -136,6 +145,22 @@ namespace internal {
 std::filesystem::path TemporaryPathFor(const std::filesystem::path& target);
 /// fsync of the file at `path` (opened read-only); false on failure.
 bool SyncFile(const std::filesystem::path& path);
+/// Adds a temporary to what RemoveTemporariesOnSignals' handler removes;
+/// returns its slot (-1 when the 64 slots are taken or the path is too long).
+int RegisterTemporary(const std::filesystem::path& path);
+/// Forgets a slot of RegisterTemporary (-1: nothing).
+void UnregisterTemporary(int slot);
+/// RegisterTemporary for a scope.
+class TemporaryRegistration {
+ public:
+  explicit TemporaryRegistration(const std::filesystem::path& path) : slot_(RegisterTemporary(path)) {}
+  ~TemporaryRegistration() { UnregisterTemporary(slot_); }
+  TemporaryRegistration(const TemporaryRegistration&) = delete;
+  TemporaryRegistration& operator=(const TemporaryRegistration&) = delete;
+
+ private:
+  int slot_;
+};
 }  // namespace internal
 
 }  // namespace grasp
