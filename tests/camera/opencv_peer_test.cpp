@@ -138,10 +138,9 @@ SampleViews LoadSampleViews() {
 
 TEST(OpenCvPeer, SampleChessboardsAgainstLeftIntrinsics) {
   const auto reference = kOpenCvData / "left_intrinsics.yml";
-  if (!std::filesystem::exists(kOpenCvData / "left01.jpg") || !std::filesystem::exists(reference)) {
-    GTEST_SKIP() << "opencv-doc is not installed (no " << (kOpenCvData / "left01.jpg")
-                 << "): apt-get install opencv-doc";
-  }
+  // scripts/setup.sh installs opencv-doc: missing data is a failure, not a skip.
+  ASSERT_TRUE(std::filesystem::exists(kOpenCvData / "left01.jpg") && std::filesystem::exists(reference))
+      << "opencv-doc is not installed (no " << (kOpenCvData / "left01.jpg") << "): apt-get install opencv-doc";
   cv::FileStorage fs(reference.string(), cv::FileStorage::READ);
   ASSERT_TRUE(fs.isOpened());
   cv::Mat K_ref;

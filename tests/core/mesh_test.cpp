@@ -456,7 +456,7 @@ std::size_t HeaderCount(const std::string& text, const std::string& key) {
 }
 
 TEST(ReadYcb, VisualMeshesAndConvexPieces) {
-  if (!std::filesystem::exists(YcbDir())) GTEST_SKIP() << "shared YCB objects not found at " << YcbDir();
+  ASSERT_TRUE(std::filesystem::exists(YcbDir())) << "shared YCB objects not found at " << YcbDir() << " (../shared beside the checkout)";
   int objects = 0;
   for (const char* name : {"foam_brick", "gelatin_box", "potted_meat_can", "tennis_ball"}) {
     ++objects;

@@ -68,7 +68,7 @@ TEST(SimObject, ThesisNutInertiaFromPieces) {
 
 TEST(SimObject, LoadsYcbFoamBrickIgnoringFileInertia) {
   const std::filesystem::path dir = std::filesystem::path(GRASP_SHARED_DIR) / "objects" / "ycb";
-  if (!std::filesystem::exists(dir / "masses.json")) GTEST_SKIP() << "no YCB objects at " << dir;
+  ASSERT_TRUE(std::filesystem::exists(dir / "masses.json")) << "no YCB objects at " << dir << " (../shared beside the checkout)";
   const SimObject brick = LoadYcbObject(dir, "foam_brick");
   EXPECT_EQ(brick.collision_pieces_O.size(), 4u);
   EXPECT_DOUBLE_EQ(brick.mass.mass_kg, 0.028);

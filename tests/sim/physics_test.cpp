@@ -113,7 +113,7 @@ TEST(Drop, PlayfieldLeavesMostBlocksTilted) {
 
 TEST(Drop, YcbObjectSettlesOnTheFlatTable) {
   const std::filesystem::path dir = std::filesystem::path(GRASP_SHARED_DIR) / "objects" / "ycb";
-  if (!std::filesystem::exists(dir / "masses.json")) GTEST_SKIP() << "no YCB objects at " << dir;
+  ASSERT_TRUE(std::filesystem::exists(dir / "masses.json")) << "no YCB objects at " << dir << " (../shared beside the checkout)";
   const SimObject can = LoadYcbObject(dir, "potted_meat_can");
   PhysicsWorld world(can, FlatTable());
   Rng rng(3);
