@@ -130,7 +130,7 @@ int RunRender(const RenderArgs& args) {
     grid.cols = cols;
     grid.rows = rows;
     grid.spacing_m = args.spacing_m;
-    scene.surface = SimSurface::kFlatTable;
+    scene.cell.table.surface = TableSurface::kFlatTable;
     render_scene = MakeWorkcellRenderScene(scene);
     DotGridCard card = DotGridCardOnTable(centre_W, grid);
     if (view.spec.kind == ViewKind::kPose) {
@@ -140,7 +140,7 @@ int RunRender(const RenderArgs& args) {
       card.X_WT.linear().col(2) = -Eigen::Vector3d::UnitY();
       const Eigen::Vector3d middle_T(grid.origin_x_m + 0.5 * (cols - 1) * grid.spacing_m,
                                      grid.origin_y_m + 0.5 * (rows - 1) * grid.spacing_m, 0.0);
-      card.X_WT.translation() = views.pose_position_W - card.X_WT.linear() * middle_T;
+      card.X_WT.translation() = scene.cell.pose_station.pose_position_W - card.X_WT.linear() * middle_T;
     }
     out["X_WT"] = ToJson(card.X_WT);
     out["grid"] = {{"cols", cols}, {"rows", rows}, {"spacing_m", grid.spacing_m}};
@@ -166,10 +166,10 @@ int RunRender(const RenderArgs& args) {
       const Eigen::Vector3d x_G = X_WG.linear().col(0);
       const double yaw = std::atan2(x_G.y(), x_G.x());
       X_WG.linear() = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * X_WG.linear();
-      X_WG.translation() = ExecutionOptions{}.pose_position_W;
+      X_WG.translation() = scene.cell.pose_station.pose_position_W;
       const Eigen::Isometry3d X_WO = X_WG * record.execution->X_GO;
       render_scene.meshes.push_back(ObjectRenderMesh(object, X_WO, !args.no_targets));
-      for (RenderMesh& jaw : GripperJawMeshes(X_WG, record.execution->jaw_opening_m, scene.gripper)) {
+      for (RenderMesh& jaw : GripperJawMeshes(X_WG, record.execution->jaw_opening_m, scene.cell.gripper)) {
         render_scene.meshes.push_back(std::move(jaw));
       }
       render_scene.table = false;  // the table is far below the pose camera's view
@@ -221,7 +221,7 @@ int RunRender(const RenderArgs& args) {
     LaserSheet sheet;
     const LaserSheet* laser = nullptr;
     std::vector<PointLight> lights;
-    camera.SetPoseInWorld(ViewCameraPose(view.spec, centre_W, views));
+    camera.SetPoseInWorld(ViewCameraPose(view.spec, centre_W, views, scene.cell.pose_station));
     if (view.spec.kind == ViewKind::kLaser) {
       const LaserScanPose pose = LaserScanView(centre_W.x() + view.spec.laser_offset_m, centre_W.y(), views);
       sheet.X_WL = pose.X_WL;

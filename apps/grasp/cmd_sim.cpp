@@ -77,7 +77,7 @@ nlohmann::json TrialJson(const TrialRecord& r) {
   return {
       {"seed", r.seed},
       {"object", r.object},
-      {"surface", SimSurfaceName(r.surface)},
+      {"surface", TableSurfaceName(r.surface)},
       {"model", "oracle"},
       {"planner", TrialPlannerName(r.planner)},
       {"planner_support", r.planner_support},
@@ -156,10 +156,10 @@ void AddBumpOptions(CLI::App& app, BumpArgs& args) {
 }
 
 void ApplyBumpArgs(const BumpArgs& args, SceneOptions& scene) {
-  if (args.pitch_m != 0.0) scene.playfield.bump_pitch_m = args.pitch_m;
-  if (args.radius_m != 0.0) scene.playfield.bump_radius_m = args.radius_m;
-  if (args.height_min_m != 0.0) scene.playfield.bump_height_min_m = args.height_min_m;
-  if (args.height_max_m != 0.0) scene.playfield.bump_height_max_m = args.height_max_m;
+  if (args.pitch_m != 0.0) scene.cell.table.playfield.bump_pitch_m = args.pitch_m;
+  if (args.radius_m != 0.0) scene.cell.table.playfield.bump_radius_m = args.radius_m;
+  if (args.height_min_m != 0.0) scene.cell.table.playfield.bump_height_min_m = args.height_min_m;
+  if (args.height_max_m != 0.0) scene.cell.table.playfield.bump_height_max_m = args.height_max_m;
 }
 
 // ---- grasp sim tilts ----
@@ -302,16 +302,15 @@ int RunTrials(const TrialArgs& args) {
   std::optional<AtomicOutputStream> file;
   if (!args.output.empty()) file.emplace(args.output, "--output", inputs);
   const SimObject object = ResolveObject(args.object);
-  SceneOptions scene = MakeScene(args.object);
-  ApplyBumpArgs(args.bumps, scene);
   const PlanningConfig config = LoadPlanningConfig(args.config);
+  // One cell: the config's gripper group and --gripper-max-opening-m set the simulated jaws, and the
+  // trial's planner plans for those same jaws (PlannerOptionsFor).
+  SceneOptions scene = MakeScene(args.object, config.planner.gripper);
+  ApplyBumpArgs(args.bumps, scene);
   TrialOptions options;
   options.planner = TrialPlannerFromName(args.planner);
   options.hull = config.hull;
   options.planner_options = config.planner;
-  if (args.object.gripper_max_opening_m != 0.0) {
-    options.planner_options.gripper.max_separation_m = args.object.gripper_max_opening_m;
-  }
   options.max_tumbles = args.max_tumbles;
   options.planner_knows_support = args.planner_support == "on";
   options.repeatability = {args.position_stddev_m, args.rotation_stddev_rad};
@@ -323,7 +322,7 @@ int RunTrials(const TrialArgs& args) {
   TrialSummary summary;
   for (std::uint64_t seed = first;; ++seed) {
     TrialRecord record = RunOracleTrial(world, object, seed, options);
-    record.surface = scene.surface;
+    record.surface = scene.cell.table.surface;
     summary.Add(record);
     jsonl << TrialJson(record).dump() << '\n' << std::flush;
     if (!jsonl) {

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/geometry.hpp"
 #include "grasp/core/file_io.hpp"
-#include "grasp/hardware/arm.hpp"
 
 namespace grasp::cli {
 namespace {

@@ -26,7 +26,7 @@ void AddObjectOptions(CLI::App& app, ObjectArgs& args, bool object_required) {
       ->capture_default_str()
       ->check(CLI::IsMember({"playfield", "flat"}));
   app.add_option("--gripper-max-opening-m", args.gripper_max_opening_m,
-                 "widest jaw opening [m], for the planner's max separation and the simulated gripper alike "
+                 "widest jaw opening [m] of the cell's gripper: the simulated jaws and the planner's alike "
                  "(default 0.070, §10.2); widen it for large YCB objects")
       ->check(FiniteNumber(0.0, kMaxGripperOpeningM, "m", /*min_open=*/true));
 }
@@ -61,10 +61,11 @@ SimObject ResolveObject(const ObjectArgs& args) {
                                          args.object, valid + "…"));
 }
 
-SceneOptions MakeScene(const ObjectArgs& args) {
+SceneOptions MakeScene(const ObjectArgs& args, const GripperModel& gripper) {
   SceneOptions scene;
-  scene.surface = SimSurfaceFromName(args.surface);
-  if (args.gripper_max_opening_m != 0.0) scene.gripper.max_opening_m = args.gripper_max_opening_m;
+  scene.cell.gripper = gripper;
+  scene.cell.table.surface = TableSurfaceFromName(args.surface);
+  if (args.gripper_max_opening_m != 0.0) scene.cell.gripper.max_opening_m = args.gripper_max_opening_m;
   return scene;
 }
 

@@ -23,7 +23,7 @@ struct ObjectArgs {
   std::string ycb_dir = "../shared/objects/ycb";
   double mass_kg = 0.0;
   std::string surface = "playfield";
-  double gripper_max_opening_m = 0.0;  // 0: the defaults (planner 70 mm, sim 70 mm)
+  double gripper_max_opening_m = 0.0;  // 0: the cell's (70 mm, §10.2)
 };
 
 /// --object (required unless `object_required` is false), --ycb-dir, --mass-kg, --surface, --gripper-max-opening-m.
@@ -31,8 +31,10 @@ void AddObjectOptions(CLI::App& app, ObjectArgs& args, bool object_required = tr
 /// The object named by --object: a thesis object, ycb:NAME or a mesh file.
 /// Throws InvalidArgumentError / FileError naming the option.
 SimObject ResolveObject(const ObjectArgs& args);
-/// The scene of --surface and --gripper-max-opening-m.
-SceneOptions MakeScene(const ObjectArgs& args);
+/// The simulated cell: `gripper` (a --config file's gripper group, or the
+/// thesis's), then --surface and --gripper-max-opening-m. The simulator's jaws
+/// and the planner of a trial are both made from this one cell.
+SceneOptions MakeScene(const ObjectArgs& args, const GripperModel& gripper = {});
 /// The object file, when --object is one (for the never-overwrite-the-input check).
 std::string ObjectFile(const ObjectArgs& args);
 /// A non-negative integer; `what` names the option in the error.

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/geometry.hpp"
 
 namespace grasp {
 
@@ -25,8 +26,7 @@ WorldFrameCalibration CalibrateInWorldFrame(std::span<const Correspondence> poin
         fmt::format("CalibrateInWorldFrame: target origin ({}, {}, {}) must be finite and on the table plane z_w = 0",
                     p_WTo.x(), p_WTo.y(), p_WTo.z()));
   }
-  const Eigen::Matrix3d check = R_CW_nominal * R_CW_nominal.transpose() - Eigen::Matrix3d::Identity();
-  if (!R_CW_nominal.allFinite() || check.norm() > 1e-6 || R_CW_nominal.determinant() < 0.0) {
+  if (!IsRotation(R_CW_nominal)) {
     throw InvalidArgumentError("CalibrateInWorldFrame: the nominal camera orientation is not a rotation");
   }
   WorldFrameCalibration out;
@@ -129,9 +129,7 @@ std::optional<Eigen::Vector3d> LaserPlaneCalibration::PixelToWorld(const Eigen::
 
 LaserPlaneCalibration CalibrateLaserPlane(std::span<const Correspondence> points_P, const TsaiCamera& initial,
                                           const Eigen::Isometry3d& X_WP, const CalibrationOptions& options) {
-  const Eigen::Matrix3d R = X_WP.linear();
-  if (!X_WP.matrix().allFinite() || (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
-      R.determinant() < 0.0) {
+  if (!IsRigidTransform(X_WP)) {
     throw InvalidArgumentError("CalibrateLaserPlane: X_WP is not a rigid transform");
   }
   LaserPlaneCalibration out;

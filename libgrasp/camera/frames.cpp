@@ -6,18 +6,12 @@
 #include <deque>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/geometry.hpp"
 
 namespace grasp {
 namespace {
 
 constexpr int kFrameCount = 9;
-
-Eigen::Isometry3d FromRowsAndTranslation(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = R;
-  X.translation() = t;
-  return X;
-}
 
 }  // namespace
 
@@ -78,10 +72,7 @@ bool FrameGraph::Connected(Frame a, Frame b) const { return !Path(a, b).empty();
 
 void FrameGraph::Set(Frame a, Frame b, const Eigen::Isometry3d& X_AB) {
   if (a == b) throw InvalidArgumentError(fmt::format("FrameGraph: X_{0}{0} relates a frame to itself", FrameName(a)));
-  const Eigen::Matrix3d R = X_AB.linear();
-  constexpr double kRigid = 1e-9;  // orthonormality of a rotation built in double precision
-  if (!X_AB.matrix().allFinite() || (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > kRigid ||
-      R.determinant() < 0.0) {
+  if (!IsRigidTransform(X_AB)) {
     throw InvalidArgumentError(
         fmt::format("FrameGraph: X_{}{} is not a rigid transform (rotation not orthonormal with det +1)", FrameName(a),
                     FrameName(b)));
@@ -115,56 +106,20 @@ Eigen::Isometry3d FrameGraph::Get(Frame a, Frame b) const {
   return X;
 }
 
-OptionGroup DescribeWorkcellFrameOptions(WorkcellFrameOptions& o) {
-  return OptionGroup{
-      "frames",
-      {NumberField("gripper_tip_offset_z_m", o.gripper_tip_offset_z_m, -1.0, 1.0, "m",
-                   "t_zg: flange to gripper tip centre along Z_r (4-2), 26.1 mm"),
-       NumberField("gripper_length_m", o.gripper_length_m, 0.0, 2.0, "m",
-                   "L_g: end effector to gripper tip centre in the Z_r plane (4-2), 144.59 mm"),
-       NumberField("camera_to_tool_centre_x_m", o.camera_to_tool_centre_x_m, -1.0, 1.0, "m",
-                   "cameraToToolCenter_x (4-3), measured per setup"),
-       NumberField("camera_to_tool_centre_y_m", o.camera_to_tool_centre_y_m, -1.0, 1.0, "m",
-                   "cameraToToolCenter_y (4-3), measured per setup"),
-       NumberField("laser_length_m", o.laser_length_m, 0.0, 2.0, "m", "L_l: robot to laser (4-4), 155 mm")}};
-}
-
 FramePose<Frame::kWorld, Frame::kRobotBase> RobotBaseInWorld() {
-  // (4-1): axes parallel, x and y opposed; the origins coincide.
-  const Eigen::Matrix3d R = Eigen::Vector3d(-1.0, -1.0, 1.0).asDiagonal();
-  return FramePose<Frame::kWorld, Frame::kRobotBase>(FromRowsAndTranslation(R, Eigen::Vector3d::Zero()));
+  return FramePose<Frame::kWorld, Frame::kRobotBase>(RobotBaseInWorldPose());
 }
 
-FramePose<Frame::kRobot, Frame::kGripper> GripperInRobot(const WorkcellFrameOptions& o) {
-  const double c = std::cos(M_PI / 4.0), s = std::sin(M_PI / 4.0);
-  Eigen::Matrix3d R;
-  R << c, -s, 0.0,    //
-      s, c, 0.0,      //
-      0.0, 0.0, 1.0;  // (4-2)
-  const double lg = o.gripper_length_m / std::sqrt(2.0);
-  return FramePose<Frame::kRobot, Frame::kGripper>(
-      FromRowsAndTranslation(R, Eigen::Vector3d(lg, lg, o.gripper_tip_offset_z_m)));
+FramePose<Frame::kRobot, Frame::kGripper> GripperInRobot(const MountModel& mounts) {
+  return FramePose<Frame::kRobot, Frame::kGripper>(GripperInFlange(mounts));
 }
 
-FramePose<Frame::kRobot, Frame::kCamera> CameraInRobot(const WorkcellFrameOptions& o) {
-  const double c = std::cos(M_PI / 4.0), s = std::sin(M_PI / 4.0);
-  Eigen::Matrix3d R;
-  R << 0.0, c, -s,    //
-      0.0, s, c,      //
-      1.0, 0.0, 0.0;  // (4-3)
-  const double ty = o.camera_to_tool_centre_y_m / std::sqrt(2.0);
-  return FramePose<Frame::kRobot, Frame::kCamera>(
-      FromRowsAndTranslation(R, Eigen::Vector3d(ty, ty, o.gripper_tip_offset_z_m + o.camera_to_tool_centre_x_m)));
+FramePose<Frame::kRobot, Frame::kCamera> CameraInRobot(const MountModel& mounts) {
+  return FramePose<Frame::kRobot, Frame::kCamera>(CameraInFlange(mounts));
 }
 
-FramePose<Frame::kRobot, Frame::kLaser> LaserInRobot(const WorkcellFrameOptions& o) {
-  const double c = std::cos(M_PI / 6.0), s = std::sin(M_PI / 6.0);
-  Eigen::Matrix3d R;
-  R << -s, 0.0, c,    //
-      c, 0.0, s,      //
-      0.0, 1.0, 0.0;  // (4-4)
-  const double ll = o.laser_length_m / std::sqrt(2.0);
-  return FramePose<Frame::kRobot, Frame::kLaser>(FromRowsAndTranslation(R, Eigen::Vector3d(-ll, -ll, 0.0)));
+FramePose<Frame::kRobot, Frame::kLaser> LaserInRobot(const MountModel& mounts) {
+  return FramePose<Frame::kRobot, Frame::kLaser>(LaserInFlange(mounts));
 }
 
 FramePose<Frame::kRobotBase, Frame::kRobot> RobotInRobotBase(const Eigen::Vector3d& position_m,
@@ -172,14 +127,10 @@ FramePose<Frame::kRobotBase, Frame::kRobot> RobotInRobotBase(const Eigen::Vector
   if (!position_m.allFinite() || !rpy.allFinite()) {
     throw InvalidArgumentError("RobotInRobotBase: position and angles must be finite");
   }
-  const Eigen::Matrix3d R =
-      (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
-  return FramePose<Frame::kRobotBase, Frame::kRobot>(FromRowsAndTranslation(R, position_m));
+  return FramePose<Frame::kRobotBase, Frame::kRobot>(PoseFromXyzRpy(position_m, rpy));
 }
 
-FrameGraph MakeWorkcellFrameGraph(const WorkcellFrameOptions& options,
+FrameGraph MakeWorkcellFrameGraph(const MountModel& options,
                                   const FramePose<Frame::kRobotBase, Frame::kRobot>& X_RbR) {
   FrameGraph graph;
   graph.Set(RobotBaseInWorld());

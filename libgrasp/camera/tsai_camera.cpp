@@ -68,13 +68,7 @@ void ValidateTsaiCamera(const TsaiCamera& camera) {
   if (!camera.R_CW.allFinite() || !camera.T_CW.allFinite()) {
     throw InvalidArgumentError("camera extrinsics R, T: expected finite values");
   }
-  const double orthonormality = (camera.R_CW * camera.R_CW.transpose() - Eigen::Matrix3d::Identity()).norm();
-  constexpr double kRotationTolerance = 1e-6;  // a file stores ~15 digits; 1e-6 catches typos, not rounding
-  if (orthonormality > kRotationTolerance || camera.R_CW.determinant() < 0.0) {
-    throw InvalidArgumentError(
-        fmt::format("camera.R: not a rotation (|R Rᵀ − I| = {:.3g}, det = {:.6f}); expected orthonormal with det +1",
-                    orthonormality, camera.R_CW.determinant()));
-  }
+  CheckRotation(camera.R_CW, "camera.R");
 }
 
 Eigen::Isometry3d TsaiCamera::X_CW() const {
@@ -154,15 +148,6 @@ std::optional<Eigen::Vector3d> TsaiCamera::IntersectPixelRayWithPlaneZ(const Eig
   const double t = (z_w_m - ray.origin_W.z()) / ray.direction_W.z();
   if (!(t > 0.0)) return std::nullopt;
   return Eigen::Vector3d(ray.origin_W + t * ray.direction_W);
-}
-
-Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
-  // Willson's solve_RPY_transform (after R. Paul, Robot Manipulators, p. 70).
-  const double rz = std::atan2(R(1, 0), R(0, 0));
-  const double sg = std::sin(rz), cg = std::cos(rz);
-  const double ry = std::atan2(-R(2, 0), R(0, 0) * cg + R(1, 0) * sg);
-  const double rx = std::atan2(R(0, 2) * sg - R(1, 2) * cg, R(1, 1) * cg - R(0, 1) * sg);
-  return {rx, ry, rz};
 }
 
 Eigen::Vector3d TsaiCamera::RpyAngles() const { return RpyFromRotation(R_CW); }

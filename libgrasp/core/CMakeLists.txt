@@ -3,6 +3,7 @@ grasp_add_library(NAME core
     cloud_io.cpp
     error.cpp
     file_io.cpp
+    geometry.cpp
     io_util.cpp
     mesh.cpp
     mesh_io.cpp
@@ -13,5 +14,6 @@ grasp_add_library(NAME core
     resting_pose.cpp
     surface_sampling.cpp
     thesis_objects.cpp
+    workcell_model.cpp
   PUBLIC_LINK_LIBS Eigen3::Eigen
   PRIVATE_LINK_LIBS fmt::fmt yaml-cpp)

@@ -112,6 +112,27 @@ Eigen::AlignedBox3d BoundingBox(const TriangleMesh& mesh) {
   return box;
 }
 
+TriangleMesh MakeBoxMesh(const Eigen::AlignedBox3d& box) {
+  const Eigen::Vector3d lo = box.min(), hi = box.max();
+  if (!lo.allFinite() || !hi.allFinite() || (lo.array() > hi.array()).any()) {
+    throw InvalidArgumentError(fmt::format("MakeBoxMesh: box from ({}, {}, {}) to ({}, {}, {}) m: expected finite "
+                                           "corners with min <= max",
+                                           lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()));
+  }
+  TriangleMesh mesh;
+  mesh.vertices.resize(3, 8);
+  for (int i = 0; i < 8; ++i) {
+    mesh.vertices.col(i) = Eigen::Vector3d((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
+  }
+  // Faces −x, +x, −y, +y, −z, +z as quads (a, b, c, d) counter-clockwise from outside.
+  constexpr int kQuads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : kQuads) {
+    mesh.triangles.push_back({q[0], q[1], q[2]});
+    mesh.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return mesh;
+}
+
 TriangleMesh TransformMesh(const Eigen::Isometry3d& X_AB, const TriangleMesh& mesh_B) {
   TriangleMesh mesh_A;
   mesh_A.vertices = (X_AB.linear() * mesh_B.vertices).colwise() + X_AB.translation();

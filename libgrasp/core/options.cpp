@@ -159,6 +159,13 @@ void LoadOptionsYamlString(const std::string& text, const std::string& source,
         if (candidate.name == key) field = &candidate;
       }
       if (field == nullptr) {
+        for (const auto& [former, now] : group->renamed) {
+          if (former == key) {
+            const std::string target = now.find('.') == std::string::npos ? group->name + "." + now : now;
+            throw InvalidArgumentError(fmt::format("{}{}: this key was renamed to {}; write that instead", where,
+                                                   KeyForMessage(key), target));
+          }
+        }
         throw InvalidArgumentError(fmt::format("{}{}: unknown key; expected one of: {}", where, KeyForMessage(key),
                                                FieldNames(*group)));
       }

@@ -5,17 +5,11 @@
 #include <cmath>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/geometry.hpp"
 
 namespace grasp {
 
 Eigen::Isometry3d RestingPoseFlat() { return Eigen::Isometry3d::Identity(); }
-
-Eigen::Matrix3d RollPitchYawRotation(double roll_rad, double pitch_rad, double yaw_rad) {
-  return (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 Eigen::Isometry3d TiltedPose(const TriangleMesh& mesh_O, double roll_rad, double pitch_rad, double yaw_rad,
                              const Eigen::Vector2d& p_WO_xy) {
@@ -28,7 +22,7 @@ Eigen::Isometry3d TiltedPose(const TriangleMesh& mesh_O, double roll_rad, double
   if (mesh_O.vertices.cols() == 0) throw InvalidArgumentError("TiltedPose: mesh has no vertices");
   if (!mesh_O.vertices.allFinite()) throw InvalidArgumentError("TiltedPose: mesh has non-finite vertices");
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-  X_WO.linear() = RollPitchYawRotation(roll_rad, pitch_rad, yaw_rad);
+  X_WO.linear() = RotationFromRpy(Eigen::Vector3d(roll_rad, pitch_rad, yaw_rad));
   // The rotated vertices' lowest z, before any translation.
   const double lowest = (X_WO.linear().row(2) * mesh_O.vertices).minCoeff();
   X_WO.translation() << p_WO_xy.x(), p_WO_xy.y(), -lowest;

@@ -22,25 +22,6 @@ void CheckPositive(double value, const char* what, const char* unit) {
 
 }  // namespace
 
-void CheckRigidTransform(const Eigen::Isometry3d& X, const char* what) {
-  if (!X.matrix().allFinite()) {
-    throw InvalidArgumentError(fmt::format("{}: pose has NaN or Inf entries: expected a finite pose", what));
-  }
-  const Eigen::Matrix3d R = X.linear();
-  const double orthogonality_error = (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  const double det = R.determinant();
-  if (orthogonality_error > Arm::kRotationTolerance || std::abs(det - 1.0) > Arm::kRotationTolerance) {
-    throw InvalidArgumentError(fmt::format(
-        "{}: rotation is not a proper rotation (max |R Rt - I| = {:.3g}, det R = {:.9g}): expected orthonormal "
-        "with det +1 within {}",
-        what, orthogonality_error, det, Arm::kRotationTolerance));
-  }
-  const Eigen::RowVector4d bottom = X.matrix().row(3);
-  if (bottom != Eigen::RowVector4d(0, 0, 0, 1)) {
-    throw InvalidArgumentError(fmt::format("{}: last row of the pose matrix is not (0 0 0 1)", what));
-  }
-}
-
 Camera::~Camera() = default;
 
 CaptureResult Camera::Capture(double timeout_s) {
@@ -69,10 +50,7 @@ Laser::~Laser() = default;
 
 Eigen::Isometry3d Laser::PlanePose() const {
   const Eigen::Isometry3d X_FL = DoPlanePose();
-  const Eigen::Matrix3d R = X_FL.linear();
-  GRASP_CHECK(X_FL.matrix().allFinite() &&
-                  (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= Arm::kRotationTolerance,
-              "Laser backend returned a plane pose that is not a rigid transform");
+  GRASP_CHECK(IsRigidTransform(X_FL), "Laser backend returned a plane pose that is not a rigid transform");
   return X_FL;
 }
 

@@ -15,19 +15,12 @@ void CheckFinitePositive(double value, const std::string& where, const char* fie
 }  // namespace
 
 void KinematicGripperOptions::Validate(const std::string& where) const {
-  if (!(min_width_m >= 0.0) || !std::isfinite(min_width_m)) {
-    throw InvalidArgumentError(fmt::format("{}.min_width_m = {}: expected a finite value >= 0 m", where, min_width_m));
-  }
-  if (!(max_width_m > min_width_m) || !std::isfinite(max_width_m)) {
-    throw InvalidArgumentError(
-        fmt::format("{}.max_width_m = {}: expected a finite value > min_width_m = {} m", where, max_width_m, min_width_m));
-  }
+  WithErrorContext(where, [&] { ValidateGripperModel(gripper); });
   CheckFinitePositive(speed_mps, where, "speed_mps", "m/s");
-  CheckFinitePositive(max_force_n, where, "max_force_n", "N");
 }
 
 KinematicGripper::KinematicGripper(const KinematicGripperOptions& options, Clock& clock)
-    : options_(options), clock_(clock), width_m_(options.max_width_m) {
+    : options_(options), clock_(clock), width_m_(options.gripper.max_opening_m) {
   options_.Validate();
 }
 
@@ -35,10 +28,16 @@ namespace {
 KinematicGripperOptions GripperOptionsFrom(const BackendContext& context) {
   const BackendParams& params = context.params;
   KinematicGripperOptions options;
-  options.min_width_m = params.Number("min_width_m", options.min_width_m);
-  options.max_width_m = params.Number("max_width_m", options.max_width_m);
+  for (const char* moved : {"min_width_m", "max_width_m", "max_force_n"}) {
+    if (params.Has(moved)) {
+      throw InvalidArgumentError(fmt::format(
+          "{}.{}: the jaws' opening and force are the cell's: set cell.gripper.max_opening_m / grip_force_n in the "
+          "workcell file",
+          params.Source(), moved));
+    }
+  }
+  options.gripper = context.model.gripper;
   options.speed_mps = params.Number("speed_mps", options.speed_mps);
-  options.max_force_n = params.Number("max_force_n", options.max_force_n);
   options.Validate(params.Source());
   return options;
 }
@@ -48,10 +47,10 @@ KinematicGripper::KinematicGripper(const BackendContext& context)
     : KinematicGripper(GripperOptionsFrom(context), context.clock) {}
 
 void KinematicGripper::SetObjectBetweenJaws(double width_m) {
-  if (!(width_m >= options_.min_width_m && width_m <= width_m_)) {
+  if (!(width_m >= 0.0 && width_m <= width_m_)) {
     throw InvalidArgumentError(fmt::format(
-        "KinematicGripper::SetObjectBetweenJaws width_m = {}: expected a width in [{}, {}] m (min width, current opening)",
-        width_m, options_.min_width_m, width_m_));
+        "KinematicGripper::SetObjectBetweenJaws width_m = {}: expected a width in [0, {}] m (the current opening)",
+        width_m, width_m_));
   }
   object_width_m_ = width_m;
 }
@@ -64,17 +63,17 @@ void KinematicGripper::MoveJawsTo(double width_m) {
 }
 
 Status KinematicGripper::DoOpen() {
-  MoveJawsTo(options_.max_width_m);
+  MoveJawsTo(options_.gripper.max_opening_m);
   closed_ = false;
   return Status::Ok();
 }
 
 Status KinematicGripper::DoClose(double force_n) {
-  if (force_n > options_.max_force_n) {
+  if (force_n > options_.gripper.grip_force_n) {
     return Status::Failure(StatusCode::kOutOfRange,
-                           fmt::format("grip force {} N exceeds this gripper's {} N", force_n, options_.max_force_n));
+                           fmt::format("grip force {} N exceeds this gripper's {} N", force_n, options_.gripper.grip_force_n));
   }
-  MoveJawsTo(object_width_m_ ? *object_width_m_ : options_.min_width_m);
+  MoveJawsTo(object_width_m_ ? *object_width_m_ : 0.0);
   closed_ = true;
   return Status::Ok();
 }

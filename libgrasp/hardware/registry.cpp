@@ -12,6 +12,11 @@
 #include "plugin_library.hpp"
 
 namespace grasp {
+
+const WorkcellModel& BackendContext::DefaultWorkcellModel() {
+  static const WorkcellModel model;
+  return model;
+}
 namespace {
 
 template <typename Factory>

@@ -12,7 +12,7 @@ StaticLaser::StaticLaser(const StaticLaserOptions& options) : X_FL_(options.X_FL
 namespace {
 StaticLaserOptions LaserOptionsFrom(const BackendContext& context) {
   StaticLaserOptions options;
-  options.X_FL = LaserPoseFromParams(context.params, options.X_FL);
+  options.X_FL = LaserPoseFromParams(context.params, LaserInFlange(context.model.mounts));
   options.on = context.params.Flag("on", options.on);
   return options;
 }

@@ -137,7 +137,7 @@ Workcell LoadWorkcellString(const std::string& text, const std::string& source, 
   }
   const Where top{source, ""};
   if (!root.IsMap()) throw InvalidArgumentError(fmt::format("{}: expected a mapping with the key 'workcell'", source));
-  RejectUnknownKeys(root, top, {"workcell"});
+  RejectUnknownKeys(root, top, {"cell", "workcell"});
   const YAML::Node cell = root["workcell"];
   const Where where = top.Child("workcell");
   if (!cell) throw InvalidArgumentError(fmt::format("{}: missing key 'workcell'", source));
@@ -146,6 +146,12 @@ Workcell LoadWorkcellString(const std::string& text, const std::string& source, 
 
   Workcell workcell;
   workcell.source = source;
+  if (const YAML::Node model = root["cell"]; model && !model.IsNull()) {
+    RequireMap(model, top.Child("cell"));
+    YAML::Emitter emitter;
+    emitter << model;
+    workcell.model = WorkcellModelFromYaml(emitter.c_str(), fmt::format("{} (cell)", source));
+  }
   workcell.clock = clock ? std::move(clock) : MakeClock(cell, where);
   workcell.registry = registry;
 
@@ -162,19 +168,19 @@ Workcell LoadWorkcellString(const std::string& text, const std::string& source, 
     const Where device = where.Child("arm");
     const std::string name = ReadBackendName(node, device, backends.ArmNames(), "arm");
     const BackendParams params = ReadParams(node, device);
-    workcell.arm = backends.MakeArm(name, BackendContext{params, *workcell.clock, base_dir});
+    workcell.arm = backends.MakeArm(name, BackendContext{params, *workcell.clock, base_dir, workcell.model});
   }
   if (const YAML::Node node = cell["gripper"]) {
     const Where device = where.Child("gripper");
     const std::string name = ReadBackendName(node, device, backends.GripperNames(), "gripper");
     const BackendParams params = ReadParams(node, device);
-    workcell.gripper = backends.MakeGripper(name, BackendContext{params, *workcell.clock, base_dir});
+    workcell.gripper = backends.MakeGripper(name, BackendContext{params, *workcell.clock, base_dir, workcell.model});
   }
   if (const YAML::Node node = cell["laser"]) {
     const Where device = where.Child("laser");
     const std::string name = ReadBackendName(node, device, backends.LaserNames(), "laser");
     const BackendParams params = ReadParams(node, device);
-    workcell.laser = backends.MakeLaser(name, BackendContext{params, *workcell.clock, base_dir});
+    workcell.laser = backends.MakeLaser(name, BackendContext{params, *workcell.clock, base_dir, workcell.model});
   }
   if (const YAML::Node cameras = cell["cameras"]) {
     const Where cameras_where = where.Child("cameras");
@@ -184,7 +190,7 @@ Workcell LoadWorkcellString(const std::string& text, const std::string& source, 
       const Where device = cameras_where.Child(camera_name);
       const std::string name = ReadBackendName(entry.second, device, backends.CameraNames(), "camera");
       const BackendParams params = ReadParams(entry.second, device);
-      workcell.cameras.emplace(camera_name, backends.MakeCamera(name, BackendContext{params, *workcell.clock, base_dir}));
+      workcell.cameras.emplace(camera_name, backends.MakeCamera(name, BackendContext{params, *workcell.clock, base_dir, workcell.model}));
     }
   }
   return workcell;

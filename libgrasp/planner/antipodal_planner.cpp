@@ -673,12 +673,12 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
     const Eigen::Vector3d p2 = points.col(exit.point);
     const Eigen::Vector3d axis = p2 - p1;
     const double width = axis.norm();
-    if (width < gripper.min_separation_m) {  // §6.4.4.1a
+    if (width < gripper.min_opening_m) {  // §6.4.4.1a
       count(Constraint::kTooNarrow);
       continue;
     }
     // §6.4.4.1b: the jaws must open past the farthest point on the line too.
-    if (width > gripper.max_separation_m || exit.t_far > gripper.max_separation_m) {
+    if (width > gripper.max_opening_m || exit.t_far > gripper.max_opening_m) {
       count(Constraint::kTooWide);
       continue;
     }

@@ -41,7 +41,7 @@ std::optional<Constraint> TipRejection(const Eigen::Vector3d& closing_axis, cons
     // d1 sin θx, where θx here is the elevation of the closing axis above the
     // horizontal (not the gripper angle θx of §6.5.1), so sin θx = |n_z|.
     const Eigen::Vector3d axis = closing_axis.normalized();
-    const double d1 = 0.5 * options.gripper.max_separation_m + options.gripper.finger_width_m;
+    const double d1 = 0.5 * options.gripper.max_opening_m + options.gripper.jaw_thickness_m;
     const double d2 = d1 * std::abs(axis.z());
     // The table's height under that edge: 0 (the thesis), or the support's
     // local height under the lower edge (under both edges of a level axis).
@@ -268,10 +268,10 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
       const Eigen::Vector3d p_facet = p_opposite - n * signed_distance;
       // (6-31): dist_a = |p_opposite − p_facet| (the thesis drops the squares under the root).
       const double width = std::abs(signed_distance);
-      if (width < gripper.min_separation_m) {  // §6.4.4.1a
+      if (width < gripper.min_opening_m) {  // §6.4.4.1a
         reject(Constraint::kTooNarrow);
-      } else if (width > gripper.max_separation_m ||
-                 pf.dist_b - options.contact_band_m > gripper.max_separation_m) {  // §6.4.4.1b, c
+      } else if (width > gripper.max_opening_m ||
+                 pf.dist_b - options.contact_band_m > gripper.max_opening_m) {  // §6.4.4.1b, c
         reject(Constraint::kTooWide);
       } else if (pf.dist_b - width > options.contact_band_m) {  // §6.4.4.1c, Figure 6-34
         reject(Constraint::kContactBand);

@@ -10,21 +10,9 @@ namespace grasp {
 
 std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& o) {
   constexpr double kPi = std::numbers::pi;
-  auto& g = o.gripper;
   auto& w = o.weights;
   return {
-      OptionGroup{
-          "gripper",
-          {NumberField("max_separation_m", g.max_separation_m, 1e-3, 1.0, "m",
-                       "widest jaw opening, §6.4.4.1b (thesis 70 mm)"),
-           NumberField("min_separation_m", g.min_separation_m, 0.0, 1.0, "m",
-                       "narrowest firm grip, §6.4.4.1a (ours: 5 mm)"),
-           NumberField("finger_width_m", g.finger_width_m, 0.0, 0.2, "m", "jaw plate thickness, (6-50) (ours: 10 mm)"),
-           NumberField("jaw_depth_m", g.jaw_depth_m, 1e-3, 1.0, "m", "jaw extent along the approach, §3.1 (60 mm)"),
-           NumberField("jaw_width_m", g.jaw_width_m, 1e-3, 1.0, "m", "jaw extent across, §3.1 (102 mm)"),
-           NumberField("grip_force_n", g.grip_force_n, 0.0, 1e4, "N", "closing force, §3.1 (~26 N)"),
-           NumberField("housing_height_m", g.housing_height_m, 0.0, 1.0, "m",
-                       "gripper body above the jaws, support collision only (ours: 50 mm)")}},
+      DescribeGripperModel(o.gripper),
       OptionGroup{"weights",
                   {NumberField("area", w.area, 0.0, 1e6, "", "Weight_area of (6-43)"),
                    NumberField("com", w.com, 0.0, 1e6, "", "Weight_DCM of (6-43)"),
@@ -69,11 +57,7 @@ std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& o) {
 void ValidatePlannerOptions(const PlannerOptions& options) {
   PlannerOptions copy = options;
   ValidateOptions(DescribePlannerOptions(copy));
-  if (options.gripper.min_separation_m >= options.gripper.max_separation_m) {
-    throw InvalidArgumentError(fmt::format(
-        "gripper.min_separation_m = {} m must be below gripper.max_separation_m = {} m",
-        options.gripper.min_separation_m, options.gripper.max_separation_m));
-  }
+  ValidateGripperModel(options.gripper);
   if (options.support) {
     const SupportSurface& support = *options.support;
     if (!std::isfinite(support.plane_z_m)) {
@@ -91,6 +75,22 @@ void ValidatePlannerOptions(const PlannerOptions& options) {
       }
     }
   }
+}
+
+SupportSurface SupportSurfaceOf(const TableModel& table) {
+  SupportSurface support;
+  support.plane_z_m = 0.0;
+  if (table.surface != TableSurface::kPlayfield) return support;
+  for (const PlayfieldBump& bump : MakePlayfieldBumps(table.playfield)) {
+    support.spheres.push_back({bump.centre_W, bump.radius_m});
+  }
+  return support;
+}
+
+PlannerOptions PlannerOptionsFor(const WorkcellModel& cell, PlannerOptions options, bool knows_support) {
+  options.gripper = cell.gripper;
+  if (knows_support) options.support = SupportSurfaceOf(cell.table);
+  return options;
 }
 
 }  // namespace grasp

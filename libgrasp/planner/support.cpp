@@ -53,7 +53,7 @@ std::optional<double> SupportRaise(const Eigen::Matrix3d& R_WG, const Eigen::Vec
                                    const PlannerOptions& options) {
   GRASP_CHECK(options.support.has_value(), "SupportRaise needs a support");
   const SupportSurface& support = *options.support;
-  const GripperOptions& g = options.gripper;
+  const GripperModel& g = options.gripper;
   const double clearance = options.support_clearance_m;
 
   // The raise allowed by the engagement: a contact at z_G = z moves to z + Δ
@@ -70,8 +70,8 @@ std::optional<double> SupportRaise(const Eigen::Matrix3d& R_WG, const Eigen::Vec
   // open position (inner face at max_separation/2) in to its contact at
   // width/2 (closing), and along z_G from the approach point (−approach
   // distance) to tc; the housing spans the open jaws above them.
-  const double hw = std::min(0.5 * width, 0.5 * g.max_separation_m);
-  const double outer = 0.5 * g.max_separation_m + g.finger_width_m;
+  const double hw = std::min(0.5 * width, 0.5 * g.max_opening_m);
+  const double outer = 0.5 * g.max_opening_m + g.jaw_thickness_m;
   const double w2 = 0.5 * g.jaw_width_m;
   const double back = options.approach_distance_m;
   const std::array<BoxG, 3> boxes = {{

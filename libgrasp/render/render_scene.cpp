@@ -6,7 +6,7 @@
 #include <string>
 
 #include "grasp/core/error.hpp"
-#include "grasp/hardware/arm.hpp"
+#include "grasp/core/geometry.hpp"
 #include "render_internal.hpp"
 
 namespace grasp {

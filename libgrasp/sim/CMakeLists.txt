@@ -8,7 +8,6 @@ grasp_add_library(NAME sim
     physics.cpp
     render_scene_builder.cpp
     sim_backends.cpp
-    scene.cpp
     sim_devices.cpp
     sim_object.cpp
     views.cpp

@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/geometry.hpp"
 
 namespace grasp {
 namespace {
@@ -125,17 +126,19 @@ void ValidateScene(const SceneOptions& o) {
   RequireRange(c.object_friction, 0.0, 10.0, "contact.object_friction", "", true);
   RequireRange(c.jaw_friction, 0.0, 10.0, "contact.jaw_friction", "", true);
   RequireRange(c.jaw_torsional_friction_m, 0.0, 0.1, "contact.jaw_torsional_friction_m", "m", true);
-  const SimGripperOptions& g = o.gripper;
+  const GripperModel& g = o.cell.gripper;
+  const JawDynamicsOptions& d = o.jaws;
   RequireRange(g.max_opening_m, 0.005, 0.3, "gripper.max_opening_m", "m");
   RequireRange(g.jaw_depth_m, 0.005, 0.3, "gripper.jaw_depth_m", "m");
   RequireRange(g.jaw_width_m, 0.005, 0.3, "gripper.jaw_width_m", "m");
   RequireRange(g.jaw_thickness_m, 0.001, 0.05, "gripper.jaw_thickness_m", "m");
   RequireRange(g.grip_force_n, 0.0, 500.0, "gripper.grip_force_n", "N", true);
-  RequireRange(g.jaw_gain_n_per_m, 0.0, 1e6, "gripper.jaw_gain_n_per_m", "N/m", true);
-  RequireRange(g.jaw_damping_n_s_per_m, 0.0, 1e5, "gripper.jaw_damping_n_s_per_m", "N s/m", true);
-  RequireRange(g.jaw_mass_kg, 0.001, 10.0, "gripper.jaw_mass_kg", "kg");
-  RequireRange(g.hand_mass_kg, 0.01, 100.0, "gripper.hand_mass_kg", "kg");
-  if (o.surface == SimSurface::kPlayfield) ValidatePlayfieldOptions(o.playfield);
+  RequireRange(g.housing_height_m, 0.005, 0.3, "gripper.housing_height_m", "m");
+  RequireRange(d.jaw_gain_n_per_m, 0.0, 1e6, "jaws.jaw_gain_n_per_m", "N/m", true);
+  RequireRange(d.jaw_damping_n_s_per_m, 0.0, 1e5, "jaws.jaw_damping_n_s_per_m", "N s/m", true);
+  RequireRange(d.jaw_mass_kg, 0.001, 10.0, "jaws.jaw_mass_kg", "kg");
+  RequireRange(d.hand_mass_kg, 0.01, 100.0, "jaws.hand_mass_kg", "kg");
+  if (o.cell.table.surface == TableSurface::kPlayfield) ValidatePlayfieldOptions(o.cell.table.playfield);
 }
 
 void ValidateSettle(const SettleOptions& o) {
@@ -166,16 +169,13 @@ void CheckPose(const Eigen::Isometry3d& X, const char* what) {
     throw InvalidArgumentError(fmt::format("{}: position {:.4g} m from the world origin; must be within {} m", what,
                                            X.translation().norm(), kWorkspaceRadius));
   }
-  const Eigen::Matrix3d R = X.linear();
-  if (!((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0.0)) {
-    throw InvalidArgumentError(fmt::format("{}: rotation is not orthonormal (|RᵀR − 1| = {})", what,
-                                           (R.transpose() * R - Eigen::Matrix3d::Identity()).norm()));
-  }
+  CheckRotation(X.linear(), what);
 }
 
 std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
   const ContactOptions& c = o.contact;
-  const SimGripperOptions& g = o.gripper;
+  const GripperModel& g = o.cell.gripper;
+  const JawDynamicsOptions& d = o.jaws;
   std::string xml;
   xml += "<mujoco model=\"grasp_workcell\">\n";
   xml += "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";
@@ -203,8 +203,8 @@ std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
   xml += fmt::format(
       "    <geom name=\"table\" type=\"plane\" size=\"2 2 0.01\" material=\"black_cloth\" friction=\"{} 0.005 0.0001\"/>\n",
       c.table_friction);
-  if (o.surface == SimSurface::kPlayfield) {
-    const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(o.playfield);
+  if (o.cell.table.surface == TableSurface::kPlayfield) {
+    const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(o.cell.table.playfield);
     for (std::size_t i = 0; i < bumps.size(); ++i) {
       xml += fmt::format(
           "    <geom name=\"bump_{}\" type=\"sphere\" size=\"{}\" pos=\"{}\" material=\"playfield\" friction=\"{} "
@@ -226,12 +226,12 @@ std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
   xml += "    </body>\n";
   xml += fmt::format("    <body name=\"hand_target\" mocap=\"true\" pos=\"{}\"/>\n", Vec(kParkPosition_W));
   // Hand frame = gripper frame G: origin at the jaw tip centre, jaws along −z_G.
-  const double housing_half_z = 0.025;
+  const double housing_half_z = 0.5 * g.housing_height_m;
   const double housing_z = -g.jaw_depth_m - housing_half_z;
   xml += fmt::format("    <body name=\"hand\" pos=\"{}\">\n      <freejoint name=\"hand_free\"/>\n", Vec(kParkPosition_W));
   xml += fmt::format(
       "      <geom name=\"hand\" type=\"box\" size=\"{} {} {}\" pos=\"0 0 {}\" mass=\"{}\" material=\"jaw\"/>\n",
-      0.5 * g.max_opening_m + g.jaw_thickness_m, 0.5 * g.jaw_width_m, housing_half_z, housing_z, g.hand_mass_kg);
+      0.5 * g.max_opening_m + g.jaw_thickness_m, 0.5 * g.jaw_width_m, housing_half_z, housing_z, d.hand_mass_kg);
   const std::string pad_friction = fmt::format("{} {} 0.0001", c.jaw_friction, c.jaw_torsional_friction_m);
   for (int side = 0; side < 2; ++side) {
     const char* name = side == 0 ? "jaw_left" : "jaw_right";
@@ -241,11 +241,11 @@ std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
     xml += fmt::format(
         "        <joint name=\"{}_slide\" type=\"slide\" axis=\"{} 0 0\" range=\"0 {}\" damping=\"{}\" "
         "armature=\"0.01\" solreflimit=\"{} 1\"/>\n",
-        name, -sign, 0.5 * g.max_opening_m, g.jaw_damping_n_s_per_m, c.solref_timeconst_s);
+        name, -sign, 0.5 * g.max_opening_m, d.jaw_damping_n_s_per_m, c.solref_timeconst_s);
     xml += fmt::format(
         "        <geom name=\"{}\" type=\"box\" size=\"{} {} {}\" pos=\"0 0 {}\" mass=\"{}\" condim=\"4\" "
         "friction=\"{}\" material=\"jaw\"/>\n",
-        name, 0.5 * g.jaw_thickness_m, 0.5 * g.jaw_width_m, 0.5 * g.jaw_depth_m, -0.5 * g.jaw_depth_m, g.jaw_mass_kg,
+        name, 0.5 * g.jaw_thickness_m, 0.5 * g.jaw_width_m, 0.5 * g.jaw_depth_m, -0.5 * g.jaw_depth_m, d.jaw_mass_kg,
         pad_friction);
     xml += "      </body>\n";
   }
@@ -259,7 +259,7 @@ std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
   xml += "  <actuator>\n";
   for (const char* name : {"jaw_left", "jaw_right"}) {
     xml += fmt::format("    <position name=\"{0}\" joint=\"{0}_slide\" kp=\"{1}\" forcerange=\"{2} {3}\"/>\n", name,
-                       g.jaw_gain_n_per_m, -g.grip_force_n, g.grip_force_n);
+                       d.jaw_gain_n_per_m, -g.grip_force_n, g.grip_force_n);
   }
   xml += "  </actuator>\n</mujoco>\n";
   return xml;
@@ -568,7 +568,7 @@ struct PhysicsWorld::Impl {
 
   // Whether p_W is over the bump grid (its extent plus half a pitch around it).
   bool OverPlayfield(const Eigen::Vector3d& p_W) const {
-    const PlayfieldOptions& pf = options.playfield;
+    const PlayfieldOptions& pf = options.cell.table.playfield;
     const Eigen::Vector2d offset = (p_W.head<2>() - pf.centre_W).cwiseAbs();
     const Eigen::Vector2d half = 0.5 * pf.size_m + Eigen::Vector2d::Constant(0.5 * pf.bump_pitch_m);
     return offset.x() <= half.x() && offset.y() <= half.y();
@@ -666,7 +666,7 @@ DropResult PhysicsWorld::DropFrom(const Eigen::Isometry3d& X_WO_initial, const S
     out.status = DropStatus::kOffTable;
   } else if (!out.settled) {
     out.status = DropStatus::kNotSettled;
-  } else if (w.options.surface == SimSurface::kPlayfield && !w.OverPlayfield(out.X_WO * w.object.mass.p_OCm)) {
+  } else if (w.options.cell.table.surface == TableSurface::kPlayfield && !w.OverPlayfield(out.X_WO * w.object.mass.p_OCm)) {
     out.status = DropStatus::kOffPlayfield;
   } else {
     out.status = DropStatus::kSettled;
@@ -692,12 +692,14 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   RequireRange(o.hold_time_s, 0.0, kMaxPhaseTime, "hold_time_s", "s");
   RequireRange(o.lift_m, 0.0, 2.0, "lift_m", "m");
   RequireRange(o.table_hit_force_n, 0.0, 1e4, "table_hit_force_n", "N", true);
-  if (!(o.pose_position_W.allFinite() && o.pose_position_W.norm() <= kWorkspaceRadius)) {
-    throw InvalidArgumentError(fmt::format("pose_position_W = ({}, {}, {}); must be within {} m of the world origin",
-                                           o.pose_position_W.x(), o.pose_position_W.y(), o.pose_position_W.z(),
-                                           kWorkspaceRadius));
-  }
   Impl& w = *impl_;
+  // The tip centre goes to the cell's pose position (Table 5-1), the grasp's orientation kept.
+  const Eigen::Vector3d& pose_position_W = w.options.cell.pose_station.pose_position_W;
+  if (!(pose_position_W.allFinite() && pose_position_W.norm() <= kWorkspaceRadius)) {
+    throw InvalidArgumentError(fmt::format(
+        "pose_station.pose_position = ({}, {}, {}); must be within {} m of the world origin", pose_position_W.x(),
+        pose_position_W.y(), pose_position_W.z(), kWorkspaceRadius));
+  }
   {
     // Every phase's length is known now: refuse an endless one before the first step.
     const double dt = w.model->opt.timestep;
@@ -707,7 +709,7 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
               dt, "approach");
     WaitSteps(o.close_time_s, dt, "close");
     MoveSteps(p_lift - grasp.X_WG.translation(), 0.0, o.lift_speed_mps, o.angular_speed_radps, dt, "lift");
-    MoveSteps(o.pose_position_W - p_lift, 0.0, o.transit_speed_mps, o.angular_speed_radps, dt, "transit");
+    MoveSteps(pose_position_W - p_lift, 0.0, o.transit_speed_mps, o.angular_speed_radps, dt, "transit");
     WaitSteps(o.hold_time_s, dt, "hold");
   }
   const double inf = std::numeric_limits<double>::infinity();
@@ -724,7 +726,7 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
     const Eigen::Isometry3d X_WO_now = w.ObjectPoseFromQpos();
     out.X_GO = w.BodyPose(w.hand_body).inverse() * X_WO_now;
     out.lift_m = (X_WO_now * w.object.mass.p_OCm).z() - z_start;
-    const double max_open = w.options.gripper.max_opening_m;
+    const double max_open = w.options.cell.gripper.max_opening_m;
     out.jaw_opening_m = max_open - w.data->qpos[w.jaw_qpos[0]] - w.data->qpos[w.jaw_qpos[1]];
     for (const auto& [key, record] : w.contact_log) out.contacts.push_back(record);
     std::sort(out.contacts.begin(), out.contacts.end(),
@@ -745,7 +747,7 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   }
   // 2. Close: aim past full closure, the force range limits the squeeze.
   w.phase = "close";
-  const double target = 0.5 * w.options.gripper.max_opening_m + 0.02;
+  const double target = 0.5 * w.options.cell.gripper.max_opening_m + 0.02;
   for (int s = 0; s < 2; ++s) w.data->ctrl[w.jaw_actuator[s]] = target;
   if (!w.Wait(o.close_time_s, o.table_hit_force_n)) return finish(ExecutionOutcome::kJawHitTable);
   {
@@ -764,7 +766,7 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   if (!held_now()) return finish(ExecutionOutcome::kSlipped);
   // 4. To the pose position, keeping the grasp's orientation.
   w.phase = "transit";
-  w.Move(o.pose_position_W, q_WG, o.transit_speed_mps, o.angular_speed_radps, inf);
+  w.Move(pose_position_W, q_WG, o.transit_speed_mps, o.angular_speed_radps, inf);
   if (!held_now()) return finish(ExecutionOutcome::kDroppedInTransit);
   // 5. Hold.
   w.phase = "hold";

@@ -15,30 +15,12 @@ namespace {
 constexpr double kBlockX = 0.085, kBlockY = 0.057, kBlockZ = 0.040;
 constexpr double kTargetRadius = 0.006;
 
-// An axis-aligned box [−h, h] in its own frame, triangles counter-clockwise seen from outside.
-TriangleMesh BoxMesh(const Eigen::Vector3d& half) {
-  TriangleMesh mesh;
-  mesh.vertices.resize(3, 8);
-  for (int i = 0; i < 8; ++i) {
-    mesh.vertices.col(i) =
-        Eigen::Vector3d((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(), (i & 4) ? half.z() : -half.z());
-  }
-  // Faces −x, +x, −y, +y, −z, +z as quads (a, b, c, d) counter-clockwise from outside.
-  const std::array<std::array<int, 4>, 6> quads = {
-      {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}}};
-  for (const auto& q : quads) {
-    mesh.triangles.push_back({q[0], q[1], q[2]});
-    mesh.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return mesh;
-}
-
 }  // namespace
 
 RenderScene MakeWorkcellRenderScene(const SceneOptions& scene, const WorkcellLook& look) {
   RenderScene render;
-  if (scene.surface == SimSurface::kPlayfield) {
-    const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(scene.playfield);
+  if (scene.cell.table.surface == TableSurface::kPlayfield) {
+    const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(scene.cell.table.playfield);
     render.spheres.reserve(bumps.size());
     for (std::size_t i = 0; i < bumps.size(); ++i) {
       render.spheres.push_back({fmt::format("bump_{}", i), bumps[i].centre_W, bumps[i].radius_m, look.bump_albedo});
@@ -86,7 +68,7 @@ std::vector<RingTarget> ThesisBlockRingTargets() {
 }
 
 std::vector<RenderMesh> GripperJawMeshes(const Eigen::Isometry3d& X_WG, double opening_m,
-                                         const SimGripperOptions& gripper, const WorkcellLook& look) {
+                                         const GripperModel& gripper, const WorkcellLook& look) {
   if (!(opening_m >= 0.0 && std::isfinite(opening_m))) {
     throw InvalidArgumentError(fmt::format("jaw opening {} m: must be finite and >= 0", opening_m));
   }
@@ -95,7 +77,7 @@ std::vector<RenderMesh> GripperJawMeshes(const Eigen::Isometry3d& X_WG, double o
   for (const double side : {-1.0, 1.0}) {
     RenderMesh jaw;
     jaw.name = side < 0.0 ? "jaw_left" : "jaw_right";
-    jaw.mesh_M = BoxMesh(half);
+    jaw.mesh_M = MakeBoxMesh(Eigen::AlignedBox3d(-half, half));
     Eigen::Isometry3d X_GJ = Eigen::Isometry3d::Identity();
     X_GJ.translation() = Eigen::Vector3d(side * (opening_m / 2 + half.x()), 0.0, -half.z());
     jaw.X_WM = X_WG * X_GJ;

@@ -9,7 +9,6 @@
 #include "grasp/core/random.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/hardware/reference_backends.hpp"
-#include "grasp/hardware/thesis_poses.hpp"
 #include "grasp/sim/physics.hpp"
 #include "grasp/sim/render_scene_builder.hpp"
 #include "grasp/sim/sim_devices.hpp"
@@ -33,9 +32,10 @@ std::unique_ptr<Camera> MakeSimCamera(const BackendContext& context) {
     throw InvalidArgumentError(fmt::format("{}.object = {}: expected a thesis object name", p.Source(), object_name));
   }
   const int seed = p.Integer("seed", 1, 0, 1 << 30);
-  const std::string surface = p.Text("surface", "playfield");
-  if (surface != "playfield" && surface != "flat") {
-    throw InvalidArgumentError(fmt::format("{}.surface = {}: expected playfield or flat", p.Source(), surface));
+  if (p.Has("surface")) {
+    throw InvalidArgumentError(fmt::format(
+        "{}.surface: the table is the cell's (set cell.table.surface: playfield or flat in the workcell file)",
+        p.Source()));
   }
   ViewSpec view;
   try {
@@ -55,14 +55,14 @@ std::unique_ptr<Camera> MakeSimCamera(const BackendContext& context) {
   }
 
   SceneOptions scene;
-  scene.surface = surface == "flat" ? SimSurface::kFlatTable : SimSurface::kPlayfield;
+  scene.cell = context.model;  // the table, the playfield and the pose station of the cell
   const SimObject object = MakeSimThesisObject(object_id);
   PhysicsWorld world(object, scene);
   Rng rng(static_cast<std::uint64_t>(seed));
   const DropResult drop = world.Drop(rng);
   RenderScene render = MakeWorkcellRenderScene(scene);
   render.meshes.push_back(ObjectRenderMesh(object, drop.X_WO));
-  options.camera.SetPoseInWorld(ViewCameraPose(view, drop.X_WO.translation().head<2>()));
+  options.camera.SetPoseInWorld(ViewCameraPose(view, drop.X_WO.translation().head<2>(), {}, scene.cell.pose_station));
   if (which == "pose") options.lights = SimPoseCameraLights(options.camera);
   return std::make_unique<SimCamera>(std::make_shared<const Renderer>(std::move(render)), std::move(options),
                                      context.clock);
@@ -71,7 +71,7 @@ std::unique_ptr<Camera> MakeSimCamera(const BackendContext& context) {
 std::unique_ptr<Laser> MakeSimLaser(const BackendContext& context) {
   const BackendParams& p = context.params;
   SimLaserOptions options;
-  options.X_FL = LaserPoseFromParams(p, ThesisLaserPose());
+  options.X_FL = LaserPoseFromParams(p, LaserInFlange(context.model.mounts));
   options.jitter_stddev_m = p.Number("jitter_stddev_m", options.jitter_stddev_m, 0.0, 0.1);
   options.jitter_seed = static_cast<std::uint64_t>(p.Integer("jitter_seed", 1, 0, 1 << 30));
   options.sheet.line_width_m = p.Number("line_width_m", options.sheet.line_width_m, 1e-6, 0.1);

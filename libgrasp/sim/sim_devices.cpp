@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "grasp/core/error.hpp"
-#include "grasp/hardware/arm.hpp"  // CheckRigidTransform
+#include "grasp/core/geometry.hpp"
 
 namespace grasp {
 SimLaser::SimLaser(SimLaserOptions options) : options_(std::move(options)), jitter_rng_(options_.jitter_seed) {

@@ -43,15 +43,7 @@ OptionGroup DescribeViewOptions(ViewOptions& o) {
        NumberField("laser_baseline_m", o.laser_baseline_m, 1e-3, 2.0, "m",
                    "laser scan: camera offset from the laser plane along +x_w (ours)"),
        NumberField("laser_height_m", o.laser_height_m, 1e-3, 10.0, "m",
-                   "laser scan: camera and emitter height above the table (ours)"),
-       NumberField("pose_camera_distance_m", o.pose_camera_distance_m, 1e-3, 10.0, "m",
-                   "pose camera to pose position (ours)"),
-       NumberField("pose_position_x_m", o.pose_position_W.x(), -10.0, 10.0, "m",
-                   "pose position x_w (Table 5-1 via 4-1: -0.666)"),
-       NumberField("pose_position_y_m", o.pose_position_W.y(), -10.0, 10.0, "m",
-                   "pose position y_w (Table 5-1 via 4-1: -0.020)"),
-       NumberField("pose_position_z_m", o.pose_position_W.z(), -10.0, 10.0, "m",
-                   "pose position z_w (Table 5-1: 0.410)")}};
+                   "laser scan: camera and emitter height above the table (ours)")}};
 }
 
 void ValidateViewOptions(const ViewOptions& options) {
@@ -135,10 +127,13 @@ LaserScanPose LaserScanView(double x_plane_m, double y_centre_m, const ViewOptio
   return pose;
 }
 
-Eigen::Isometry3d PoseCameraPose(const ViewOptions& options) {
-  ValidateViewOptions(options);
-  const Eigen::Vector3d& p = options.pose_position_W;
-  return LookAt(p - options.pose_camera_distance_m * Eigen::Vector3d::UnitY(), p, Eigen::Vector3d::UnitX());
+Eigen::Isometry3d PoseCameraPose(const PoseStationModel& station) {
+  if (!(station.pose_position_W.allFinite() && std::isfinite(station.pose_camera_distance_m) &&
+        station.pose_camera_distance_m > 0.0)) {
+    throw InvalidArgumentError("pose_station: the pose position and the camera distance must be finite, the distance > 0");
+  }
+  const Eigen::Vector3d& p = station.pose_position_W;
+  return LookAt(p - station.pose_camera_distance_m * Eigen::Vector3d::UnitY(), p, Eigen::Vector3d::UnitX());
 }
 
 ViewSpec ParseViewSpec(const std::string& text) {
@@ -168,7 +163,8 @@ ViewSpec ParseViewSpec(const std::string& text) {
                   kSlantedViewCount));
 }
 
-Eigen::Isometry3d ViewCameraPose(const ViewSpec& view, const Eigen::Vector2d& centre_W, const ViewOptions& options) {
+Eigen::Isometry3d ViewCameraPose(const ViewSpec& view, const Eigen::Vector2d& centre_W, const ViewOptions& options,
+                                 const PoseStationModel& station) {
   switch (view.kind) {
     case ViewKind::kOverhead:
       return OverheadCameraPose(centre_W, options);
@@ -179,7 +175,7 @@ Eigen::Isometry3d ViewCameraPose(const ViewSpec& view, const Eigen::Vector2d& ce
     case ViewKind::kLaser:
       return LaserScanView(centre_W.x() + view.laser_offset_m, centre_W.y(), options).X_WC;
     case ViewKind::kPose:
-      return PoseCameraPose(options);
+      return PoseCameraPose(station);
   }
   GRASP_CHECK(false, "unknown ViewKind");
   return Eigen::Isometry3d::Identity();

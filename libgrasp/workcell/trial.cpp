@@ -95,24 +95,6 @@ TrialPlanner TrialPlannerFromName(const std::string& name) {
 
 const char* TrialStatusName(TrialStatus status) { return status == TrialStatus::kOk ? "ok" : "no_grasp"; }
 
-const char* SimSurfaceName(SimSurface surface) { return surface == SimSurface::kPlayfield ? "playfield" : "flat"; }
-
-SimSurface SimSurfaceFromName(const std::string& name) {
-  if (name == "playfield") return SimSurface::kPlayfield;
-  if (name == "flat") return SimSurface::kFlatTable;
-  throw InvalidArgumentError(fmt::format("surface '{}' is unknown; expected playfield or flat", name));
-}
-
-SupportSurface SupportSurfaceOf(const SceneOptions& scene) {
-  SupportSurface support;
-  support.plane_z_m = 0.0;
-  if (scene.surface != SimSurface::kPlayfield) return support;
-  for (const PlayfieldBump& bump : MakePlayfieldBumps(scene.playfield)) {
-    support.spheres.push_back({bump.centre_W, bump.radius_m});
-  }
-  return support;
-}
-
 OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                                  const TrialOptions& options) {
   Rng rng(seed);
@@ -121,7 +103,7 @@ OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, s
   observation.cloud_W = OracleCloud(object, observation.drop.X_WO, options.cloud, rng);
   if (options.planner_knows_support) {
     observation.cloud_W =
-        AboveSupport(observation.cloud_W, SupportSurfaceOf(world.Scene()), options.hull.min_point_height_m);
+        AboveSupport(observation.cloud_W, SupportSurfaceOf(world.Scene().cell.table), options.hull.min_point_height_m);
   }
   return observation;
 }
@@ -130,17 +112,18 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
                            const TrialOptions& options) {
   ValidateTrialOptions(options);
   const auto start = Clock::now();
-  PlannerOptions planner_options = options.planner_options;
+  // The planner plans for the simulated cell's own jaws (and support): one description for both.
+  PlannerOptions planner_options =
+      PlannerOptionsFor(world.Scene().cell, options.planner_options, options.planner_knows_support);
   planner_options.max_grasps = std::max(planner_options.max_grasps, 1 + options.max_alternatives);
 
   TrialRecord record;
   record.seed = seed;
   record.object = object.name;
-  record.surface = world.Scene().surface;
+  record.surface = world.Scene().cell.table.surface;
   record.planner = options.planner;
   record.repeatability = options.repeatability;
   record.attempts = 0;
-  if (options.planner_knows_support) planner_options.support = SupportSurfaceOf(world.Scene());
   record.planner_support = planner_options.support.has_value();
 
   Rng rng(seed);
@@ -215,7 +198,7 @@ TrialRecord RunOracleTrial(const SimObject& object, const SceneOptions& scene, s
                            const TrialOptions& options) {
   PhysicsWorld world(object, scene);
   TrialRecord record = RunOracleTrial(world, object, seed, options);
-  record.surface = scene.surface;
+  record.surface = scene.cell.table.surface;
   return record;
 }
 

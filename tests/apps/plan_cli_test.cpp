@@ -109,7 +109,7 @@ TEST(PlanCli, AntipodalPlannerUsesTheSameContract) {
 TEST(PlanCli, OutputFileAndConfig) {
   const auto dir = ScratchDir();
   const auto config = dir / "cfg.yaml";
-  std::ofstream(config) << "gripper:\n  max_separation_m: 0.050\n";  // 57 mm no longer fits
+  std::ofstream(config) << "gripper:\n  max_opening_m: 0.050\n";  // 57 mm no longer fits
   const auto out = dir / "plan.json";
   const auto r = RunCli({"plan", kBlockFlat, "--config", config.string(), "--output", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -134,14 +134,14 @@ TEST(PlanCli, BadInputIsOneLineNamingTheProblem) {
   const auto bad_key = dir / "bad.yaml";
   std::ofstream(bad_key) << "planner:\n  min_facet_area: 1\n";
   const auto bad_value = dir / "range.yaml";
-  std::ofstream(bad_value) << "gripper:\n  max_separation_m: -1\n";
+  std::ofstream(bad_value) << "gripper:\n  max_opening_m: -1\n";
   const std::vector<Case> cases = {
       {{"plan", (dir / "missing.ply").string()}, "missing.ply"},
       {{"plan", (dir / "cloud.stl").string()}, "cloud.stl"},
       {{"plan", bad_ply.string()}, "bad.ply"},
       {{"plan", three.string()}, "4"},
       {{"plan", kBlockFlat, "--config", bad_key.string()}, "planner.min_facet_area"},
-      {{"plan", kBlockFlat, "--config", bad_value.string()}, "gripper.max_separation_m"},
+      {{"plan", kBlockFlat, "--config", bad_value.string()}, "gripper.max_opening_m"},
       {{"plan", kBlockFlat, "--top", "0"}, "--top"},
       {{"plan", kBlockFlat, "--planner", "magic"}, "--planner"},
       {{"plan"}, "CLOUD"},
@@ -165,7 +165,7 @@ TEST(PlanCli, PrintConfigRoundTripsThroughConfig) {
   ASSERT_EQ(printed.exit_code, 0) << printed.err;
   EXPECT_THAT(printed.out, HasSubstr("area: 2.5"));
   EXPECT_THAT(printed.out, HasSubstr("backend: qhull"));
-  EXPECT_THAT(printed.out, HasSubstr("max_separation_m: 0.07"));
+  EXPECT_THAT(printed.out, HasSubstr("max_opening_m: 0.07"));
   // What it prints is a valid --config.
   const auto saved = dir / "saved.yaml";
   std::ofstream(saved) << printed.out;

@@ -16,7 +16,7 @@ namespace {
 
 SceneOptions Scene(bool playfield) {
   SceneOptions scene;
-  scene.surface = playfield ? SimSurface::kPlayfield : SimSurface::kFlatTable;
+  scene.cell.table.surface = playfield ? TableSurface::kPlayfield : TableSurface::kFlatTable;
   return scene;
 }
 

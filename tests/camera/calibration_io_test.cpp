@@ -120,7 +120,7 @@ TEST(CalibrationFile, RejectsMalformedFilesByName) {
   ASSERT_NE(row, std::string::npos) << good;
   const auto open = row + std::string("R:\n    - ").size();
   bad_r.replace(open, bad_r.find(']', open) - open + 1, "[1.5, 0, 0]");
-  EXPECT_THAT(InvalidMessage(parse(bad_r)), HasSubstr("camera.R: not a rotation"));
+  EXPECT_THAT(InvalidMessage(parse(bad_r)), HasSubstr("camera.R: not a proper rotation"));
 }
 
 TEST(CalibrationFile, RejectsUnsaveableSets) {

@@ -9,6 +9,7 @@
 #include <concepts>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/geometry.hpp"
 
 namespace grasp {
 namespace {
@@ -16,9 +17,8 @@ namespace {
 using ::testing::HasSubstr;
 constexpr double kTight = 1e-15;  // exact values from cos/sin of π/4, π/6 in double
 
-bool IsRotation(const Eigen::Matrix3d& R) {
-  return (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-14 && std::abs(R.determinant() - 1) < 1e-14;
-}
+// Built from exact cos/sin of π/4 and π/6: orthonormal to a few ulps.
+constexpr double kRotationRoundoff = 1e-14;
 
 TEST(WorkcellFrames, WorldRobotBaseIs41) {
   const Eigen::Matrix4d H = RobotBaseInWorld().Matrix();
@@ -43,11 +43,11 @@ TEST(WorkcellFrames, GripperIs42WithThesisValues) {
   EXPECT_NEAR(H(1, 3), 0.14459 / std::sqrt(2.0), kTight);
   EXPECT_EQ(H(2, 3), 0.0261);                                 // t_zg = 26.1 mm
   EXPECT_NEAR(std::hypot(H(0, 3), H(1, 3)), 0.14459, 1e-15);  // L_g in the Z_r plane
-  EXPECT_TRUE(IsRotation(H.topLeftCorner<3, 3>()));
+  EXPECT_TRUE(IsRotation(H.topLeftCorner<3, 3>(), kRotationRoundoff));
 }
 
 TEST(WorkcellFrames, CameraIs43WithOffsets) {
-  WorkcellFrameOptions o;
+  MountModel o;
   o.camera_to_tool_centre_x_m = 0.012;
   o.camera_to_tool_centre_y_m = -0.034;
   const Eigen::Matrix4d H = CameraInRobot(o).Matrix();
@@ -58,7 +58,6 @@ TEST(WorkcellFrames, CameraIs43WithOffsets) {
   EXPECT_NEAR(H(0, 3), -0.034 / std::sqrt(2.0), kTight);
   EXPECT_NEAR(H(1, 3), -0.034 / std::sqrt(2.0), kTight);
   EXPECT_NEAR(H(2, 3), 0.0261 + 0.012, kTight);  // t_zg + cameraToToolCenter_x
-  EXPECT_TRUE(IsRotation(R));
   // Defaults: no offsets, the camera at t_zg on Z_r.
   EXPECT_NEAR((CameraInRobot().X().translation() - Eigen::Vector3d(0, 0, 0.0261)).norm(), 0.0, kTight);
 }
@@ -72,21 +71,20 @@ TEST(WorkcellFrames, LaserIs44WithThesisValues) {
   EXPECT_NEAR(H(0, 3), -0.155 / std::sqrt(2.0), kTight);  // −L_l/√2, L_l = 155 mm
   EXPECT_NEAR(H(1, 3), -0.155 / std::sqrt(2.0), kTight);
   EXPECT_EQ(H(2, 3), 0.0);
-  EXPECT_TRUE(IsRotation(R));
 }
 
 TEST(WorkcellFrames, OptionsRoundTripThroughYaml) {
-  WorkcellFrameOptions o;
+  MountModel o;
   o.camera_to_tool_centre_x_m = 0.0105;
-  const auto groups = std::vector<OptionGroup>{DescribeWorkcellFrameOptions(o)};
+  const auto groups = std::vector<OptionGroup>{DescribeMountModel(o)};
   const std::string text = SaveOptionsYamlString(groups);
-  WorkcellFrameOptions back;
+  MountModel back;
   back.gripper_length_m = 0.0;
-  auto back_groups = std::vector<OptionGroup>{DescribeWorkcellFrameOptions(back)};
+  auto back_groups = std::vector<OptionGroup>{DescribeMountModel(back)};
   LoadOptionsYamlString(text, "frames.yaml", back_groups);
   EXPECT_EQ(back.camera_to_tool_centre_x_m, 0.0105);
   EXPECT_EQ(back.gripper_length_m, 0.14459);
-  EXPECT_THROW(LoadOptionsYamlString("frames:\n  laser_length_m: -1\n", "f", back_groups), InvalidArgumentError);
+  EXPECT_THROW(LoadOptionsYamlString("mounts:\n  laser_length_m: -1\n", "f", back_groups), InvalidArgumentError);
 }
 
 // ---- typed composition ----

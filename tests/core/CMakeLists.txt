@@ -2,11 +2,13 @@ grasp_add_test(NAME test_core
   SRCS
     cloud_io_test.cpp
     file_io_test.cpp
+    geometry_test.cpp
     mesh_test.cpp
     options_test.cpp
     random_test.cpp
     surface_sampling_test.cpp
     thesis_objects_test.cpp
+    workcell_model_test.cpp
   LIBS grasp::core)
 
 # The bundled clouds in data/clouds/ must be exactly what grasp-make-clouds

@@ -110,6 +110,20 @@ TEST(MeshGeometry, EdgeReportFindsHolesFlipsAndExtraSheets) {
   EXPECT_FALSE(AnalyzeEdges(degenerate).closed_and_oriented());
 }
 
+TEST(MeshGeometry, BoxMeshIsAClosedOutwardBox) {
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-0.01, 0.02, 0.0), Eigen::Vector3d(0.03, 0.05, 0.04));
+  const TriangleMesh mesh = MakeBoxMesh(box);
+  EXPECT_TRUE(AnalyzeEdges(mesh).closed_and_oriented());
+  EXPECT_EQ(mesh.triangles.size(), 12u);
+  // 0.04 × 0.03 × 0.04 m; positive: the triangles face outwards.
+  EXPECT_NEAR(SignedVolume(mesh), 0.04 * 0.03 * 0.04, 1e-18);
+  EXPECT_NEAR(SurfaceArea(mesh), 2 * (0.04 * 0.03 + 0.04 * 0.04 + 0.03 * 0.04), 1e-15);
+  EXPECT_EQ(BoundingBox(mesh).min(), box.min());
+  EXPECT_EQ(BoundingBox(mesh).max(), box.max());
+  EXPECT_THROW(MakeBoxMesh(Eigen::AlignedBox3d(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 1))), InvalidArgumentError);
+  EXPECT_THROW(MakeBoxMesh(Eigen::AlignedBox3d()), InvalidArgumentError);  // empty: min > max
+}
+
 // ------------------------------------------------------------ closed solids (docs/formats.md)
 
 TEST(ClosedSolid, AcceptsAnOutwardCubeAsIs) {

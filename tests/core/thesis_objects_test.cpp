@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/geometry.hpp"
 #include "grasp/core/resting_pose.hpp"
 
 namespace grasp {
@@ -255,19 +256,6 @@ TEST(ThesisObjects, CloudDensityComesFromTheNut) {
 
 TEST(RestingPose, FlatIsIdentity) { EXPECT_TRUE(RestingPoseFlat().isApprox(Eigen::Isometry3d::Identity(), 0.0)); }
 
-TEST(RestingPose, RollPitchYawConvention) {
-  constexpr double kAngle = 0.3;
-  const double c = std::cos(kAngle), s = std::sin(kAngle);
-  // Roll turns y towards z about x; pitch turns z towards x about y; yaw turns x towards y about z.
-  EXPECT_TRUE((RollPitchYawRotation(kAngle, 0, 0) * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d(0, c, s)));
-  EXPECT_TRUE((RollPitchYawRotation(0, kAngle, 0) * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d(s, 0, c)));
-  EXPECT_TRUE((RollPitchYawRotation(0, 0, kAngle) * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(c, s, 0)));
-  // Composition order: R = Rz(yaw) Ry(pitch) Rx(roll).
-  const Eigen::Matrix3d expected =
-      RollPitchYawRotation(0, 0, 0.5) * RollPitchYawRotation(0, 0.2, 0) * RollPitchYawRotation(0.1, 0, 0);
-  EXPECT_TRUE(RollPitchYawRotation(0.1, 0.2, 0.5).isApprox(expected, 1e-15));
-}
-
 TEST(RestingPose, TiltedPoseTouchesTheTable) {
   constexpr double kDeg = std::numbers::pi / 180;
   for (const ThesisObject object : kAllThesisObjects) {
@@ -278,7 +266,7 @@ TEST(RestingPose, TiltedPoseTouchesTheTable) {
     EXPECT_EQ(X_WO.translation().x(), 0.1);
     EXPECT_EQ(X_WO.translation().y(), -0.2);
     EXPECT_GT(X_WO.translation().z(), 0.0);  // tilted, so a bottom corner dips below the origin's height
-    EXPECT_TRUE(X_WO.linear().isApprox(RollPitchYawRotation(25 * kDeg, 10 * kDeg, 30 * kDeg), 1e-15));
+    EXPECT_TRUE(X_WO.linear().isApprox(RotationFromRpy(Eigen::Vector3d(25 * kDeg, 10 * kDeg, 30 * kDeg)), 1e-15));
   }
   // No tilt: the object stays where it lies flat.
   const TriangleMesh block = MakeThesisObject(ThesisObject::kRectangularBlock).mesh;

@@ -154,8 +154,14 @@ std::vector<GripperCase> GripperCases() {
        [](Clock& clock) { return std::make_unique<KinematicGripper>(KinematicGripperOptions{}, clock); }, 0.070},
       {"kinematic_registry",
        [](Clock& clock) {
-         const BackendParams params = Params({{"max_width_m", "0.065"}, {"min_width_m", "0.01"}});
-         return AllBackends().MakeGripper("kinematic", BackendContext{params, clock, {}});
+         // The opening is the cell's: a cell with 65 mm jaws.
+         static const WorkcellModel cell = [] {
+           WorkcellModel m;
+           m.gripper.max_opening_m = 0.065;
+           return m;
+         }();
+         const BackendParams params = Params({{"speed_mps", "0.2"}});
+         return AllBackends().MakeGripper("kinematic", BackendContext{params, clock, {}, cell});
        },
        0.065},
       {"plugin_gripper",

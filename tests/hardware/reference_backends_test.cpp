@@ -151,7 +151,7 @@ TEST(KinematicGripper, HookRejectsAnObjectWiderThanTheOpening) {
   ASSERT_TRUE(gripper.Close(10.0).IsOk());
   EXPECT_THROW(gripper.SetObjectBetweenJaws(0.02), InvalidArgumentError);
   KinematicGripperOptions bad;
-  bad.max_width_m = -0.01;
+  bad.gripper.max_opening_m = -0.01;
   EXPECT_THROW(KinematicGripper(bad, clock), InvalidArgumentError);
 }
 
@@ -196,14 +196,6 @@ TEST(ThesisPoses, LaserPoseIsEquation44) {
   EXPECT_NEAR(X.translation().head<2>().norm(), 0.155, 1e-12);  // L_l
   // The plane normal z_L is (cos 30°, sin 30°, 0) in the flange frame.
   EXPECT_TRUE(X.linear().col(2).isApprox(Eigen::Vector3d(std::sqrt(3.0) / 2.0, 0.5, 0.0), 1e-12));
-}
-
-TEST(ThesisPoses, RpyAndYprAgree) {
-  const Eigen::Isometry3d a = PoseFromXyzRpy({1, 2, 3}, {0.1, 0.2, 0.3});
-  const Eigen::Isometry3d b = PoseFromXyzYpr({1, 2, 3}, {0.3, 0.2, 0.1});
-  EXPECT_TRUE(a.isApprox(b, 1e-15));
-  const Eigen::Matrix3d Rx = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  EXPECT_TRUE(PoseFromXyzRpy({0, 0, 0}, {0.1, 0, 0}).linear().isApprox(Rx, 1e-15));
 }
 
 TEST(Status, NamesTheCodeAndReason) {

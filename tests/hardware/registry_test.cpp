@@ -35,7 +35,7 @@ class BlinkLaser final : public Laser {
 
 std::unique_ptr<Gripper> MakeUserGripper(const BackendContext& context) {
   KinematicGripperOptions options;
-  options.max_width_m = context.params.Number("opening_m", 0.05);
+  options.gripper.max_opening_m = context.params.Number("opening_m", 0.05);
   return std::make_unique<KinematicGripper>(options, context.clock);
 }
 
@@ -93,10 +93,10 @@ TEST(BackendRegistry, UnknownParameterIsRejectedByName) {
   const BackendRegistry registry = BuiltinBackends();
   ManualClock clock;
   BackendParams params("cell.yaml: workcell.gripper.params");
-  params.SetScalar("max_widht_m", "0.06");
+  params.SetScalar("speed_mpps", "0.06");
   const std::string message = ErrorOf([&] { (void)registry.MakeGripper("kinematic", BackendContext{params, clock, {}}); });
-  EXPECT_THAT(message, HasSubstr("cell.yaml: workcell.gripper.params.max_widht_m: unknown parameter"));
-  EXPECT_THAT(message, HasSubstr("max_width_m"));  // listed among the known ones
+  EXPECT_THAT(message, HasSubstr("cell.yaml: workcell.gripper.params.speed_mpps: unknown parameter"));
+  EXPECT_THAT(message, HasSubstr("speed_mps"));  // listed among the known ones
 }
 
 TEST(BackendParams, ValuesAreCheckedAndNamed) {
@@ -183,7 +183,7 @@ TEST(PluginLoader, AbiMismatchIsRefusedBeforeItsCodeRuns) {
   BackendRegistry registry;
   // The bad plug-in's entry point aborts: reaching it would kill the test.
   EXPECT_THAT(ErrorOf([&] { registry.LoadPlugin(GRASP_TEST_PLUGIN_BAD_ABI_PATH); }),
-              HasSubstr("plug-in ABI version 999, expected 1"));
+              HasSubstr("plug-in ABI version 999, expected 2"));
   EXPECT_THROW(registry.LoadPlugin(GRASP_TEST_PLUGIN_BAD_ABI_PATH), InvalidArgumentError);
 }
 

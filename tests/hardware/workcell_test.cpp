@@ -32,7 +32,7 @@ workcell:
   plugins: [)") + GRASP_TEST_PLUGIN_PATH + R"(]
   arm: {backend: kinematic, params: {max_speed_mps: 0.25, workspace_min_m: [-0.4, -0.4, 0.0],
         workspace_max_m: [0.5, 0.4, 0.6]}}
-  gripper: {backend: kinematic, params: {max_width_m: 0.07}}
+  gripper: {backend: kinematic, params: {speed_mps: 0.1}}
   laser: {backend: static, params: {on: true}}
   cameras:
     eye_in_hand: {backend: replay, params: {folder: images, calibration_file: cal.yaml, calibration_name: overhead}}
@@ -77,7 +77,7 @@ TEST(Workcell, AGivenClockIsUsed) {
 }
 
 TEST(Workcell, UnknownKeysAreRejectedByName) {
-  EXPECT_THAT(ErrorOf("robot: {}"), HasSubstr("cell.yaml: robot: unknown key (expected one of: workcell)"));
+  EXPECT_THAT(ErrorOf("robot: {}"), HasSubstr("cell.yaml: robot: unknown key (expected one of: cell, workcell)"));
   EXPECT_THAT(ErrorOf("workcell: {arms: {backend: kinematic}}"), HasSubstr("cell.yaml: workcell.arms: unknown key"));
   EXPECT_THAT(ErrorOf("workcell: {arm: {backend: kinematic, param: {}}}"),
               HasSubstr("cell.yaml: workcell.arm.param: unknown key (expected one of: backend, params)"));

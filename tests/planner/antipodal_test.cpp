@@ -155,8 +155,8 @@ void ExpectValidGrasps(const PlanResult& result, const PlannerOptions& options) 
     EXPECT_EQ(g.class_id, -1);
     EXPECT_EQ(g.facet_area_m2, 0.0);
     EXPECT_EQ(g.terms.area + g.terms.com + g.terms.centre, 0.0);
-    EXPECT_GE(g.width_m, options.gripper.min_separation_m);
-    EXPECT_LE(g.width_m, options.gripper.max_separation_m);
+    EXPECT_GE(g.width_m, options.gripper.min_opening_m);
+    EXPECT_LE(g.width_m, options.gripper.max_opening_m);
     EXPECT_NEAR(g.width_m, (g.p_opposite - g.p_facet).norm(), 1e-12);
     EXPECT_NEAR(g.normal.norm(), 1.0, 1e-12);
     // Antipodal: the axis within the friction cone at p1 (about −n1).
@@ -233,7 +233,7 @@ std::vector<double> SideFaceNormalErrors(const Eigen::Matrix3Xd& cloud, double o
   const ConvexHull hull = ComputeConvexHull(cloud);
   PlannerOptions options;
   options.friction_coefficient = 10.0;
-  options.gripper.max_separation_m = 0.1;
+  options.gripper.max_opening_m = 0.1;
   options.max_grasps = 1000000;
   const PlanResult result = PlanAntipodalGrasps(hull, options);
   EXPECT_EQ(result.status, PlanStatus::kOk) << result.Summary();
@@ -410,7 +410,7 @@ TEST(Antipodal, InvalidOptionsThrow) {
   options.antipodal_samples = 0;
   EXPECT_THROW(PlanAntipodalGrasps(block.hull, options), InvalidArgumentError);
   options = PlannerOptions{};
-  options.gripper.min_separation_m = options.gripper.max_separation_m;
+  options.gripper.min_opening_m = options.gripper.max_opening_m;
   EXPECT_THROW(PlanAntipodalGrasps(block.hull, options), InvalidArgumentError);
   EXPECT_THROW(PlanAntipodalGrasps(ConvexHull{}, PlannerOptions{}), InvalidArgumentError);
 }

@@ -50,7 +50,7 @@ TEST(Constraints, TooWideAndTooNarrow) {
   EXPECT_TRUE(wide.classes.empty());
 
   PlannerOptions options;
-  options.gripper.min_separation_m = 0.060;  // the block's 57 and 40 mm are now too small
+  options.gripper.min_opening_m = 0.060;  // the block's 57 and 40 mm are now too small
   const PlanResult narrow = PlanGrasps(BoxHull(Eigen::Vector3d(0.085, 0.057, 0.040), FlatPose()), options);
   EXPECT_EQ(narrow.status, PlanStatus::kNoGrasp);
   EXPECT_GT(Rejected(narrow, Constraint::kTooNarrow), 0u);
@@ -159,12 +159,12 @@ TEST(Constraints, TableCollisionForTiltedJawsNearTheTable) {
 
 TEST(Constraints, OptionsAreValidatedByName) {
   PlannerOptions options;
-  options.gripper.min_separation_m = 0.08;
+  options.gripper.min_opening_m = 0.08;
   try {
     PlanGrasps(BoxHull(Eigen::Vector3d::Constant(0.05), FlatPose()), options);
     FAIL();
   } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("gripper.min_separation_m"));
+    EXPECT_THAT(e.what(), HasSubstr("gripper.min_opening_m"));
   }
   options = {};
   options.min_facet_area_m2 = -1.0;
@@ -176,17 +176,17 @@ TEST(Constraints, OptionsAreValidatedByName) {
 
 TEST(Constraints, OptionsRoundTripThroughYaml) {
   PlannerOptions a;
-  a.gripper.max_separation_m = 0.1;
+  a.gripper.max_opening_m = 0.1;
   a.weights.com = 2.5;
   a.check_table_collision = false;
   const std::string yaml = SaveOptionsYamlString(DescribePlannerOptions(a));
   PlannerOptions b;
   LoadOptionsYamlString(yaml, "saved.yaml", DescribePlannerOptions(b));
-  EXPECT_EQ(b.gripper.max_separation_m, 0.1);
+  EXPECT_EQ(b.gripper.max_opening_m, 0.1);
   EXPECT_EQ(b.weights.com, 2.5);
   EXPECT_FALSE(b.check_table_collision);
-  EXPECT_THROW(LoadOptionsYamlString("planner:\n  max_separation_m: 0.1\n", "x.yaml", DescribePlannerOptions(b)),
-               InvalidArgumentError);  // max_separation_m belongs to "gripper"
+  EXPECT_THROW(LoadOptionsYamlString("planner:\n  max_opening_m: 0.1\n", "x.yaml", DescribePlannerOptions(b)),
+               InvalidArgumentError);  // max_opening_m belongs to "gripper"
 }
 
 }  // namespace

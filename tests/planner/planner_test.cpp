@@ -83,8 +83,8 @@ TEST(Planner, EveryFeasibleGraspPassesEveryConstraint) {
   EXPECT_EQ(result.feasible + rejected, result.candidates);
   for (const auto& g : result.grasps) {
     const auto& c = g.candidate;
-    EXPECT_GE(c.width_m, options.gripper.min_separation_m);
-    EXPECT_LE(c.width_m, options.gripper.max_separation_m);
+    EXPECT_GE(c.width_m, options.gripper.min_opening_m);
+    EXPECT_LE(c.width_m, options.gripper.max_opening_m);
     EXPECT_LE(c.dist_b_minus_dist_a_m, options.contact_band_m);
     EXPECT_GE(c.facet_area_m2, options.min_facet_area_m2);
     const double theta = std::acos(c.normal.z());

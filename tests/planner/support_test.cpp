@@ -47,7 +47,7 @@ void ExpectGripperClears(const PlanResult& plan, const PlannerOptions& options) 
   const auto& g = options.gripper;
   const SupportSurface& support = *options.support;
   const double c = options.support_clearance_m;
-  const double outer = 0.5 * g.max_separation_m + g.finger_width_m;
+  const double outer = 0.5 * g.max_opening_m + g.jaw_thickness_m;
   const double back = options.approach_distance_m;
   for (const PlannedGrasp& planned : plan.grasps) {
     const Eigen::Isometry3d& X_WG = planned.pose.X_WG;

@@ -17,21 +17,7 @@
 namespace grasp::testing {
 
 /// A closed, outward-oriented box of the given half extents, centred on the origin of its frame. [m]
-inline TriangleMesh CentredBoxMesh(const Eigen::Vector3d& half) {
-  TriangleMesh mesh;
-  mesh.vertices.resize(3, 8);
-  for (int i = 0; i < 8; ++i) {
-    mesh.vertices.col(i) =
-        Eigen::Vector3d((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(), (i & 4) ? half.z() : -half.z());
-  }
-  // Faces as quads (counter-clockwise seen from outside), split into two triangles each.
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    mesh.triangles.push_back({q[0], q[1], q[2]});
-    mesh.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return mesh;
-}
+inline TriangleMesh CentredBoxMesh(const Eigen::Vector3d& half) { return MakeBoxMesh(Eigen::AlignedBox3d(-half, half)); }
 
 /// A camera of the thesis's Dragonfly2 (648 × 488, 7.4 µm, §3.1) with focal length f_m and radial distortion κ1,
 /// the image centre a few pixels off the middle, at eye_W looking at target_W, image +X along the projection of

@@ -6,7 +6,6 @@ grasp_add_test(NAME test_sim
     hostile_input_test.cpp
     mass_properties_test.cpp
     physics_test.cpp
-    scene_test.cpp
     sim_calibration_test.cpp
     sim_conformance_test.cpp
     sim_devices_test.cpp

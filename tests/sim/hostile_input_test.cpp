@@ -20,7 +20,7 @@
 #include "grasp/core/mesh.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/sim/physics.hpp"
-#include "grasp/sim/scene.hpp"
+#include "grasp/core/workcell_model.hpp"
 #include "grasp/sim/sim_object.hpp"
 #include "test_meshes.hpp"
 
@@ -134,22 +134,22 @@ TEST(HostileOptions, GripperOutOfRangeIsRefusedByNameBeforeAnyModel) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   for (const double opening : {1e6, 1e300, 0.0, -0.07, 0.31, kNaN, kInf}) {
     SceneOptions scene;
-    scene.gripper.max_opening_m = opening;
+    scene.cell.gripper.max_opening_m = opening;
     ExpectNamed([&] { PhysicsWorld(block, scene); }, "gripper.max_opening_m");
   }
   SceneOptions wide;
-  wide.gripper.max_opening_m = 0.3;  // the top of the range still builds
+  wide.cell.gripper.max_opening_m = 0.3;  // the top of the range still builds
   EXPECT_NO_THROW(PhysicsWorld(block, wide));
   const auto gripper = [&](auto set, const char* field) {
     SceneOptions scene;
-    set(scene.gripper);
+    set(scene.cell.gripper);
     ExpectNamed([&] { PhysicsWorld(block, scene); }, field);
   };
-  gripper([](SimGripperOptions& g) { g.jaw_depth_m = 2.0; }, "gripper.jaw_depth_m");
-  gripper([](SimGripperOptions& g) { g.jaw_width_m = kNaN; }, "gripper.jaw_width_m");
-  gripper([](SimGripperOptions& g) { g.jaw_thickness_m = 1e300; }, "gripper.jaw_thickness_m");
-  gripper([](SimGripperOptions& g) { g.grip_force_n = 1e9; }, "gripper.grip_force_n");
-  gripper([](SimGripperOptions& g) { g.grip_force_n = -kInf; }, "gripper.grip_force_n");
+  gripper([](GripperModel& g) { g.jaw_depth_m = 2.0; }, "gripper.jaw_depth_m");
+  gripper([](GripperModel& g) { g.jaw_width_m = kNaN; }, "gripper.jaw_width_m");
+  gripper([](GripperModel& g) { g.jaw_thickness_m = 1e300; }, "gripper.jaw_thickness_m");
+  gripper([](GripperModel& g) { g.grip_force_n = 1e9; }, "gripper.grip_force_n");
+  gripper([](GripperModel& g) { g.grip_force_n = -kInf; }, "gripper.grip_force_n");
   SceneOptions scene;
   scene.contact.timestep_s = kNaN;
   ExpectNamed([&] { PhysicsWorld(block, scene); }, "contact.timestep_s");

@@ -35,7 +35,7 @@ constexpr double kGraspPlacementTol = 0.002;
 
 SceneOptions FlatTable() {
   SceneOptions scene;
-  scene.surface = SimSurface::kFlatTable;
+  scene.cell.table.surface = TableSurface::kFlatTable;
   return scene;
 }
 
@@ -166,7 +166,7 @@ TEST(Execute, TwentySixNewtonsHoldTheNut) {
 TEST(Execute, AWeakGripLetsTheNutSlip) {
   // 2 jaws × μ 1.0 × 1.5 N = 3 N of friction < 4.1 N of weight.
   SceneOptions scene = FlatTable();
-  scene.gripper.grip_force_n = 1.5;
+  scene.cell.gripper.grip_force_n = 1.5;
   PhysicsWorld world(MakeSimThesisObject(ThesisObject::kHexNut), scene);
   const Eigen::Isometry3d X_WO = FlatPose();
   ExecutionOptions slow_close;
@@ -200,7 +200,7 @@ TEST(Execute, TipCentreBelowTheTableHitsIt) {
 TEST(Options, BadValuesNameTheField) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   SceneOptions scene;
-  scene.gripper.grip_force_n = -1.0;
+  scene.cell.gripper.grip_force_n = -1.0;
   try {
     PhysicsWorld world(block, scene);
     FAIL() << "accepted a negative grip force";
@@ -208,7 +208,7 @@ TEST(Options, BadValuesNameTheField) {
     EXPECT_NE(std::string(e.what()).find("gripper.grip_force_n"), std::string::npos) << e.what();
   }
   SceneOptions bumps;
-  bumps.playfield.bump_height_max_m = 0.1;
+  bumps.cell.table.playfield.bump_height_max_m = 0.1;
   EXPECT_THROW(PhysicsWorld(block, bumps), InvalidArgumentError);
   PhysicsWorld world(block, FlatTable());
   Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();

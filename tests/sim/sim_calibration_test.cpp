@@ -43,7 +43,7 @@ Recovery CalibrateSlantedView(int k) {
   grid.rows = 7;
   grid.spacing_m = 0.015;  // 120 × 90 mm: inside every slanted view (20 mm clips the far corner)
   SceneOptions scene;
-  scene.surface = SimSurface::kFlatTable;
+  scene.cell.table.surface = TableSurface::kFlatTable;
   RenderScene render = MakeWorkcellRenderScene(scene);
   const DotGridCard card = DotGridCardOnTable(centre, grid, 0.1);
   render.cards.push_back(card);

@@ -41,7 +41,7 @@ std::vector<CameraCase> SimCameraCases() {
       {"sim_camera_direct",
        [](Clock& clock) {
          SceneOptions scene;
-         scene.surface = SimSurface::kFlatTable;
+         scene.cell.table.surface = TableSurface::kFlatTable;
          auto renderer = std::make_shared<const Renderer>(MakeWorkcellRenderScene(scene));
          return std::make_unique<SimCamera>(renderer, SmallCamera(), clock);
        },
@@ -51,11 +51,15 @@ std::vector<CameraCase> SimCameraCases() {
          BackendParams params("conformance");
          params.SetScalar("object", "cube");
          params.SetScalar("seed", "2");
-         params.SetScalar("surface", "flat");
          params.SetScalar("view", "slanted:3");
          params.SetScalar("calibration_file", "cell.yaml");
          params.SetScalar("calibration_name", "slanted_3");
-         return SimBackends().MakeCamera("sim_camera", BackendContext{params, clock, "/cells"});
+         static const WorkcellModel flat_cell = [] {  // the table is the cell's, not a camera parameter
+           WorkcellModel cell;
+           cell.table.surface = TableSurface::kFlatTable;
+           return cell;
+         }();
+         return SimBackends().MakeCamera("sim_camera", BackendContext{params, clock, "/cells", flat_cell});
        },
        {"/cells/cell.yaml", "slanted_3"}},
   };

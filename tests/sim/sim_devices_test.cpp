@@ -18,7 +18,7 @@ const Eigen::Vector2d kCentre(-0.545, 0.0);
 
 std::shared_ptr<const Renderer> BlockOnFlatTable() {
   SceneOptions scene;
-  scene.surface = SimSurface::kFlatTable;
+  scene.cell.table.surface = TableSurface::kFlatTable;
   RenderScene render = MakeWorkcellRenderScene(scene);
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.translation() << kCentre.x(), kCentre.y(), 0.0;

@@ -76,7 +76,7 @@ TEST(Views, LaserPlaneIsVerticalParallelToYwAndSeenByTheCamera) {
 }
 
 TEST(Views, PoseCameraLooksAtThePosePositionFromTheSide) {
-  const ViewOptions options;
+  const PoseStationModel options;
   TsaiCamera camera = SimPoseCamera();
   camera.SetPoseInWorld(PoseCameraPose(options));
   EXPECT_NEAR((camera.X_WC().translation() - options.pose_position_W).norm(), 0.60, kPoseTol);

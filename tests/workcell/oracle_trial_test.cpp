@@ -23,7 +23,7 @@ constexpr double kOnSurfaceTolM = 1e-9;
 
 SceneOptions FlatScene() {
   SceneOptions scene;
-  scene.surface = SimSurface::kFlatTable;
+  scene.cell.table.surface = TableSurface::kFlatTable;
   return scene;
 }
 
@@ -75,7 +75,7 @@ TEST(OracleTrial, BlockOnTheFlatTableIsHeld) {
   const TrialRecord record = RunOracleTrial(block, FlatScene(), 1);
   EXPECT_EQ(record.seed, 1u);
   EXPECT_EQ(record.object, "block");
-  EXPECT_EQ(record.surface, SimSurface::kFlatTable);
+  EXPECT_EQ(record.surface, TableSurface::kFlatTable);
   EXPECT_EQ(record.status, TrialStatus::kOk) << record.plan_summary;
   EXPECT_TRUE(record.held) << record.reason;
   EXPECT_TRUE(record.reason.empty());
@@ -151,8 +151,8 @@ TEST(OracleTrial, BadOptionsNameTheField) {
     EXPECT_NE(std::string(e.what()).find("max_alternatives"), std::string::npos) << e.what();
   }
   EXPECT_THROW(TrialPlannerFromName("random"), InvalidArgumentError);
-  EXPECT_THROW(SimSurfaceFromName("sand"), InvalidArgumentError);
-  EXPECT_EQ(SimSurfaceFromName(SimSurfaceName(SimSurface::kFlatTable)), SimSurface::kFlatTable);
+  EXPECT_THROW(TableSurfaceFromName("sand"), InvalidArgumentError);
+  EXPECT_EQ(TableSurfaceFromName(TableSurfaceName(TableSurface::kFlatTable)), TableSurface::kFlatTable);
 }
 
 // Block seeds whose naive plan (table plane only) sends a jaw onto a bump
@@ -177,7 +177,7 @@ TEST(OracleTrial, KnowingThePlayfieldAvoidsTheBumps) {
 
     const TrialRecord aware = RunOracleTrial(world, block, seed);  // default: the planner knows the playfield
     EXPECT_TRUE(aware.planner_support);
-    EXPECT_EQ(aware.surface, SimSurface::kPlayfield);
+    EXPECT_EQ(aware.surface, TableSurface::kPlayfield);
     EXPECT_TRUE(aware.held) << "seed " << seed << ": " << aware.reason << ", " << aware.plan_summary;
     ASSERT_TRUE(aware.grasp.has_value());
     EXPECT_GT(aware.grasp->candidate.support_raise_m, 0.0) << "seed " << seed;
@@ -220,7 +220,7 @@ TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
 }
 
 TEST(OracleTrial, PlayfieldSupportIsTheBumps) {
-  const std::optional<SupportSurface> support = SupportSurfaceOf(SceneOptions{});
+  const std::optional<SupportSurface> support = SupportSurfaceOf(TableModel{});
   const std::vector<PlayfieldBump> bumps = MakePlayfieldBumps(PlayfieldOptions{});
   ASSERT_EQ(support->spheres.size(), bumps.size());
   // The planner's height over two points against the bumps' own sphere tops, computed here.
@@ -234,9 +234,9 @@ TEST(OracleTrial, PlayfieldSupportIsTheBumps) {
   }
   EXPECT_EQ(support->plane_z_m, 0.0);
   SceneOptions flat;
-  flat.surface = SimSurface::kFlatTable;
-  EXPECT_TRUE(SupportSurfaceOf(flat).spheres.empty());
-  EXPECT_EQ(SupportSurfaceOf(flat).plane_z_m, 0.0);
+  flat.cell.table.surface = TableSurface::kFlatTable;
+  EXPECT_TRUE(SupportSurfaceOf(flat.cell.table).spheres.empty());
+  EXPECT_EQ(SupportSurfaceOf(flat.cell.table).plane_z_m, 0.0);
 }
 
 TEST(TrialSummary, CountsOutcomesAndReasons) {

@@ -17,7 +17,9 @@
 // as a tree and composes any X_AB along it in one call,
 // graph.Get<Frame::kWorld, Frame::kCamera>().
 //
-// The thesis transforms, with its values as the defaults (mm → m):
+// The thesis transforms (computed once, in grasp/core/workcell_model.hpp,
+// from the cell's MountModel; YAML group "mounts"), with its values as the
+// defaults (mm → m):
 //   (4-1)  X_W_Rb = diag(−1, −1, 1): base and world axes parallel, x and y
 //          opposed (printed as H_w^r; it relates w and rb and is its own inverse)
 //   (4-2)  X_RG:  Rz(π/4), translation (L_g/√2, L_g/√2, t_zg), t_zg = 26.1 mm, L_g = 144.59 mm
@@ -34,7 +36,7 @@
 #include <utility>
 #include <vector>
 
-#include "grasp/core/options.hpp"
+#include "grasp/core/workcell_model.hpp"
 
 namespace grasp {
 
@@ -110,38 +112,21 @@ class FrameGraph {
   std::map<std::pair<Frame, Frame>, Eigen::Isometry3d> edges_;
 };
 
-struct WorkcellFrameOptions {
-  /// t_zg: Z_r distance from the robot flange to the gripper tip centre (4-2), 26.1 mm. [m]
-  double gripper_tip_offset_z_m = 0.0261;
-  /// L_g: distance from the end effector to the gripper tip centre in the Z_r plane (4-2), 144.59 mm. [m]
-  double gripper_length_m = 0.14459;
-  /// cameraToToolCenter_x: measured offset of the optical axis from the gripper centre (4-3);
-  /// the thesis measured it per setup and prints no value. [m]
-  double camera_to_tool_centre_x_m = 0.0;
-  /// cameraToToolCenter_y (4-3); no value printed in the thesis. [m]
-  double camera_to_tool_centre_y_m = 0.0;
-  /// L_l: robot-to-laser distance (4-4), 155 mm. [m]
-  double laser_length_m = 0.155;
-};
-
-/// The YAML group "frames" of WorkcellFrameOptions.
-OptionGroup DescribeWorkcellFrameOptions(WorkcellFrameOptions& options);
-
 /// (4-1): X_W_Rb, the robot base in the world.
 FramePose<Frame::kWorld, Frame::kRobotBase> RobotBaseInWorld();
 /// (4-2): X_RG, the gripper tip centre in the robot frame.
-FramePose<Frame::kRobot, Frame::kGripper> GripperInRobot(const WorkcellFrameOptions& options = {});
+FramePose<Frame::kRobot, Frame::kGripper> GripperInRobot(const MountModel& mounts = {});
 /// (4-3): X_RC, the camera in the robot frame.
-FramePose<Frame::kRobot, Frame::kCamera> CameraInRobot(const WorkcellFrameOptions& options = {});
+FramePose<Frame::kRobot, Frame::kCamera> CameraInRobot(const MountModel& mounts = {});
 /// (4-4): X_RL, the laser in the robot frame.
-FramePose<Frame::kRobot, Frame::kLaser> LaserInRobot(const WorkcellFrameOptions& options = {});
+FramePose<Frame::kRobot, Frame::kLaser> LaserInRobot(const MountModel& mounts = {});
 /// X_Rb_R from the controller's position [m] and roll, pitch, yaw [rad]
 /// (R = Rz(yaw) Ry(pitch) Rx(roll)).
 FramePose<Frame::kRobotBase, Frame::kRobot> RobotInRobotBase(const Eigen::Vector3d& position_m,
                                                              const Eigen::Vector3d& roll_pitch_yaw_rad);
 
 /// The workcell tree w — rb — r — {g, c, l} for one robot pose.
-FrameGraph MakeWorkcellFrameGraph(const WorkcellFrameOptions& options,
+FrameGraph MakeWorkcellFrameGraph(const MountModel& mounts,
                                   const FramePose<Frame::kRobotBase, Frame::kRobot>& X_RbR);
 
 }  // namespace grasp

@@ -26,6 +26,7 @@
 #include <optional>
 
 #include "grasp/camera/sensor.hpp"
+#include "grasp/core/geometry.hpp"  // RotationFromRpy, RpyFromRotation (the R_rpy_rad convention)
 
 namespace grasp {
 
@@ -95,9 +96,6 @@ struct TsaiCamera {
 /// f or s_x is not positive, or R_CW is not a rotation (orthonormal within
 /// 1e-6, determinant +1).
 void ValidateTsaiCamera(const TsaiCamera& camera);
-
-/// Willson's solve_RPY_transform: (R_x, R_y, R_z) with R = Rz(R_z) Ry(R_y) Rx(R_x). [rad]
-Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
 
 /// A nominal (uncalibrated) camera with the given sensor and focal length:
 /// κ1 = 0, s_x = 1, image centre at the middle of the image, identity pose.

@@ -35,6 +35,7 @@
 #include <type_traits>
 
 #include "grasp/camera/sensor.hpp"
+#include "grasp/core/geometry.hpp"  // RotationFromRpy<T>: Willson's apply_RPY_transform
 
 namespace grasp {
 
@@ -157,20 +158,6 @@ bool WorldToPixel(const Vector3T<T>& p_W, const Matrix3T<T>& R_CW, const Vector3
   const bool unfolded = UndistortedToDistortedSensor(p_u, kappa1_per_m2, &p_d);
   *pixel = DistortedSensorToPixel(p_d, sx, cx_px, cy_px, sensor);
   return unfolded && p_C.z() > T(0.0);
-}
-
-/// R = Rz(rz) · Ry(ry) · Rx(rx), the roll-pitch-yaw convention of Willson's
-/// reference implementation (apply_RPY_transform), which the thesis ran.
-template <typename T>
-Matrix3T<T> RotationFromRpy(const T& rx, const T& ry, const T& rz) {
-  using std::cos;
-  using std::sin;
-  const T sa = sin(rx), ca = cos(rx), sb = sin(ry), cb = cos(ry), sg = sin(rz), cg = cos(rz);
-  Matrix3T<T> R;
-  R << cb * cg, cg * sa * sb - ca * sg, sa * sg + ca * cg * sb,  //
-      cb * sg, sa * sb * sg + ca * cg, ca * sb * sg - cg * sa,   //
-      -sb, cb * sa, ca * cb;
-  return R;
 }
 
 /// (4-21): R from Tsai's yaw θ, pitch φ and tilt ψ as printed in the thesis

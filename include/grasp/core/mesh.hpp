@@ -73,6 +73,12 @@ Eigen::Vector3d SurfaceCentroid(const TriangleMesh& mesh);
 /// Axis-aligned bounding box of the vertices (empty box for no vertices). [m]
 Eigen::AlignedBox3d BoundingBox(const TriangleMesh& mesh);
 
+/// The closed box `box` (min to max corner, axis-aligned in the mesh's frame):
+/// 8 vertices, 12 triangles counter-clockwise seen from outside. Throws
+/// InvalidArgumentError for an empty box or non-finite corners; a flat box
+/// (an extent of zero) is allowed and has zero volume. [m]
+TriangleMesh MakeBoxMesh(const Eigen::AlignedBox3d& box);
+
 /// The mesh with every vertex mapped by X_AB: mesh_B given in frame B becomes
 /// mesh_A in frame A. Rigid, so orientation and volume are kept.
 TriangleMesh TransformMesh(const Eigen::Isometry3d& X_AB, const TriangleMesh& mesh_B);

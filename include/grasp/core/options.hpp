@@ -10,8 +10,9 @@
 //
 // File layout: a YAML mapping of group name to a mapping of field to value,
 //
+//   gripper:
+//     max_opening_m: 0.070
 //   planner:
-//     max_separation_m: 0.070
 //     min_facet_area_m2: 250.0e-6
 //   hull:
 //     off_plane_allowance_m: 0.002
@@ -22,6 +23,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -47,6 +49,10 @@ struct OptionField {
 struct OptionGroup {
   std::string name;  ///< top-level YAML key, e.g. "planner"
   std::vector<OptionField> fields;
+  /// Keys this group used to have: (former key, where it went, e.g. "max_opening_m"
+  /// or "antipodal.friction_coefficient"). A file that still uses one is refused
+  /// with "… was renamed to …" instead of a bare "unknown key".
+  std::vector<std::pair<std::string, std::string>> renamed = {};
 };
 
 /// Builders for OptionField entries of a Describe…Options function.

@@ -9,8 +9,9 @@
 // lowest vertex just touches the table. (Such a pose is held by the obstacle,
 // not by the table alone; the simulator's physics finds truly stable ones.)
 //
-// Angles follow Drake's RollPitchYaw: R_WO = Rz(yaw) * Ry(pitch) * Rx(roll),
-// i.e. roll about w's x axis first, then pitch about y, then yaw about z.
+// Angles follow the roll-pitch-yaw convention of grasp/core/geometry.hpp:
+// R_WO = Rz(yaw) * Ry(pitch) * Rx(roll), roll about w's x axis first, then
+// pitch about y, then yaw about z.
 //
 //   const Eigen::Isometry3d X_WO = grasp::TiltedPose(mesh_O, 25 * kDeg, 10 * kDeg, 30 * kDeg);
 //   const grasp::TriangleMesh mesh_W = grasp::TransformMesh(X_WO, mesh_O);
@@ -24,10 +25,7 @@ namespace grasp {
 /// X_WO of an object lying flat at the world origin: the identity.
 Eigen::Isometry3d RestingPoseFlat();
 
-/// R_WO = Rz(yaw) * Ry(pitch) * Rx(roll). [rad]
-Eigen::Matrix3d RollPitchYawRotation(double roll_rad, double pitch_rad, double yaw_rad);
-
-/// X_WO with rotation RollPitchYawRotation(roll, pitch, yaw) and translation
+/// X_WO with rotation RotationFromRpy({roll, pitch, yaw}) and translation
 /// (p_WO_xy.x, p_WO_xy.y, dz), where dz puts the lowest vertex of the rotated
 /// mesh at z = 0. `mesh_O` is the object in its own frame. Throws
 /// InvalidArgumentError for non-finite angles or position, or a mesh without

@@ -21,12 +21,13 @@
 // Moves block until the arm stops (on the device's Clock). Argument checks
 // throw InvalidArgumentError (status.hpp's rule): a pose with NaN/Inf, a
 // rotation that is not orthonormal with determinant +1 (within
-// kRotationTolerance), a speed or timeout that is not > 0. Everything else is
+// kRigidTransformTolerance, grasp/core/geometry.hpp), a speed or timeout that is not > 0. Everything else is
 // a Status.
 #include <limits>
 
 #include <Eigen/Geometry>
 
+#include "grasp/core/geometry.hpp"
 #include "grasp/hardware/status.hpp"
 
 namespace grasp {
@@ -39,10 +40,6 @@ struct PoseReading {
 
 class Arm {
  public:
-  /// How far R Rᵀ may be from I (max abs entry) and det R from 1 for a pose to
-  /// count as rigid: loose enough for rotations built in float or parsed from
-  /// 6-digit text, tight enough to catch a scaled or sheared matrix.
-  static constexpr double kRotationTolerance = 1e-6;
   static constexpr double kNoTimeout = std::numeric_limits<double>::infinity();
 
   virtual ~Arm();
@@ -73,8 +70,5 @@ class Arm {
   virtual Status DoSetToolTransform(const Eigen::Isometry3d& X_FT) = 0;
   virtual Eigen::Isometry3d DoToolTransform() const = 0;
 };
-
-/// Throws InvalidArgumentError "<what>: …" unless X is finite and rigid (see Arm).
-void CheckRigidTransform(const Eigen::Isometry3d& X, const char* what);
 
 }  // namespace grasp

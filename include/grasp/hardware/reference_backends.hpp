@@ -12,7 +12,7 @@
 //
 //   arm "kinematic":      workspace_min_m, workspace_max_m [m, 3-lists], max_speed_mps,
 //                         max_angular_speed_radps, initial_xyz_m [m], initial_rpy_rad [rad]
-//   gripper "kinematic":  min_width_m, max_width_m, speed_mps, max_force_n
+//   gripper "kinematic":  speed_mps (opening range and force: the cell's gripper, BackendContext::model)
 //   laser "static":       xyz_m, rpy_rad (X_FL; both or neither), on
 #include <Eigen/Geometry>
 #include <optional>
@@ -78,20 +78,18 @@ class KinematicArm final : public Arm {
 };
 
 struct KinematicGripperOptions {
-  /// Jaw opening when fully closed on nothing [m].
-  double min_width_m = 0.0;
-  /// Jaw opening when open: the max gripper separation, 70 mm (§6.4.4) [m].
-  double max_width_m = 0.070;
+  /// The jaws (grasp/core/workcell_model.hpp): they open to
+  /// gripper.max_opening_m, close to 0 on nothing, squeeze with at most
+  /// gripper.grip_force_n. From a workcell file: the cell's gripper.
+  GripperModel gripper;
   /// Speed at which the opening changes [m/s] (not a thesis value; a pneumatic RPL-4 is quick).
   double speed_mps = 0.1;
-  /// Largest grip force [N]: ~26 N at the thesis's 40 psi (§3.1).
-  double max_force_n = 26.0;
 
   void Validate(const std::string& where = "KinematicGripperOptions") const;
 };
 
 /// Jaws whose opening moves at a bounded speed to the commanded width (open:
-/// max_width_m; closed: min_width_m, or an object's width). It holds nothing
+/// gripper.max_opening_m; closed: 0, or an object's width). It holds nothing
 /// unless a test or dry run says an object is between the jaws
 /// (SetObjectBetweenJaws); closing then stops at the object and holds it.
 class KinematicGripper final : public Gripper {
@@ -100,7 +98,7 @@ class KinematicGripper final : public Gripper {
   explicit KinematicGripper(const BackendContext& context);
 
   /// Test/dry-run hook: an object of width width_m [m] is now between the jaws.
-  /// Throws InvalidArgumentError unless min_width_m ≤ width_m ≤ the current opening.
+  /// Throws InvalidArgumentError unless 0 ≤ width_m ≤ the current opening.
   void SetObjectBetweenJaws(double width_m);
   /// Test/dry-run hook: nothing is between the jaws any more (dropped or taken away).
   void RemoveObject();

@@ -45,8 +45,10 @@
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
+#include "grasp/core/workcell_model.hpp"
 #include "grasp/hardware/arm.hpp"
 #include "grasp/hardware/backend_params.hpp"
 #include "grasp/hardware/camera.hpp"
@@ -60,16 +62,28 @@ namespace grasp {
 /// BackendParams and BackendRegistry as laid out in these headers. Raised
 /// whenever any of them changes incompatibly; a plug-in reporting another
 /// number is refused.
-inline constexpr int kPluginAbiVersion = 1;
+inline constexpr int kPluginAbiVersion = 2;  // 2: BackendContext::model
 /// The names of the two symbols a plug-in exports.
 inline constexpr const char* kPluginAbiVersionSymbol = "grasp_plugin_abi_version";
 inline constexpr const char* kPluginEntryPointSymbol = "grasp_register_backends";
 
-/// What a factory gets to build a device from.
+/// What a factory gets to build a device from: its own YAML parameters and
+/// the cell's one description (the `cell:` section of the workcell file), from
+/// which a backend takes every physical fact — jaw opening and force, mounts,
+/// table — instead of a parameter of its own.
 struct BackendContext {
+  /// `model` defaults to the thesis's cell (a default WorkcellModel).
+  BackendContext(const BackendParams& params_in, Clock& clock_in, std::filesystem::path base_dir_in = {},
+                 const WorkcellModel& model_in = DefaultWorkcellModel())
+      : params(params_in), clock(clock_in), base_dir(std::move(base_dir_in)), model(model_in) {}
+
   const BackendParams& params;    ///< the device's `params` mapping
   Clock& clock;                   ///< the workcell clock; outlives the device
   std::filesystem::path base_dir; ///< folder that relative paths in params are taken from
+  const WorkcellModel& model;     ///< the cell; valid during the factory call: copy what the device needs
+
+  /// The thesis's cell, for contexts built without one.
+  static const WorkcellModel& DefaultWorkcellModel();
 };
 
 namespace internal {

@@ -11,7 +11,8 @@
 //   pose position and orientation              (666, 20, 410)          (0, 90, 0)
 //
 // Reading of the angle triples: (yaw about z, pitch about y, roll about x),
-// R = Rz(yaw)·Ry(pitch)·Rx(roll). It is the reading under which the tools'
+// R = Rz(yaw)·Ry(pitch)·Rx(roll) — the roll-pitch-yaw convention of
+// grasp/core/geometry.hpp, printed yaw first. It is the reading under which the tools'
 // −45° is the −π/4 rotation about Z_r at which §4.2 says the gripper assembly
 // is mounted (the translation (102.24, −102.24) mm lies on that −45° line,
 // |·| = L_g = 144.59 mm of eq. 4-2); for the two positions, (0, 90, 0), both
@@ -23,15 +24,9 @@
 // "world" positions are given in, §4.2). All lengths here are in metres.
 #include <Eigen/Geometry>
 
+#include "grasp/core/geometry.hpp"  // PoseFromXyzRpy: the one roll-pitch-yaw convention
+
 namespace grasp {
-
-/// X from a translation [m] and yaw, pitch, roll [rad]: R = Rz(yaw)·Ry(pitch)·Rx(roll).
-Eigen::Isometry3d PoseFromXyzYpr(const Eigen::Vector3d& xyz_m, const Eigen::Vector3d& yaw_pitch_roll_rad);
-
-/// The same with roll, pitch, yaw order of the arguments [rad]:
-/// R = Rz(rpy.z)·Ry(rpy.y)·Rx(rpy.x), the convention of grasp::RotationFromRpy
-/// (camera/tsai_model.hpp) and of the `*_rpy_rad` keys of the workcell YAML.
-Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz_m, const Eigen::Vector3d& rpy_rad);
 
 enum class ThesisTool {
   kGrasping,          ///< gripper tip centre (Table 5-1)
@@ -45,8 +40,8 @@ Eigen::Isometry3d ThesisToolTransform(ThesisTool tool);
 Eigen::Isometry3d ThesisStartPose();
 /// X_BT of Table 5-1's pose position, where the pose camera sees the held object: (0.666, 0.020, 0.410) m, pitch 90°.
 Eigen::Isometry3d ThesisPosePositionPose();
-/// X_FL of eq. (4-4): the laser frame in the flange, L_l = 155 mm; the light
-/// plane is its X–Y plane (laser.hpp).
+/// X_FL of eq. (4-4) with the thesis's L_l = 155 mm: LaserInFlange(MountModel{})
+/// (grasp/core/workcell_model.hpp); the light plane is its X–Y plane (laser.hpp).
 Eigen::Isometry3d ThesisLaserPose();
 
 }  // namespace grasp

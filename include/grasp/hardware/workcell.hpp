@@ -3,12 +3,15 @@
 // (ARCHITECTURE §5; the thesis's workcell is §3.1: one arm, one gripper, one
 // line laser, the eye-in-hand and pose cameras).
 //
-//   workcell:
+//   cell:                    # the physical cell, grasp/core/workcell_model.hpp (optional: the thesis's)
+//     gripper: {max_opening_m: 0.07, grip_force_n: 26}
+//     mounts:  {laser_length_m: 0.155}
+//   workcell:                # the devices
 //     clock: steady            # or manual: simulated time, waits advance it (dry runs)
 //     plugins: [../plugins/libmy_robot.so]   # loaded first; relative to this file
 //     arm:     {backend: kinematic, params: {max_speed_mps: 0.25,
 //               workspace_min_m: [-0.4, -0.4, 0.0], workspace_max_m: [0.4, 0.4, 0.6]}}
-//     gripper: {backend: kinematic, params: {max_width_m: 0.07}}
+//     gripper: {backend: kinematic, params: {speed_mps: 0.1}}   # opening and force: cell.gripper
 //     laser:   {backend: static}
 //     cameras:
 //       eye_in_hand: {backend: replay, params: {folder: images/}}
@@ -27,6 +30,7 @@
 #include <memory>
 #include <string>
 
+#include "grasp/core/workcell_model.hpp"
 #include "grasp/hardware/arm.hpp"
 #include "grasp/hardware/camera.hpp"
 #include "grasp/hardware/clock.hpp"
@@ -42,6 +46,7 @@ namespace grasp {
 /// a device out of a Workcell that dies first.
 struct Workcell {
   std::filesystem::path source;    ///< the YAML file, or the source name given to LoadWorkcellString
+  WorkcellModel model;             ///< the `cell:` section (defaults: the thesis's cell); the devices were made from it
   std::unique_ptr<Clock> clock;    ///< shared by all devices
   BackendRegistry registry;        ///< keeps plug-ins loaded
   std::unique_ptr<Arm> arm;        ///< null if the file has none

@@ -54,8 +54,8 @@ namespace grasp {
 /// pose on the table.
 enum class Constraint {
   kFacetArea,           ///< "facet_area": A_f below min_facet_area_m2 (§6.4.4.2)
-  kTooNarrow,           ///< "too_narrow": dist_a below min_separation_m (§6.4.4.1a)
-  kTooWide,             ///< "too_wide": dist_a, or dist_b less the contact band, above max_separation_m (§6.4.4.1b, c)
+  kTooNarrow,           ///< "too_narrow": dist_a below min_opening_m (§6.4.4.1a)
+  kTooWide,             ///< "too_wide": dist_a, or dist_b less the contact band, above max_opening_m (§6.4.4.1b, c)
   kContactBand,         ///< "contact_band": dist_b − dist_a above contact_band_m (§6.4.4.1c, Figure 6-34)
   kOutsideFacet,        ///< "outside_facet": p_facet not inside the facet (6-32 … 6-38)
   kGraspAngle,          ///< "grasp_angle": normal inside the no-grasp cone about z_w (6-48, 6-49)

@@ -14,31 +14,9 @@
 #include <vector>
 
 #include "grasp/core/options.hpp"
+#include "grasp/core/workcell_model.hpp"
 
 namespace grasp {
-
-/// The parallel-jaw gripper (§3.1: Robohand RPL-4 with two 102 × 60 mm jaws).
-struct GripperOptions {
-  /// Widest jaw opening, "max gripper separation" (§6.4.4.1b). [m]
-  double max_separation_m = 0.070;
-  /// Narrowest width the jaws still squeeze firmly, "min gripper separation"
-  /// (§6.4.4.1a; the thesis gives no value). 5 mm: thinner features are within
-  /// the 2 mm modelling allowance of vanishing. [m]
-  double min_separation_m = 0.005;
-  /// Thickness of one jaw plate along the closing axis, "gripper finger width"
-  /// of (6-50) (not given in the thesis; 10 mm, an aluminium jaw plate). [m]
-  double finger_width_m = 0.010;
-  /// Jaw extent along the approach direction (§3.1: 60 mm). [m]
-  double jaw_depth_m = 0.060;
-  /// Jaw extent across, perpendicular to approach and closing (§3.1: 102 mm). [m]
-  double jaw_width_m = 0.102;
-  /// Closing force (§3.1: ~26 N at 40 psi). Used by simulators, not by the planner. [N]
-  double grip_force_n = 26.0;
-  /// Height of the gripper body above the jaws, along −z_G, as wide as the
-  /// open jaws (not in the thesis; 50 mm, the simulated hand). Used only by
-  /// the support-collision check. [m]
-  double housing_height_m = 0.050;
-};
 
 /// One spherical obstacle of a support surface (a playfield bump), in w.
 struct SupportSphere {
@@ -73,7 +51,9 @@ struct GripWeights {
 };
 
 struct PlannerOptions {
-  GripperOptions gripper;
+  /// The jaws the planner plans for (grasp/core/workcell_model.hpp). In a
+  /// workcell, PlannerOptionsFor sets it from the cell's one description.
+  GripperModel gripper;
   GripWeights weights;
   /// Which centre the d_com term measures against (see grasp/hull/convex_hull.hpp):
   /// the solid's centre of mass (default) or the thesis's surface centroid (6-13).
@@ -151,7 +131,7 @@ struct PlannerOptions {
 std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& options);
 
 /// Throws InvalidArgumentError naming the first out-of-range field, or a
-/// combination that cannot work (min_separation_m >= max_separation_m), or a
+/// combination that cannot work (gripper.min_opening_m >= max_opening_m), or a
 /// support with a non-finite plane or sphere or a radius that is not positive
 /// ("support.spheres[3].radius_m = …").
 void ValidatePlannerOptions(const PlannerOptions& options);
@@ -159,5 +139,15 @@ void ValidatePlannerOptions(const PlannerOptions& options);
 /// Height of the support's upper surface above (x_w, y_w): the plane or the
 /// highest sphere cap covering the point. [m]
 double SupportHeightAt(const SupportSurface& support, const Eigen::Vector2d& p_W);
+
+/// The support of a table: the plane z_w = 0 and, on the playfield, its bumps
+/// (MakePlayfieldBumps) as spheres.
+SupportSurface SupportSurfaceOf(const TableModel& table);
+
+/// `options` planning for the cell's jaws: gripper = cell.gripper and, when
+/// `knows_support`, support = SupportSurfaceOf(cell.table) (otherwise the
+/// support is left as given). The one way a workcell (simulated or real)
+/// turns its description into planner options.
+PlannerOptions PlannerOptionsFor(const WorkcellModel& cell, PlannerOptions options, bool knows_support);
 
 }  // namespace grasp

@@ -49,7 +49,7 @@
 
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
-#include "grasp/sim/scene.hpp"
+#include "grasp/core/workcell_model.hpp"
 #include "grasp/sim/sim_object.hpp"
 
 namespace grasp {
@@ -97,21 +97,12 @@ struct ContactOptions {
   double jaw_torsional_friction_m = 0.005;
 };
 
-struct SimGripperOptions {
-  /// Widest opening between the jaw plates (§10.2: about 70 mm; the thesis
-  /// gripper spans 42–70 mm). Valid: [0.005, 0.3] m. [m]
-  double max_opening_m = 0.070;
-  /// Jaw extent along the approach z_G (§3.1). Valid: [0.005, 0.3] m. [m]
-  double jaw_depth_m = 0.060;
-  /// Jaw extent along y_G (§3.1). Valid: [0.005, 0.3] m. [m]
-  double jaw_width_m = 0.102;
-  /// Jaw plate thickness along x_G (not in the thesis). Valid: [0.001, 0.05] m. [m]
-  double jaw_thickness_m = 0.010;
-  /// Squeeze force of each jaw (§3.1: 40 psi, ~26 N). Valid: (0, 500] N. [N]
-  double grip_force_n = 26.0;
-  /// Position-actuator gain (saturates at grip_force_n well before contact). [N/m]
+/// How the simulated jaws move; their geometry and force are the cell's
+/// (SceneOptions::cell.gripper, grasp/core/workcell_model.hpp).
+struct JawDynamicsOptions {
+  /// Position-actuator gain (saturates at the grip force well before contact). [N/m]
   double jaw_gain_n_per_m = 2000.0;
-  /// Jaw slide damping; closing speed ≈ grip_force_n / this. [N·s/m]
+  /// Jaw slide damping; closing speed ≈ grip force / this. [N·s/m]
   double jaw_damping_n_s_per_m = 150.0;
   /// Mass of each jaw plate. [kg]
   double jaw_mass_kg = 0.1;
@@ -119,11 +110,18 @@ struct SimGripperOptions {
   double hand_mass_kg = 1.0;
 };
 
+/// The simulated workcell: the cell's one description plus what only a
+/// simulator needs. The simulator builds its jaws (plates, housing, opening,
+/// force) and its table and playfield from `cell`; a planner in the same
+/// trial plans for the same jaws (PlannerOptionsFor). Valid ranges of the
+/// jaws in the simulator (MuJoCo's contacts stay stable): max_opening_m in
+/// [0.005, 0.3] m, jaw_depth_m and jaw_width_m in [0.005, 0.3] m,
+/// jaw_thickness_m in [0.001, 0.05] m, grip_force_n in (0, 500] N,
+/// housing_height_m in [0.005, 0.3] m.
 struct SceneOptions {
-  SimSurface surface = SimSurface::kPlayfield;
-  PlayfieldOptions playfield;
+  WorkcellModel cell;
   ContactOptions contact;
-  SimGripperOptions gripper;
+  JawDynamicsOptions jaws;
 };
 
 /// When an object counts as at rest.
@@ -218,9 +216,6 @@ struct ExecutionOptions {
   double lift_m = 0.10;
   /// Peak speed of the lift. [m/s]
   double lift_speed_mps = 0.1;
-  /// Tip centre position of the pose position: Table 5-1's (666, 20, 410) mm
-  /// in rb mapped by (4-1); the grasp's orientation is kept. [m]
-  Eigen::Vector3d pose_position_W{-0.666, -0.020, 0.410};
   /// Peak speed of the move to the pose position. [m/s]
   double transit_speed_mps = 0.2;
   /// Peak angular speed of any move. [rad/s]

@@ -34,7 +34,7 @@ struct WorkcellLook {
   Rgb jaw_albedo{0.45, 0.45, 0.47};
 };
 
-/// Table (and, for SimSurface::kPlayfield, every bump of MakePlayfieldBumps) of `scene`.
+/// Table (and, for TableSurface::kPlayfield, every bump of MakePlayfieldBumps) of `scene`.
 RenderScene MakeWorkcellRenderScene(const SceneOptions& scene, const WorkcellLook& look = {});
 
 /// The object's visual mesh at X_WO; the thesis block (name "block") carries
@@ -51,7 +51,7 @@ std::vector<RingTarget> ThesisBlockRingTargets();
 /// The two jaw plates of the gripper at X_WG (grasp/sim/physics.hpp's frame G:
 /// x_G closing, z_G approach, jaws from z_G = −jaw_depth to 0), `opening_m` apart.
 std::vector<RenderMesh> GripperJawMeshes(const Eigen::Isometry3d& X_WG, double opening_m,
-                                         const SimGripperOptions& gripper = {}, const WorkcellLook& look = {});
+                                         const GripperModel& gripper = {}, const WorkcellLook& look = {});
 
 /// The pose camera's two halogen lights (§3.1; positions ours): 0.25 m to the
 /// left of and 0.30 m above the camera, and 0.25 m to its right and 0.15 m below.

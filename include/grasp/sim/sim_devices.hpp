@@ -68,7 +68,7 @@ struct SimCameraOptions {
 };
 
 struct SimLaserOptions {
-  /// X_FL: the laser frame in the flange (4-4; grasp/hardware/thesis_poses.hpp ThesisLaserPose()).
+  /// X_FL: the laser frame in the flange (4-4: the sim_laser backend sets LaserInFlange(cell.mounts)).
   Eigen::Isometry3d X_FL = Eigen::Isometry3d::Identity();
   /// Fan, width, colour, intensity of the light; its X_WL and offset_m are set per frame.
   LaserSheet sheet;

@@ -41,7 +41,8 @@
 // Pose camera (§3.1, §7.3): fixed beside the robot controller, looking
 // horizontally along +y_w at the pose position (Table 5-1's tip centre
 // (666, 20, 410) mm in rb, i.e. (−0.666, −0.020, 0.410) m in w) from
-// pose_camera_distance_m; rows run down z_w. At 0.60 m a 12 mm ring target
+// pose_camera_distance_m — both facts of the cell's PoseStationModel
+// (grasp/core/workcell_model.hpp); rows run down z_w. At 0.60 m a 12 mm ring target
 // is ≈ 68 px across, inside the 170–280 px boundary lengths of §7.6.2.2.
 //
 //   grasp::TsaiCamera camera = grasp::SimEyeInHandCamera();
@@ -52,6 +53,7 @@
 
 #include "grasp/camera/tsai_camera.hpp"
 #include "grasp/core/options.hpp"
+#include "grasp/core/workcell_model.hpp"
 
 namespace grasp {
 
@@ -72,10 +74,6 @@ struct ViewOptions {
   double laser_baseline_m = 0.15;
   /// Laser scan: height of the camera and the laser emitter above the table (ours). [m]
   double laser_height_m = 0.30;
-  /// Distance of the pose camera from the pose position (ours). [m]
-  double pose_camera_distance_m = 0.60;
-  /// The pose position: Table 5-1's (666, 20, 410) mm in rb through (4-1). [m]
-  Eigen::Vector3d pose_position_W{-0.666, -0.020, 0.410};
 };
 
 /// The YAML group "views" of ViewOptions.
@@ -107,8 +105,9 @@ struct LaserScanPose {
 /// The laser plane at x_w = x_plane_m, the stripe centred on y_w = y_centre_m.
 LaserScanPose LaserScanView(double x_plane_m, double y_centre_m, const ViewOptions& options = {});
 
-/// X_WP: the pose camera, looking along +y_w at the pose position.
-Eigen::Isometry3d PoseCameraPose(const ViewOptions& options = {});
+/// X_WP: the pose camera, looking along +y_w at the cell's pose position
+/// (grasp/core/workcell_model.hpp) from station.pose_camera_distance_m.
+Eigen::Isometry3d PoseCameraPose(const PoseStationModel& station = {});
 
 /// A viewpoint by name, as `grasp render --view` and the sim_camera backend take it.
 enum class ViewKind {
@@ -128,7 +127,7 @@ ViewSpec ParseViewSpec(const std::string& text);
 /// The eye-in-hand camera's X_WC for an overhead, slanted, overview or laser view centred on
 /// `centre_W`; the pose camera's for kPose (its pose does not depend on the centre).
 Eigen::Isometry3d ViewCameraPose(const ViewSpec& view, const Eigen::Vector2d& centre_W,
-                                 const ViewOptions& options = {});
+                                 const ViewOptions& options = {}, const PoseStationModel& station = {});
 
 /// X_WC of a camera at `eye_W` looking at `target_W`, its x axis (image
 /// columns) as close as possible to `x_hint_W`. Throws InvalidArgumentError if

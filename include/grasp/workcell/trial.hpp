@@ -62,6 +62,9 @@ struct TrialOptions {
   TrialPlanner planner = TrialPlanner::kThesis;
   HullOptions hull;
   /// Planner options; max_grasps is raised to 1 + max_alternatives if lower.
+  /// The gripper (and, with planner_knows_support, the support) are the
+  /// world's cell's (PlannerOptionsFor): planner_options.gripper is not used —
+  /// the planner plans for the jaws the simulator closes.
   PlannerOptions planner_options;
   OracleCloudOptions cloud;
   DropOptions drop;
@@ -70,7 +73,7 @@ struct TrialOptions {
   int max_alternatives = 2;
   /// Re-drops after a no-grasp pose (§6.4.6 tumbling); 0 = none (default).
   int max_tumbles = 0;
-  /// Give the planner the support (SupportSurfaceOf: the table plane and, on
+  /// Give the planner the support (SupportSurfaceOf(cell.table): the table plane and, on
   /// the playfield, the bumps) and cut the cloud min_point_height_m above the
   /// local support (§6.4.5 measured from the playfield). Default true: the
   /// perfect model knows the playfield. false reproduces the thesis planner,
@@ -100,7 +103,7 @@ struct TrialTiming {
 struct TrialRecord {
   std::uint64_t seed = 0;
   std::string object;
-  SimSurface surface = SimSurface::kPlayfield;
+  TableSurface surface = TableSurface::kPlayfield;
   TrialPlanner planner = TrialPlanner::kThesis;
   /// Whether the planner was given the support (planner_knows_support).
   bool planner_support = false;
@@ -145,10 +148,6 @@ struct OracleObservation {
 OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                                  const TrialOptions& options = {});
 
-/// The support surface of a scene for PlannerOptions::support: the table
-/// plane z_w = 0 and, on the playfield, its bumps as spheres.
-SupportSurface SupportSurfaceOf(const SceneOptions& scene);
-
 /// One trial (see the overview) in `world`, which must have been built from
 /// `object` (reuse one world for many seeds: each Drop starts from a reset
 /// state). record.surface is the world's. Throws InvalidArgumentError for
@@ -173,9 +172,5 @@ struct TrialSummary {
   void Add(const TrialRecord& record);
   [[nodiscard]] std::string Line(const std::string& label) const;
 };
-
-const char* SimSurfaceName(SimSurface surface);
-/// Throws InvalidArgumentError naming the value unless "playfield" or "flat".
-SimSurface SimSurfaceFromName(const std::string& name);
 
 }  // namespace grasp

@@ -3,9 +3,9 @@ hull:
   min_point_height_m: 0.005
   backend: cgal
 gripper:
-  max_separation_m: 0.07
-  min_separation_m: 0.005
-  finger_width_m: 0.01
+  max_opening_m: 0.07
+  min_opening_m: 0.005
+  jaw_thickness_m: 0.01
   jaw_depth_m: 0.06
   jaw_width_m: 0.102
   grip_force_n: 26

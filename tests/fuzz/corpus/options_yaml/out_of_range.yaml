@@ -1,4 +1,4 @@
 gripper:
-  max_separation_m: 5
+  max_opening_m: 5
 planner:
   use_surface_centroid: maybe
