@@ -45,7 +45,20 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 include(GraspHelpers)
+
+# The installed package's components, one per library (grasp::<component>), and
+# the option that builds each. find_package(grasp CONFIG COMPONENTS planner)
+# loads only grasp::planner and the components it links (cmake/graspConfig.cmake.in).
+set(GRASP_ALL_COMPONENTS core hardware camera hull planner render sim workcell)
+set(GRASP_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/grasp")
+foreach(c hardware camera)
+  set(GRASP_COMPONENT_OPTION_${c} GRASP_BUILD_CAMERA)
+endforeach()
+foreach(c render sim workcell)
+  set(GRASP_COMPONENT_OPTION_${c} GRASP_BUILD_SIM)
+endforeach()
 
 find_program(GRASP_CCACHE ccache)
 if(GRASP_CCACHE)
@@ -107,14 +120,12 @@ if(GRASP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# ---- installed package: find_package(grasp CONFIG) -> grasp::core, grasp::hull, ... ----
-include(CMakePackageConfigHelpers)
-set(GRASP_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/grasp")
-install(DIRECTORY include/grasp DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
-install(EXPORT graspTargets NAMESPACE grasp:: DESTINATION "${GRASP_CMAKE_DIR}")
-configure_package_config_file(cmake/graspConfig.cmake.in
-  "${PROJECT_BINARY_DIR}/graspConfig.cmake" INSTALL_DESTINATION "${GRASP_CMAKE_DIR}")
-write_basic_package_version_file("${PROJECT_BINARY_DIR}/graspConfigVersion.cmake"
-  VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMinorVersion)
-install(FILES "${PROJECT_BINARY_DIR}/graspConfig.cmake" "${PROJECT_BINARY_DIR}/graspConfigVersion.cmake"
-  DESTINATION "${GRASP_CMAKE_DIR}")
+# ---- installed package: find_package(grasp CONFIG [COMPONENTS ...]) -> grasp::core, grasp::hull, ... ----
+# Each library installs its own targets file and headers (grasp_add_library);
+# graspConfig.cmake knows which components were built and what each needs.
+grasp_write_package_config()
+if(GRASP_BUILD_APPS)
+  # The command-line tools, exported by apps/ as grasp::grasp_cli and grasp::grasp-make-clouds;
+  # graspConfig.cmake loads them with any components (they depend on nothing at configure time).
+  install(EXPORT graspTargets NAMESPACE grasp:: FILE grasp-tools-targets.cmake DESTINATION "${GRASP_CMAKE_DIR}")
+endif()

@@ -7,6 +7,8 @@ project(grasp_examples LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
+# Without COMPONENTS every installed component loads; examples/planner_only asks
+# for the planner alone and needs nothing but Eigen.
 find_package(grasp CONFIG REQUIRED)
 
 add_executable(plan_grasp plan_grasp.cpp)
