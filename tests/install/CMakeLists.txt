@@ -11,14 +11,23 @@ endif()
 # the planner-only consumer must not need; '|'-separated (a ';' would split the
 # test's argument).
 set(_hidden "")
+foreach(_package OpenCV mujoco embree)
+  if(NOT ${_package}_DIR)
+    # A build without the camera or the simulator did not look for it; the machine may still have it.
+    find_package(${_package} CONFIG QUIET)
+  endif()
+endforeach()
 foreach(_dir ${OpenCV_DIR} ${OpenCV_INCLUDE_DIRS} ${mujoco_DIR} ${embree_DIR})
+  if(NOT _dir)
+    continue()  # <package>_DIR-NOTFOUND: not on this machine
+  endif()
   get_filename_component(_dir "${_dir}" REALPATH)
   list(APPEND _hidden "${_dir}")
   # A merged /usr (/lib -> usr/lib) reaches the same folder through a second path.
-  if(_dir MATCHES "^/usr(/.+)$" AND IS_DIRECTORY "${CMAKE_MATCH_1}")
+  if(_dir MATCHES "^/usr(/.+)$")
     set(_alias "${CMAKE_MATCH_1}")
     get_filename_component(_alias_real "${_alias}" REALPATH)
-    if(_alias_real STREQUAL _dir)
+    if(IS_DIRECTORY "${_alias}" AND _alias_real STREQUAL _dir)
       list(APPEND _hidden "${_alias}")
     endif()
   endif()
