@@ -32,7 +32,7 @@ endfunction()
 # (-C) that hides their folders from every find (CMAKE_IGNORE_PATH), and the same with
 # find_package of them disabled outright.
 string(REPLACE "|" ";" hidden_dirs "${HIDDEN_DIRS}")
-set(hidden_paths_cache "${WORK_DIR}/hidden_paths.cmake")
+set(hidden_paths_cache "${WORK_DIR}/hidden_paths_${MODE}.cmake")  # one per mode: they run in parallel
 if(NOT MODE STREQUAL "install")
   file(WRITE "${hidden_paths_cache}" "set(CMAKE_IGNORE_PATH \"${hidden_dirs}\" CACHE STRING \"\")\n")
 endif()
