@@ -47,6 +47,7 @@ set(_script_args
   -DHIDDEN_DIRS=${_hidden}
   -DBUILT_CAMERA=${GRASP_BUILD_CAMERA}
   -DBUILT_SIM=${GRASP_BUILD_SIM}
+  -DSHARED_LIBS=${BUILD_SHARED_LIBS}
   -DLDD=${GRASP_LDD}
   -DREADELF=${GRASP_READELF})
 # install.package_installs makes the prefix the others build against.

@@ -5,7 +5,8 @@
 #   planner_only  on a machine view without OpenCV, MuJoCo and Embree (CMAKE_DISABLE_FIND_PACKAGE_* and
 #                 CMAKE_IGNORE_PATH = HIDDEN_DIRS, '|'-separated), build EXAMPLES_DIR/planner_only
 #                 (find_package(grasp COMPONENTS planner), links grasp::planner alone), run it on CLOUD, and
-#                 check neither its link line nor its loaded libraries (LDD, READELF) name them.
+#                 check neither its link line nor its loaded libraries (LDD, READELF) name them
+#                 (SHARED_LIBS: libgrasp is shared, so they must show the installed libgrasp_*.so).
 #   components    find_package(grasp) component handling: unknown and optional components, the camera
 #                 component without MuJoCo and Embree.
 # The modes after install use the prefix it made (ctest fixture grasp_installed).
@@ -124,18 +125,20 @@ elseif(MODE STREQUAL "planner_only")
   endif()
   run("${READELF}" -d "${exe}")
   set(needed "${last_output}")
-  if(NOT needed MATCHES "\\(NEEDED\\)[^\n]*libgrasp_planner")
-    message(FATAL_ERROR "readelf -d shows no libgrasp_planner among the consumer's NEEDED entries:\n${needed}")
-  endif()
   run("${LDD}" "${exe}")
   set(loaded "${last_output}")
   message(STATUS "ldd plan_grasp_planner_only:\n${loaded}")
   if(loaded MATCHES "not found")
     message(FATAL_ERROR "ldd cannot resolve every library of the planner-only consumer:\n${loaded}")
   endif()
-  if(NOT loaded MATCHES "libgrasp_planner[^\n]*=> [^\n]*${prefix}" OR NOT loaded MATCHES "libgrasp_hull"
-     OR NOT loaded MATCHES "libgrasp_core")
-    message(FATAL_ERROR "ldd should show the installed libgrasp_planner, _hull and _core:\n${loaded}")
+  if(SHARED_LIBS)  # a static libgrasp is inside the executable
+    if(NOT needed MATCHES "\\(NEEDED\\)[^\n]*libgrasp_planner")
+      message(FATAL_ERROR "readelf -d shows no libgrasp_planner among the consumer's NEEDED entries:\n${needed}")
+    endif()
+    if(NOT loaded MATCHES "libgrasp_planner[^\n]*=> [^\n]*${prefix}" OR NOT loaded MATCHES "libgrasp_hull"
+       OR NOT loaded MATCHES "libgrasp_core")
+      message(FATAL_ERROR "ldd should show the installed libgrasp_planner, _hull and _core:\n${loaded}")
+    endif()
   endif()
   string(TOLOWER "${needed}\n${loaded}" all_lower)
   if(all_lower MATCHES "lib(${forbidden_libraries})[^\n]*")
@@ -184,8 +187,13 @@ elseif(MODE STREQUAL "components")
     expect_in("${out}" "probe: target grasp::${c} " "COMPONENTS planner")
   endforeach()
   expect_in("${out}" "probe: grasp_camera_FOUND=FALSE" "OPTIONAL_COMPONENTS camera without OpenCV")
-  expect_in("${out}" "optional component 'camera' not loaded: its dependency OpenCV was not found"
-            "OPTIONAL_COMPONENTS camera without OpenCV")
+  if(BUILT_CAMERA)
+    expect_in("${out}" "optional component 'camera' not loaded: its dependency OpenCV was not found"
+              "OPTIONAL_COMPONENTS camera without OpenCV")
+  else()
+    expect_in("${out}" "optional component 'camera' is not installed: this libgrasp was built with GRASP_BUILD_CAMERA=OFF"
+              "OPTIONAL_COMPONENTS camera of a build without it")
+  endif()
   expect_not_in("${out}" "probe: target grasp::(camera|hardware|render|sim|workcell)" "COMPONENTS planner")
   expect_not_in("${out}" "probe: found [A-Za-z]+" "COMPONENTS planner on the hidden view")
 
