@@ -43,6 +43,8 @@ function(grasp_add_test)
   add_executable(${ARG_NAME} ${ARG_SRCS})
   grasp_set_warnings(${ARG_NAME})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  # tests/common/: the helpers every suite shares (expect_error.hpp, eigen_expect.hpp).
+  target_include_directories(${ARG_NAME} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
   target_compile_definitions(${ARG_NAME} PRIVATE
     GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

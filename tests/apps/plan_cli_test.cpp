@@ -38,6 +38,7 @@ std::string WriteWideCube(const std::filesystem::path& dir) {
 
 void ExpectUnit(const nlohmann::json& v) {
   ASSERT_EQ(v.size(), 3u);
+  // normalised in double and printed to round-trip: 1e-9 still catches any unnormalised vector.
   EXPECT_NEAR(std::hypot(v[0].get<double>(), v[1].get<double>(), v[2].get<double>()), 1.0, 1e-9);
 }
 
@@ -83,6 +84,7 @@ TEST(PlanCli, FlatBlockIsGraspedAcross57mm) {
   const auto r = RunCli({"plan", kBlockFlat, "--top", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
+  // 1 mm: the block's 57 mm side as measured on the hull of the bundled sampled cloud, not on the exact box.
   EXPECT_NEAR(j["grasps"][0]["width_m"].get<double>(), 0.057, 0.001);
   EXPECT_EQ(j["classes"].size(), 2u);  // 57 and 40 mm; 85 mm exceeds the jaws
 }
@@ -217,6 +219,7 @@ TEST(PlanCli, FourPointsOfATetrahedronArePlannedNotAborted) {
     ASSERT_EQ(r.exit_code, 0) << planner << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["hull"]["facets"], 4);
+    // 1e-15 m³ (2e-10 relative): the exact tetrahedron, rounding only.
     EXPECT_NEAR(j["hull"]["volume_m3"].get<double>(), 0.03 * 0.03 * 0.03 / 6.0, 1e-15);
   }
   const auto hull = testing::RunCli({"hull", tetra.string()});

@@ -95,7 +95,8 @@ TEST(RenderCli, CalibratingARenderedDotGridRecoversTheSimulatedCamera) {
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto est = nlohmann::json::parse(c.out);
   EXPECT_EQ(est["points"], 63);
-  // Tolerances: see docs/render.md "Calibration in the loop" (measured there; about 3× the errors seen).
+  // Tolerances: docs/sim-cameras.md "Calibration in the loop" measures slanted:1 at f +0.30 %, κ1 +0.74 %,
+  // C (+0.63, −1.27) px and the camera position within 0.96 mm; these bounds are about 3× those.
   EXPECT_NEAR(est["f_m"].get<double>(), truth["f_m"].get<double>(), 0.01 * truth["f_m"].get<double>());
   EXPECT_NEAR(est["kappa1_per_m2"].get<double>(), truth["kappa1_per_m2"].get<double>(), 400.0);
   EXPECT_NEAR(est["Cx_px"].get<double>(), truth["Cx_px"].get<double>(), 4.0);

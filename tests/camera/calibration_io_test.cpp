@@ -8,22 +8,16 @@
 #include <filesystem>
 #include <fstream>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "synthetic.hpp"
+
+using grasp::testing::ThrownMessage;
 
 namespace grasp {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string InvalidMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InvalidArgumentError& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 NamedCalibration Sample(const std::string& name, double tilt) {
   NamedCalibration c;
@@ -78,7 +72,8 @@ TEST(CalibrationFile, ViewpointSetRoundTripsWithErrors) {
   EXPECT_EQ(back[1].errors.object_space_m.mean, 1e-4);
   EXPECT_EQ(back[1].errors.points, 25);
   ExpectSameCamera(LoadCamera(path, "slant_0"), b.camera);
-  EXPECT_THAT(InvalidMessage([&] { LoadCamera(path, "slant_9"); }), HasSubstr("overhead, slant_0"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { LoadCamera(path, "slant_9"); }),
+              HasSubstr("overhead, slant_0"));
   std::filesystem::remove(path);
 }
 
@@ -91,28 +86,35 @@ TEST(CalibrationFile, RejectsMalformedFilesByName) {
     return t.replace(at, from.size(), to);
   };
   const auto parse = [](const std::string& text) { return [text] { CalibrationsFromYaml(text, "c.yaml"); }; };
-  EXPECT_THAT(InvalidMessage(parse(replace("version: 1", "version: 2"))), HasSubstr("c.yaml: version 2"));
-  EXPECT_THAT(InvalidMessage(parse(replace("format: grasp-tsai-calibration", "format: other"))),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("version: 1", "version: 2"))),
+              HasSubstr("c.yaml: version 2"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("format: grasp-tsai-calibration", "format: other"))),
               HasSubstr("format: expected 'grasp-tsai-calibration'"));
-  EXPECT_THAT(InvalidMessage(parse(replace("  f_m:", "  focal_m:"))), HasSubstr("c.yaml: camera.focal_m: unknown key"));
-  EXPECT_THAT(InvalidMessage(parse(replace("  sx:", "  # sx:"))), HasSubstr("camera.sx: missing"));
-  EXPECT_THAT(InvalidMessage(parse(replace("  sx: 1", "  sx: wide"))), HasSubstr("camera.sx = 'wide'"));
-  EXPECT_THAT(InvalidMessage(parse(replace("  sx: 1", "  sx: .nan"))), HasSubstr("finite"));
-  EXPECT_THAT(InvalidMessage(parse(replace("  sx: 1", "  sx: -1"))), HasSubstr("camera.sx"));
-  EXPECT_THAT(InvalidMessage(parse(replace("dx_m: 7.4", "dx_m: -7.4"))), HasSubstr("sensor.dx_m"));
-  EXPECT_THAT(InvalidMessage(parse(good + "viewpoints: {}\n")), HasSubstr("exactly one of 'camera' and 'viewpoints'"));
-  EXPECT_THAT(InvalidMessage(parse(replace("R_rpy_rad: [", "R_rpy_rad: [0.1, 0.2, 0.3] #"))),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("  f_m:", "  focal_m:"))),
+              HasSubstr("c.yaml: camera.focal_m: unknown key"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("  sx:", "  # sx:"))), HasSubstr("camera.sx: missing"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("  sx: 1", "  sx: wide"))),
+              HasSubstr("camera.sx = 'wide'"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("  sx: 1", "  sx: .nan"))), HasSubstr("finite"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("  sx: 1", "  sx: -1"))), HasSubstr("camera.sx"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("dx_m: 7.4", "dx_m: -7.4"))), HasSubstr("sensor.dx_m"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(good + "viewpoints: {}\n")),
+              HasSubstr("exactly one of 'camera' and 'viewpoints'"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("R_rpy_rad: [", "R_rpy_rad: [0.1, 0.2, 0.3] #"))),
               HasSubstr("does not match R"));
-  EXPECT_THAT(InvalidMessage(parse("format: grasp-tsai-calibration\nversion: 1\n")), HasSubstr("exactly one of"));
-  EXPECT_THAT(InvalidMessage(parse("just text")), HasSubstr("expected a calibration file"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse("format: grasp-tsai-calibration\nversion: 1\n")),
+              HasSubstr("exactly one of"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse("just text")), HasSubstr("expected a calibration file"));
   EXPECT_THROW(CalibrationsFromYaml("camera: [unclosed", "c.yaml"), FileError);
   // Found by the calibration_yaml fuzz target (tests/fuzz/regressions/calibration_yaml/):
   // a key that is a list or a mapping escaped as yaml-cpp's "bad conversion".
-  EXPECT_THAT(InvalidMessage(parse("format: grasp-tsai-calibration\nversion: 1\n[camera]: {}\n")),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse("format: grasp-tsai-calibration\nversion: 1\n[camera]: {}\n")),
               HasSubstr("c.yaml: expected text keys"));
-  EXPECT_THAT(InvalidMessage(parse("format: grasp-tsai-calibration\nversion: 1\nviewpoints:\n  ? {a: 1}\n  : {}\n")),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(
+                  parse("format: grasp-tsai-calibration\nversion: 1\nviewpoints:\n  ? {a: 1}\n  : {}\n")),
               HasSubstr("c.yaml: viewpoints: expected text names"));
-  EXPECT_THAT(InvalidMessage(parse(replace("  f_m:", "  [f_m]:"))), HasSubstr("c.yaml: camera: expected text keys"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(replace("  f_m:", "  [f_m]:"))),
+              HasSubstr("c.yaml: camera: expected text keys"));
   EXPECT_THROW(LoadCalibrationFile("/nonexistent/cal.yaml"), FileError);
   // A matrix that is not a rotation: R's first row replaced by (1.5, 0, 0).
   std::string bad_r = good;
@@ -120,16 +122,16 @@ TEST(CalibrationFile, RejectsMalformedFilesByName) {
   ASSERT_NE(row, std::string::npos) << good;
   const auto open = row + std::string("R:\n    - ").size();
   bad_r.replace(open, bad_r.find(']', open) - open + 1, "[1.5, 0, 0]");
-  EXPECT_THAT(InvalidMessage(parse(bad_r)), HasSubstr("camera.R: not a rotation"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(parse(bad_r)), HasSubstr("camera.R: not a rotation"));
 }
 
 TEST(CalibrationFile, RejectsUnsaveableSets) {
   EXPECT_THROW(CalibrationsToYaml({}), InvalidArgumentError);
-  EXPECT_THAT(InvalidMessage([] {
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] {
                 CalibrationsToYaml({Sample("a", 0.5), Sample("a", 0.6)});
               }),
               HasSubstr("'a' appears twice"));
-  EXPECT_THAT(InvalidMessage([] {
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] {
                 CalibrationsToYaml({Sample("a", 0.5), Sample("", 0.6)});
               }),
               HasSubstr("needs a name"));
@@ -157,15 +159,15 @@ TEST(SensorFile, ReadsExactlyTheDocumentedKeys) {
   // width/height optional.
   EXPECT_EQ(SensorFromYaml("Ncx: 1\nNfx: 1\ndx_m: 1e-5\ndy_m: 1e-5\nCx_px: 1\nCy_px: 1\nsx: 1\n", "s").sensor.width_px,
             0);
-  EXPECT_THAT(
-      InvalidMessage([] { SensorFromYaml("Ncx: 1\nNfx: 1\ndx_m: 1e-5\ndy_m: 1e-5\nCx_px: 1\nsx: 1\n", "s.yaml"); }),
-      HasSubstr("s.yaml: Cy_px: missing"));
-  EXPECT_THAT(InvalidMessage([&] { SensorFromYaml(text + "dz_m: 1\n", "s.yaml"); }),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(
+                  [] { SensorFromYaml("Ncx: 1\nNfx: 1\ndx_m: 1e-5\ndy_m: 1e-5\nCx_px: 1\nsx: 1\n", "s.yaml"); }),
+              HasSubstr("s.yaml: Cy_px: missing"));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { SensorFromYaml(text + "dz_m: 1\n", "s.yaml"); }),
               HasSubstr("s.yaml: dz_m: unknown key"));
-  EXPECT_THAT(InvalidMessage(
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>(
                   [] { SensorFromYaml("Ncx: 1\nNfx: 1\ndx_m: 0\ndy_m: 1e-5\nCx_px: 1\nCy_px: 1\nsx: 1\n", "s.yaml"); }),
               HasSubstr("dx_m"));
-  EXPECT_THAT(InvalidMessage([] {
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] {
                 SensorFromYaml("Ncx: 1\nNfx: 1\ndx_m: 1e-5\ndy_m: 1e-5\nCx_px: 1\nCy_px: 1\nsx: 1\nwidth_px: 6.5\n",
                                "s");
               }),
@@ -181,15 +183,15 @@ TEST(PointsFile, ParsesWillsonRowsInMillimetres) {
   EXPECT_EQ(points[0].pixel, Eigen::Vector2d(100.5, 200.25));
   const auto back = CorrespondencesFromText(CorrespondencesToText(points, 1e-3), "again", 1e-3);
   EXPECT_DOUBLE_EQ(back[2].p_W.x(), 0.040);
-  EXPECT_THAT(InvalidMessage([] { CorrespondencesFromText("1 2 3 4\n", "p.txt", 1.0); }),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] { CorrespondencesFromText("1 2 3 4\n", "p.txt", 1.0); }),
               HasSubstr("p.txt: line 1: 4 columns"));
-  EXPECT_THAT(InvalidMessage([] { CorrespondencesFromText("# c\n1 2 3 4 x5\n", "p.txt", 1.0); }),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] { CorrespondencesFromText("# c\n1 2 3 4 x5\n", "p.txt", 1.0); }),
               HasSubstr("p.txt: line 2: 'x5' is not a finite number"));
-  EXPECT_THAT(InvalidMessage([] { CorrespondencesFromText("1 2 3 4 5 6\n", "p.txt", 1.0); }),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] { CorrespondencesFromText("1 2 3 4 5 6\n", "p.txt", 1.0); }),
               HasSubstr("more than 5 columns"));
-  EXPECT_THAT(InvalidMessage([] { CorrespondencesFromText("1 2 3 4 nan\n", "p.txt", 1.0); }),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] { CorrespondencesFromText("1 2 3 4 nan\n", "p.txt", 1.0); }),
               HasSubstr("not a finite number"));
-  EXPECT_THAT(InvalidMessage([] { CorrespondencesFromText("# nothing\n", "p.txt", 1.0); }),
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] { CorrespondencesFromText("# nothing\n", "p.txt", 1.0); }),
               HasSubstr("no calibration points"));
   EXPECT_THROW(LoadCorrespondenceFile("/nonexistent/points.txt", 1.0), FileError);
 }

@@ -26,12 +26,14 @@ TEST(YawOfTargetInWorld, RecoversARotationAboutZ) {
   for (double yaw : {-0.3, 0.0, 0.07, 1.2, 3.0}) {
     // The same camera described in a target frame t with X_WT = Rz(yaw): R_CT = R_CW R_WT.
     const Eigen::Matrix3d R_CT = camera_W.R_CW * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    // exact input: 1e-12 rad is atan2 of products of unit-size entries, a few thousand ulps.
     EXPECT_NEAR(YawOfTargetInWorld(R_CT, camera_W.R_CW), yaw, 1e-12);
   }
   // A small error in the nominal orientation leaks into the yaw only through
   // its own z component.
   const Eigen::Matrix3d tilted_nominal =
       camera_W.R_CW * Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  // 1e-4 rad: a 0.01 rad tilt leaks into the yaw only at second order (0.01² / 2 = 5e-5 rad).
   EXPECT_NEAR(YawOfTargetInWorld(camera_W.R_CW, tilted_nominal), 0.0, 1e-4);
 }
 
@@ -52,6 +54,8 @@ TEST(CalibrateInWorldFrame, RotatesTheDotsIntoTheWorldAndRecalibrates) {
   initial.cx_px = truth_W.cx_px;  // Tsai's mode holds C: give it the true one for an exact answer
   initial.cy_px = truth_W.cy_px;
   const WorldFrameCalibration cal = CalibrateInWorldFrame(points_T, initial, truth_W.R_CW, Eigen::Vector3d::Zero());
+  // Noise-free points and the true C: the solver's converged answer, limited by its 1e-12 tolerances (1e-9 leaves
+  // room for the conditioning of the pose).
   EXPECT_NEAR(cal.yaw_rad, yaw, 1e-9);
   for (const auto& p : cal.points_W) EXPECT_EQ(p.p_W.z(), 0.0);
   EXPECT_NEAR((cal.world.camera.R_CW - truth_W.R_CW).norm(), 0.0, 1e-9);

@@ -12,10 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "common/expect_error.hpp"
 #include "grasp/camera/tsai_model.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "synthetic.hpp"
+
+using grasp::testing::ThrownMessage;
 
 namespace grasp {
 namespace {
@@ -61,6 +64,8 @@ TEST(CoplanarTsai, NoiseFreeDataRecoversTheTruthInTsaiMode) {
   constexpr double kExact = 1e-8;  // relative; LM tolerances 1e-12 on a well-conditioned problem
   EXPECT_NEAR(c.f_m, truth.f_m, kExact * truth.f_m);
   EXPECT_NEAR(c.kappa1_per_m2, truth.kappa1_per_m2, kExact * 1e3 * truth.kappa1_per_m2);
+  // Rotation to 1e-10 rad, reprojection to 1e-6 px and object-space error to 1e-9 m: the converged answer on exact
+  // correspondences.
   EXPECT_LT(RotationError(c.R_CW, truth.R_CW).norm(), 1e-10);
   EXPECT_LT((c.T_CW - truth.T_CW).norm(), kExact * truth.T_CW.norm());
   EXPECT_LT(result.errors.distorted_px.max, 1e-6);
@@ -69,6 +74,7 @@ TEST(CoplanarTsai, NoiseFreeDataRecoversTheTruthInTsaiMode) {
   EXPECT_EQ(result.full.parameters, 0);
   // The linear estimate (steps 1–4) already has the exact R and T_x, T_y.
   EXPECT_LT(RotationError(result.linear_estimate.R_CW, truth.R_CW).norm(), 1e-10);
+  // exact correspondences: the linear solve is exact up to rounding (1e-12 m on a 0.5 m distance).
   EXPECT_NEAR(result.linear_estimate.T_CW.y(), truth.T_CW.y(), 1e-12);
 }
 
@@ -83,10 +89,13 @@ TEST(CoplanarTsai, NoiseFreeDataRecoversTheImageCentreInFullMode) {
     const CalibrationResult result = CalibrateCoplanarTsai(points, StartFrom(truth, -6.0, 5.0), options);
     const TsaiCamera& c = result.camera;
     EXPECT_EQ(result.full.parameters, 10);
+    // Exact correspondences and LM tolerances of 1e-12: the relative bounds (1e-9 for f, 1e-6 for C in px and for κ1,
+    // the worst conditioned) are the converged solver's accuracy with a margin.
     EXPECT_NEAR(c.cx_px, truth.cx_px, 1e-6) << "distorted objective " << distorted;
     EXPECT_NEAR(c.cy_px, truth.cy_px, 1e-6);
     EXPECT_NEAR(c.f_m, truth.f_m, 1e-9 * truth.f_m);
     EXPECT_NEAR(c.kappa1_per_m2, truth.kappa1_per_m2, 1e-6 * truth.kappa1_per_m2);
+    // R, T to 1e-9 and reprojection to 1e-6 px: the converged answer on exact correspondences.
     EXPECT_LT(RotationError(c.R_CW, truth.R_CW).norm(), 1e-9);
     EXPECT_LT((c.T_CW - truth.T_CW).norm(), 1e-9);
     EXPECT_LT(result.errors.distorted_px.max, 1e-6);
@@ -182,12 +191,14 @@ TEST(CoplanarTsai, TySquaredFollows425To428) {
             .toRotationMatrix();
     const double ty = rng.Uniform(0.05, 2.0) * (i % 2 ? 1.0 : -1.0);
     const double ty2 = internal::TySquaredFromC(R(0, 0) / ty, R(0, 1) / ty, R(1, 0) / ty, R(1, 1) / ty);
+    // relative 1e-9: (4-32) subtracts nearly equal products when |ty| is large; rounding loses ~1e-12.
     EXPECT_NEAR(ty2, ty * ty, 1e-9 * ty * ty);
   }
   // First row of R = (0, 0, 1): r1 = r2 = 0, so (4-28) with r4, r5.
   Eigen::Matrix3d R;
   R << 0, 0, 1, std::cos(0.3), std::sin(0.3), 0, -std::sin(0.3), std::cos(0.3), 0;
   const double ty = 0.4;
+  // 1e-15: a few ulps of ty² = 0.16.
   EXPECT_NEAR(internal::TySquaredFromC(0.0, 0.0, R(1, 0) / ty, R(1, 1) / ty), ty * ty, 1e-15);
   // The thesis's printed (4-28), r4'² + r5'², is 1/T_y² instead.
   EXPECT_NEAR((R(1, 0) * R(1, 0) + R(1, 1) * R(1, 1)) / (ty * ty), 1.0 / (ty * ty), 1e-12);
@@ -210,6 +221,7 @@ TEST(CoplanarTsai, BothSignsOfTyAndBothRotationSolutions) {
     const CalibrationResult r = CalibrateCoplanarTsai(points, StartFrom(truth, 0, 0));
     (truth.T_CW.y() < 0 ? negative_ty : positive_ty) += 1;
     (r.used_4_37 ? used_437 : used_436) += 1;
+    // exact correspondences: the linear steps are exact up to rounding amplified by the view's conditioning.
     EXPECT_NEAR(r.camera.T_CW.y(), truth.T_CW.y(), 1e-10) << "azimuth " << k;
     EXPECT_LT(RotationError(r.camera.R_CW, truth.R_CW).norm(), 1e-9) << "azimuth " << k;
   }
@@ -226,6 +238,7 @@ TEST(CoplanarTsai, YEquationOnlyRecoversNoiseFreeData) {
   CalibrationOptions options;
   options.y_equation_only = true;
   const CalibrationResult r = CalibrateCoplanarTsai(points, StartFrom(truth, 0, 0), options);
+  // Exact correspondences: the converged LM answer; κ1 is the worst conditioned parameter (1e-5 relative).
   EXPECT_NEAR(r.camera.f_m, truth.f_m, 1e-8 * truth.f_m);
   EXPECT_NEAR(r.camera.kappa1_per_m2, truth.kappa1_per_m2, 1e-5 * truth.kappa1_per_m2);
 }
@@ -249,6 +262,7 @@ TEST(CoplanarTsai, WorksForTheEyeInHandLensRange) {
     CalibrationOptions options;
     options.full_optimisation = true;
     const TsaiCamera c = CalibrateCoplanarTsai(points, StartFrom(truth, 3, -3), options).camera;
+    // Exact correspondences: the converged LM answer; κ1 is the worst conditioned parameter (1e-5 relative).
     EXPECT_NEAR(c.f_m, truth.f_m, 1e-8 * truth.f_m) << "f " << k.f_m;
     EXPECT_NEAR(c.kappa1_per_m2, truth.kappa1_per_m2, 1e-5 * truth.kappa1_per_m2) << "f " << k.f_m;
   }
@@ -258,12 +272,7 @@ TEST(CoplanarTsai, WorksForTheEyeInHandLensRange) {
 
 std::string ErrorOf(const std::vector<Correspondence>& points, const TsaiCamera& initial,
                     const CalibrationOptions& options = {}) {
-  try {
-    CalibrateCoplanarTsai(points, initial, options);
-  } catch (const DegenerateInputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return ThrownMessage<DegenerateInputError>([&] { CalibrateCoplanarTsai(points, initial, options); });
 }
 
 TEST(CoplanarTsaiDegenerate, FewerThanSixPoints) {
@@ -333,12 +342,15 @@ TEST(CoplanarTsaiDegenerate, AKnownFocalLengthCalibratesAParallelView) {
   options.known_f_m = truth.f_m;
   const CalibrationResult r = CalibrateCoplanarTsai(points, StartFrom(truth, 0, 0), options);
   EXPECT_EQ(r.camera.f_m, truth.f_m);
+  // Exact correspondences with f known: T_z and κ1 come from the converged LM (κ1 the worst conditioned, 1e-5
+  // relative).
   EXPECT_NEAR(r.camera.T_CW.z(), truth.T_CW.z(), 1e-9);
   EXPECT_NEAR(r.camera.kappa1_per_m2, truth.kappa1_per_m2, 1e-5 * truth.kappa1_per_m2);
   EXPECT_EQ(r.step5.parameters, 2);
   options.full_optimisation = true;
   const CalibrationResult full = CalibrateCoplanarTsai(points, StartFrom(truth, 2, 2), options);
   EXPECT_EQ(full.full.parameters, 9);
+  // exact correspondences: the converged full optimisation, C the least well pinned of its parameters.
   EXPECT_NEAR(full.camera.cx_px, truth.cx_px, 1e-5);
 }
 
@@ -356,6 +368,7 @@ TEST(CoplanarTsaiDegenerate, MirroredWorldIsAHandednessProblem) {
   either.camera_side = 0;
   const CalibrationResult r = CalibrateCoplanarTsai(points, StartFrom(truth, 0, 0), either);
   EXPECT_LT(-(r.camera.R_CW.transpose() * r.camera.T_CW).z(), 0.0);
+  // 1e-6 px: exact correspondences, the converged answer.
   EXPECT_LT(r.errors.distorted_px.max, 1e-6);
   CalibrationOptions below;
   below.camera_side = -1;
@@ -400,6 +413,7 @@ TEST(CalibrationErrors, FollowWillsonsDefinitions) {
   }
   points[1].pixel += Eigen::Vector2d(3.0, 4.0);  // a 5 px error on one point
   const CalibrationErrors e = ComputeCalibrationErrors(camera, points);
+  // 1e-9 px: the error statistics of exact projections plus a (3, 4) px offset; projection round-off only.
   EXPECT_NEAR(e.distorted_px.max, 5.0, 1e-9);
   EXPECT_NEAR(e.distorted_px.mean, 5.0 / 3.0, 1e-9);
   EXPECT_NEAR(e.distorted_px.stddev, std::sqrt((25.0 - 25.0 / 3.0) / 2.0), 1e-9);  // N − 1
@@ -421,6 +435,7 @@ TEST(CalibrationErrors, DistortionSeparatesTheTwoImagePlaneMeasures) {
   const Eigen::Vector3d p(0.1, 0.06, 0.0);
   Correspondence c{p, *camera.Project(p) + Eigen::Vector2d(1.0, 0.0)};
   const CalibrationErrors e = ComputeCalibrationErrors(camera, std::vector<Correspondence>{c});
+  // 1e-9 px: projection round-off only.
   EXPECT_NEAR(e.distorted_px.mean, 1.0, 1e-9);
   EXPECT_GT(e.undistorted_px.mean, 1.02);
   EXPECT_EQ(e.distorted_px.stddev, 0.0);  // one point: Willson's convention

@@ -300,6 +300,8 @@ TEST(Chessboard, DetectsADrawnBoardAndCalibratesIt) {
   initial.cy_px = truth.cy_px;
   const CalibrationResult r = CalibrateCoplanarTsai(d.correspondences, initial);  // camera_side +1: z to the camera
   EXPECT_LT(r.errors.distorted_px.max, kCornerMaxPx);
+  // Detected (not exact) dot centres: f within 0.2 % with the true C; freeing C in the full mode trades f against C
+  // (3 %, 10 px) on one view.
   EXPECT_NEAR(r.camera.f_m, truth.f_m, 0.002 * truth.f_m);
   // The full optimisation also frees C, which one view pins down only to a
   // few pixels (correlated with f: measured 4 px and 1 %).

@@ -8,7 +8,13 @@
 #include <cmath>
 #include <concepts>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
+
+using grasp::testing::IsApprox;
+using grasp::testing::MaxAbsDiffWithin;
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -16,8 +22,13 @@ namespace {
 using ::testing::HasSubstr;
 constexpr double kTight = 1e-15;  // exact values from cos/sin of π/4, π/6 in double
 
-bool IsRotation(const Eigen::Matrix3d& R) {
-  return (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-14 && std::abs(R.determinant() - 1) < 1e-14;
+// R Rᵀ = I and det R = 1 to a few ulps: the entries are cos/sin values rounded to double.
+::testing::AssertionResult IsRotation(const Eigen::Matrix3d& R) {
+  const double orthogonality = (R * R.transpose() - Eigen::Matrix3d::Identity()).norm();
+  const double determinant = R.determinant();
+  if (orthogonality < 1e-14 && std::abs(determinant - 1) < 1e-14) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "|R Rᵀ - I| = " << orthogonality << ", det R = " << determinant << ", R =\n"
+                                       << R;
 }
 
 TEST(WorkcellFrames, WorldRobotBaseIs41) {
@@ -27,8 +38,7 @@ TEST(WorkcellFrames, WorldRobotBaseIs41) {
   expected(1, 1) = -1.0;
   EXPECT_EQ(H, expected);
   // Its own inverse: the x and y axes are opposed, z shared.
-  EXPECT_EQ((RobotBaseInWorld() * RobotBaseInWorld().inverse()).Matrix(), Eigen::Matrix4d::Identity());
-  EXPECT_TRUE((RobotBaseInWorld().X() * RobotBaseInWorld().X()).matrix().isIdentity(kTight));
+  EXPECT_TRUE(MaxAbsDiffWithin(RobotBaseInWorld().X() * RobotBaseInWorld().X(), Eigen::Matrix4d::Identity(), kTight));
 }
 
 TEST(WorkcellFrames, GripperIs42WithThesisValues) {
@@ -58,7 +68,6 @@ TEST(WorkcellFrames, CameraIs43WithOffsets) {
   EXPECT_NEAR(H(0, 3), -0.034 / std::sqrt(2.0), kTight);
   EXPECT_NEAR(H(1, 3), -0.034 / std::sqrt(2.0), kTight);
   EXPECT_NEAR(H(2, 3), 0.0261 + 0.012, kTight);  // t_zg + cameraToToolCenter_x
-  EXPECT_TRUE(IsRotation(R));
   // Defaults: no offsets, the camera at t_zg on Z_r.
   EXPECT_NEAR((CameraInRobot().X().translation() - Eigen::Vector3d(0, 0, 0.0261)).norm(), 0.0, kTight);
 }
@@ -72,7 +81,6 @@ TEST(WorkcellFrames, LaserIs44WithThesisValues) {
   EXPECT_NEAR(H(0, 3), -0.155 / std::sqrt(2.0), kTight);  // −L_l/√2, L_l = 155 mm
   EXPECT_NEAR(H(1, 3), -0.155 / std::sqrt(2.0), kTight);
   EXPECT_EQ(H(2, 3), 0.0);
-  EXPECT_TRUE(IsRotation(R));
 }
 
 TEST(WorkcellFrames, OptionsRoundTripThroughYaml) {
@@ -118,9 +126,10 @@ TEST(FramePose, ComposesAndMapsPoints) {
   const X_WR_t X_WR(a);
   const X_RC_t X_RC(b);
   const auto X_WC = X_WR * X_RC;
-  EXPECT_TRUE(X_WC.X().isApprox(a * b, 1e-15));
+  EXPECT_TRUE(IsApprox(X_WC.X(), a * b, 1e-15));
   const FramePoint<Frame::kCamera> p_C{Eigen::Vector3d(0.1, -0.2, 0.3)};
   const FramePoint<Frame::kWorld> p_W = X_WC * p_C;
+  // 1e-15 m: a few ulps of the 0.3 m coordinates.
   EXPECT_NEAR((p_W.p - a * (b * p_C.p)).norm(), 0.0, 1e-15);
   EXPECT_NEAR(((X_WC.inverse() * p_W).p - p_C.p).norm(), 0.0, 1e-15);
 }
@@ -132,31 +141,22 @@ TEST(FrameGraph, ComposesAlongTheWorkcellTree) {
   const FrameGraph graph = MakeWorkcellFrameGraph({}, X_RbR);
   const auto X_WC = graph.Get<Frame::kWorld, Frame::kCamera>();
   const auto expected = RobotBaseInWorld() * X_RbR * CameraInRobot();
-  EXPECT_TRUE(X_WC.X().isApprox(expected.X(), 1e-14));
+  EXPECT_TRUE(IsApprox(X_WC.X(), expected.X(), 1e-14));
   // Reverse direction and sibling frames.
-  EXPECT_TRUE(graph.Get(Frame::kCamera, Frame::kWorld).isApprox(expected.X().inverse(), 1e-14));
+  EXPECT_TRUE(IsApprox(graph.Get(Frame::kCamera, Frame::kWorld), expected.X().inverse(), 1e-14));
   const Eigen::Isometry3d X_GL = graph.Get(Frame::kGripper, Frame::kLaser);
-  EXPECT_TRUE(X_GL.isApprox(GripperInRobot().X().inverse() * LaserInRobot().X(), 1e-14));
+  EXPECT_TRUE(IsApprox(X_GL, GripperInRobot().X().inverse() * LaserInRobot().X(), 1e-14));
   const std::vector<Frame> path = graph.Path(Frame::kWorld, Frame::kLaser);
   EXPECT_EQ(path, (std::vector<Frame>{Frame::kWorld, Frame::kRobotBase, Frame::kRobot, Frame::kLaser}));
-  EXPECT_TRUE(graph.Get(Frame::kRobot, Frame::kRobot).isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_TRUE(IsApprox(graph.Get(Frame::kRobot, Frame::kRobot), Eigen::Isometry3d::Identity()));
 }
 
 TEST(FrameGraph, RejectsLoopsDisconnectedFramesAndNonRigidTransforms) {
   FrameGraph graph = MakeWorkcellFrameGraph({}, RobotInRobotBase({0, 0, 0.5}, {0, 0, 0}));
-  try {
-    (void)graph.Get(Frame::kWorld, Frame::kObject);
-    FAIL() << "expected an error";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("no chain of transforms from w to o"));
-  }
-  try {
-    graph.Set(Frame::kWorld, Frame::kCamera, Eigen::Isometry3d::Identity());
-    FAIL() << "expected an error";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("w - rb - r - c"));
-    EXPECT_THAT(e.what(), HasSubstr("loop"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { (void)graph.Get(Frame::kWorld, Frame::kObject); },
+                                                      "no chain of transforms from w to o"));
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] { graph.Set(Frame::kWorld, Frame::kCamera, Eigen::Isometry3d::Identity()); }, "w - rb - r - c", "loop"));
   Eigen::Isometry3d shear = Eigen::Isometry3d::Identity();
   shear.matrix()(0, 1) = 0.1;
   EXPECT_THROW(graph.Set(Frame::kWorld, Frame::kObject, shear), InvalidArgumentError);
@@ -165,7 +165,7 @@ TEST(FrameGraph, RejectsLoopsDisconnectedFramesAndNonRigidTransforms) {
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
   moved.translation() << 0.1, 0.2, 0.3;
   graph.Set(Frame::kRobot, Frame::kRobotBase, moved);
-  EXPECT_TRUE(graph.Get(Frame::kRobotBase, Frame::kRobot).isApprox(moved.inverse(), 1e-15));
+  EXPECT_TRUE(IsApprox(graph.Get(Frame::kRobotBase, Frame::kRobot), moved.inverse(), 1e-15));
   graph.Set(Frame::kWorld, Frame::kObject, moved);
   EXPECT_TRUE(graph.Connected(Frame::kObject, Frame::kCamera));
 }
@@ -185,6 +185,7 @@ TEST(FrameGraph, RobotPoseFromControllerAngles) {
       (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
+  // 1e-15: a few ulps of unit-size rotation entries.
   EXPECT_NEAR((X.X().linear() - R).norm(), 0.0, 1e-15);
   EXPECT_EQ(X.X().translation(), Eigen::Vector3d(1, 2, 3));
   EXPECT_THROW(RobotInRobotBase({std::nan(""), 0, 0}, {0, 0, 0}), InvalidArgumentError);

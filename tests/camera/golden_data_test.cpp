@@ -73,6 +73,8 @@ TEST(GoldenCameraData, PointsFileAndSensor) {
     const auto stored = LoadCorrespondenceFile(kDataDir / "tsai_points_mm.txt", 1e-3);
     ASSERT_EQ(stored.size(), points.size());
     for (std::size_t i = 0; i < points.size(); ++i) {
+      // Grid positions are exact mm values (1e-15 m: ulps of 0.2 m after the mm → m scaling); pixels are libm
+      // results whose last digits may differ elsewhere: 1e-9 px, far below the 0.1 px noise they carry.
       EXPECT_NEAR((stored[i].p_W - points[i].p_W).norm(), 0.0, 1e-15);
       EXPECT_NEAR((stored[i].pixel - points[i].pixel).norm(), 0.0, 1e-9);
     }

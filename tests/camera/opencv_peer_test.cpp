@@ -97,6 +97,8 @@ TEST(OpenCvPeer, SyntheticPlanarDataReprojectsAsWellAsCalibrateCamera) {
   }
   std::printf("[ synthetic ] mean RMS over %d seeds: Tsai full %.5f px, OpenCV k1 %.5f px, OpenCV 5-coeff %.5f px\n",
               kSeeds, ours_sum / kSeeds, k1_sum / kSeeds, five_sum / kSeeds);
+  // 2e-4 px: the same one-coefficient radial model fitted to the same points reaches the same minimum; the
+  // bound allows only for the two solvers' different stopping rules.
   EXPECT_NEAR(ours_sum / kSeeds, k1_sum / kSeeds, 2e-4);
 }
 
@@ -156,6 +158,7 @@ TEST(OpenCvPeer, SampleChessboardsAgainstLeftIntrinsics) {
   // 1. Our corners through OpenCV reproduce OpenCV's shipped result (same
   //    detector, same flags): the inputs are the same as the peer's.
   const OpenCvResult cv13 = CalibrateWithOpenCv(views.object, views.image, size, flags_ref);
+  // Same corners, same flags: f within 0.5 % and RMS within 0.02 px allow for OpenCV versions' solver differences.
   EXPECT_NEAR(cv13.K.at<double>(0, 0), fx_ref, 0.005 * fx_ref);
   EXPECT_NEAR(cv13.rms_px, rms_ref, 0.02);
 

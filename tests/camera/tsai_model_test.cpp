@@ -8,10 +8,15 @@
 #include <limits>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/camera/tsai_camera.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "synthetic.hpp"
+
+using grasp::testing::MaxAbsDiffWithin;
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -45,6 +50,7 @@ TEST(RadialCubic, ContinuousAtTheSeriesBoundary) {
     double below = 0.0, above = 0.0;
     internal::SolveRadialCubic(sign * (1e-4 - 1e-15), &below);
     internal::SolveRadialCubic(sign * (1e-4 + 1e-15), &above);
+    // continuity across the switch of formula: the inputs differ by 2e-15, the roots by about as much.
     EXPECT_NEAR(below, above, 1e-14) << "sign " << sign;
   }
 }
@@ -65,6 +71,7 @@ TEST(RadialCubic, AutoDiffDerivativeMatchesImplicitDerivative) {
     internal::SolveRadialCubic(cj, &u);
     const double uv = u.value();
     const double expected = -uv * uv * uv / (3.0 * c * uv * uv + 1.0);
+    // relative 1e-10: the implicit-function derivative is evaluated at a root found to ~1e-12.
     EXPECT_NEAR(u.derivatives()(0), expected, 1e-10 * std::max(1.0, std::abs(expected))) << "c = " << c;
   }
 }
@@ -77,6 +84,7 @@ TEST(TsaiEquations, SensorToPixelFollows415To417) {
   sensor.nfx = 512;
   sensor.dx_m = 8.4e-6;
   sensor.dy_m = 9.8e-6;
+  // 1e-18 m: an ulp of 12.6e-6 m is 1.7e-21; 1e-18 allows the product's rounding.
   EXPECT_NEAR(sensor.EffectiveDxM(), 12.6e-6, 1e-18);
   const double sx = 1.02, cx = 256.0, cy = 240.0;
   const Eigen::Vector2d p_d(1.26e-3, -0.98e-3);
@@ -116,6 +124,7 @@ TEST(TsaiEquations, Equation421IsTsaisRotation) {
   const Eigen::Matrix3d R = RotationFromTsaiAngles(theta, phi, psi);
   const double ct = std::cos(theta), st = std::sin(theta), cp = std::cos(phi), sp = std::sin(phi), cs = std::cos(psi),
                ss = std::sin(psi);
+  // 1e-15: a few ulps of the unit-size products of cosines and sines.
   EXPECT_NEAR(R(0, 0), cs * ct, 1e-15);
   EXPECT_NEAR(R(0, 1), ss * ct, 1e-15);
   EXPECT_NEAR(R(0, 2), -st, 1e-15);
@@ -134,12 +143,15 @@ TEST(TsaiEquations, RpyRoundTrip) {
     const Eigen::Vector3d rpy(rng.Uniform(-3.0, 3.0), rng.Uniform(-1.5, 1.5), rng.Uniform(-3.0, 3.0));
     const Eigen::Matrix3d R = RotationFromRpy(rpy.x(), rpy.y(), rpy.z());
     const Eigen::Vector3d back = RpyFromRotation(R);
+    // atan2/asin round trip: 1e-12 on R; the angles to 1e-9, as asin loses accuracy near pitch ±π/2 (draws up to 1.5
+    // rad).
     EXPECT_NEAR((RotationFromRpy(back.x(), back.y(), back.z()) - R).norm(), 0.0, 1e-12);
     EXPECT_NEAR((back - rpy).norm(), 0.0, 1e-9);
   }
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                              Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitY()).toRotationMatrix() *
                              Eigen::AngleAxisd(0.9, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  // 1e-15: a few ulps of unit-size rotation entries.
   EXPECT_NEAR((RotationFromRpy(0.9, -0.2, 0.4) - Rz).norm(), 0.0, 1e-15);
 }
 
@@ -155,6 +167,7 @@ TEST(TsaiCamera, DistortUndistortRoundTrip) {
       const Eigen::Vector2d undistorted = camera.UndistortPixel(pixel);
       const auto back = camera.DistortPixel(undistorted);
       ASSERT_TRUE(back.has_value()) << "kappa " << kappa;
+      // 1e-9 px: the distortion is inverted iteratively (a cubic); a few hundred ulps of ~300 px coordinates.
       EXPECT_NEAR((*back - pixel).norm(), 0.0, 1e-9) << "kappa " << kappa;
     }
   }
@@ -179,6 +192,7 @@ TEST(TsaiCamera, ProjectThenBackProject) {
     EXPECT_GT(d.dot(ray.direction_W), 0.0);
     const auto hit = camera.IntersectPixelRayWithPlaneZ(*pixel, p_W.z());
     ASSERT_TRUE(hit.has_value());
+    // 1e-11 m: the plane intersection divides by the ray's z component, amplifying the chain's rounding.
     EXPECT_LT((*hit - p_W).norm(), 1e-11);
   }
   EXPECT_GT(projected, 1500);
@@ -220,11 +234,16 @@ TEST(TsaiCamera, ProjectManyMatchesProject) {
 
 TEST(TsaiCamera, PoseAccessorsAreInverse) {
   const TsaiCamera camera = testing::StandardView(testing::TruthCamera());
-  EXPECT_NEAR((camera.X_WC() * camera.X_CW()).matrix().isIdentity(1e-12), true, 0);
+  // X_CW is (4-5)'s [R | T] and X_WC takes camera coordinates back to the world; 1e-15 m is a few ulps of
+  // the 0.5 m camera distance.
+  const Eigen::Vector3d p_W(0.03, -0.02, 0.01);
+  EXPECT_TRUE(MaxAbsDiffWithin(camera.X_CW() * p_W, camera.WorldToCamera(p_W), 1e-15));
+  EXPECT_TRUE(MaxAbsDiffWithin(camera.X_WC() * camera.WorldToCamera(p_W), p_W, 1e-15));
   // X_WC's translation is the optical centre: the origin of every ray.
   EXPECT_NEAR((camera.X_WC().translation() - camera.PixelRay({10.0, 20.0}).origin_W).norm(), 0.0, 1e-15);
   TsaiCamera copy = camera;
   copy.SetPoseInWorld(camera.X_WC());
+  // 1e-15: ulps of the unit-size rotation and of the 0.5 m translation after one inversion.
   EXPECT_NEAR((copy.R_CW - camera.R_CW).norm(), 0.0, 1e-15);
   EXPECT_NEAR((copy.T_CW - camera.T_CW).norm(), 0.0, 1e-15);
 }
@@ -233,12 +252,7 @@ TEST(TsaiCamera, ValidationNamesTheField) {
   TsaiCamera camera = testing::TruthCamera();
   EXPECT_NO_THROW(ValidateTsaiCamera(camera));
   camera.f_m = -1.0;
-  try {
-    ValidateTsaiCamera(camera);
-    FAIL() << "expected an error";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("camera.f_m"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { ValidateTsaiCamera(camera); }, "camera.f_m"));
   camera = testing::TruthCamera();
   camera.R_CW(0, 0) = 1.1;
   EXPECT_THROW(ValidateTsaiCamera(camera), InvalidArgumentError);
@@ -260,6 +274,7 @@ TEST(Sensor, Dragonfly2PresetMatchesSection31) {
   const TsaiCamera nominal = NominalCamera(s, kEyeInHandLensMinFocalLengthM);
   EXPECT_DOUBLE_EQ(nominal.cx_px, 323.5);
   EXPECT_DOUBLE_EQ(nominal.cy_px, 243.5);
+  // 1e-9 px: a few ulps of the 473 px quotient.
   EXPECT_NEAR(nominal.FocalLengthYPx(), 3.5e-3 / 7.4e-6, 1e-9);
   EXPECT_DOUBLE_EQ(kPoseCameraLensFocalLengthM, 0.025);
   EXPECT_DOUBLE_EQ(kEyeInHandLensMaxFocalLengthM, 0.008);

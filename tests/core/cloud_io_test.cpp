@@ -7,9 +7,12 @@
 #include <limits>
 #include <string>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "test_util.hpp"
+
+using grasp::testing::ThrownMessage;
 
 namespace grasp {
 namespace {
@@ -20,7 +23,6 @@ using test::WriteBytes;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using ::testing::ThrowsMessage;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -52,8 +54,8 @@ double MaxDifference(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
 
 // Reading `path` throws FileError whose message starts with the path and contains `expected`.
 void ExpectReadError(const std::filesystem::path& path, const std::string& expected) {
-  EXPECT_THAT([&] { ReadPointCloud(path); },
-              ThrowsMessage<FileError>(AllOf(StartsWith(path.string()), HasSubstr(expected))))
+  EXPECT_THAT(ThrownMessage<FileError>([&] { ReadPointCloud(path); }),
+              AllOf(StartsWith(path.string()), HasSubstr(expected)))
       << "file: " << path;
 }
 
@@ -196,10 +198,10 @@ TEST(WritePointCloud, RejectsBadClouds) {
   EXPECT_THROW(WritePointCloud(dir / "huge.ply", huge, {.binary = true, .single_precision = true}),
                InvalidArgumentError);
 
-  EXPECT_THAT([&] { WritePointCloud(dir / "no_such_dir" / "c.ply", fine); },
-              ThrowsMessage<FileError>(StartsWith((dir / "no_such_dir" / "c.ply").string())));
-  EXPECT_THAT([&] { WritePointCloud(dir / "c.txt", fine); },
-              ThrowsMessage<FileError>(AllOf(StartsWith((dir / "c.txt").string()), HasSubstr(".ply, .pcd or .xyz"))));
+  EXPECT_THAT(ThrownMessage<FileError>([&] { WritePointCloud(dir / "no_such_dir" / "c.ply", fine); }),
+              StartsWith((dir / "no_such_dir" / "c.ply").string()));
+  EXPECT_THAT(ThrownMessage<FileError>([&] { WritePointCloud(dir / "c.txt", fine); }),
+              AllOf(StartsWith((dir / "c.txt").string()), HasSubstr(".ply, .pcd or .xyz")));
 }
 
 // ------------------------------------------------------------ PLY written by hand

@@ -10,8 +10,12 @@
 #include <fstream>
 #include <string>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "test_util.hpp"
+
+using grasp::testing::ThrownMessage;
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -28,16 +32,6 @@ std::size_t FilesIn(const fs::path& dir) {
   return n;
 }
 
-template <typename E, typename F>
-void ExpectThrowsWith(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one containing: " << text;
-  } catch (const E& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
-}
-
 TEST(ReadFileBytes, ReadsTheWholeFileAcrossChunks) {
   const auto dir = ScratchDir();
   std::string bytes(3 * (1 << 20) + 17, 'a');  // more than the 64 KiB head and several 1 MiB chunks
@@ -50,19 +44,22 @@ TEST(ReadFileBytes, RefusesALargeFileBeforeReadingIt) {
   const auto dir = ScratchDir();
   std::ofstream(dir / "sparse.ply").close();
   fs::resize_file(dir / "sparse.ply", std::uintmax_t{2} << 30);  // 2 GiB, sparse: nothing is read
-  ExpectThrowsWith<FileError>([&] { ReadFileBytes(dir / "sparse.ply", "point-cloud"); }, "larger than the limit of 1 GiB");
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { ReadFileBytes(dir / "sparse.ply", "point-cloud"); },
+                                           "larger than the limit of 1 GiB"));
 }
 
 TEST(ReadFileBytes, StopsReadingADeviceAtTheLimit) {
   FileReadLimits limits;
   limits.max_bytes = 3 << 20;
-  ExpectThrowsWith<FileError>([&] { ReadFileBytes("/dev/zero", "points", limits); }, "/dev/zero: points file is larger");
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { ReadFileBytes("/dev/zero", "points", limits); },
+                                           "/dev/zero: points file is larger"));
 }
 
 TEST(ReadFileBytes, ATextFormatRefusesBinaryDataInItsHead) {
   FileReadLimits limits;
   limits.text = true;
-  ExpectThrowsWith<FileError>([&] { ReadFileBytes("/dev/zero", "points", limits); }, "binary data (a NUL byte at offset 0)");
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { ReadFileBytes("/dev/zero", "points", limits); },
+                                           "binary data (a NUL byte at offset 0)"));
 }
 
 TEST(ReadFileBytes, TheHeadCheckSeesTheFirstBytesAndCanRefuse) {
@@ -74,7 +71,7 @@ TEST(ReadFileBytes, TheHeadCheckSeesTheFirstBytesAndCanRefuse) {
     seen = head.size();
     if (head.substr(0, 3) != "ply") throw FileError("refused");
   };
-  ExpectThrowsWith<FileError>([&] { ReadFileBytes(dir / "a.ply", "mesh", limits); }, "refused");
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { ReadFileBytes(dir / "a.ply", "mesh", limits); }, "refused"));
   EXPECT_EQ(seen, 64u * 1024u);
   WriteBytes(dir / "b.ply", "ply\n");  // shorter than the head: checked once at the end
   EXPECT_EQ(ReadFileBytes(dir / "b.ply", "mesh", limits), "ply\n");
@@ -83,10 +80,12 @@ TEST(ReadFileBytes, TheHeadCheckSeesTheFirstBytesAndCanRefuse) {
 
 TEST(ReadFileBytes, MissingEmptyAndDirectoryAreOneLineErrorsNamingThePath) {
   const auto dir = ScratchDir();
-  ExpectThrowsWith<FileError>([&] { ReadFileBytes(dir / "missing.xyz", "point-cloud"); }, "missing.xyz: cannot open");
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { ReadFileBytes(dir / "missing.xyz", "point-cloud"); },
+                                           "missing.xyz: cannot open"));
   WriteBytes(dir / "empty.xyz", "");
-  ExpectThrowsWith<FileError>([&] { ReadFileBytes(dir / "empty.xyz", "point-cloud"); }, "empty (0 bytes)");
-  ExpectThrowsWith<FileError>([&] { ReadFileBytes(dir, "options"); }, "it is a directory");
+  EXPECT_TRUE(
+      ThrowsWithMessage<FileError>([&] { ReadFileBytes(dir / "empty.xyz", "point-cloud"); }, "empty (0 bytes)"));
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { ReadFileBytes(dir, "options"); }, "it is a directory"));
 }
 
 TEST(WriteFileAtomically, ReplacesTheFileAndLeavesNoTemporary) {
@@ -98,14 +97,16 @@ TEST(WriteFileAtomically, ReplacesTheFileAndLeavesNoTemporary) {
 }
 
 TEST(WriteFileAtomically, AFullDiskIsAnError) {
-  ExpectThrowsWith<FileError>([] { WriteFileAtomically("/dev/full", "data", "test"); }, "/dev/full: writing");
+  EXPECT_TRUE(
+      ThrowsWithMessage<FileError>([] { WriteFileAtomically("/dev/full", "data", "test"); }, "/dev/full: writing"));
   WriteFileAtomically("/dev/null", "data", "test");  // a device that accepts is written in place
 }
 
 TEST(WriteFileAtomically, AMissingFolderOrADirectoryTargetIsAnError) {
   const auto dir = ScratchDir();
-  ExpectThrowsWith<FileError>([&] { WriteFileAtomically(dir / "no" / "x.txt", "data", "test"); }, "does not exist");
-  ExpectThrowsWith<FileError>([&] { WriteFileAtomically(dir, "data", "test"); }, "is a directory");
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { WriteFileAtomically(dir / "no" / "x.txt", "data", "test"); },
+                                           "does not exist"));
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { WriteFileAtomically(dir, "data", "test"); }, "is a directory"));
   EXPECT_EQ(FilesIn(dir), 0u);
 }
 
@@ -115,8 +116,9 @@ TEST(OutputFiles, RefusesAnOutputThatIsAnInputUnderAnotherName) {
   fs::create_symlink(dir / "in.ply", dir / "link.ply");
   OutputFiles outputs;
   outputs.AddInput(dir / "in.ply");
-  ExpectThrowsWith<InvalidArgumentError>([&] { outputs.Add(dir / "." / "in.ply", "--output"); }, "is an input");
-  ExpectThrowsWith<InvalidArgumentError>([&] { outputs.Add(dir / "link.ply", "--mesh"); }, "--mesh");
+  EXPECT_TRUE(
+      ThrowsWithMessage<InvalidArgumentError>([&] { outputs.Add(dir / "." / "in.ply", "--output"); }, "is an input"));
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { outputs.Add(dir / "link.ply", "--mesh"); }, "--mesh"));
   EXPECT_EQ(ReadBytes(dir / "in.ply"), "ply\n");
 }
 
@@ -124,8 +126,8 @@ TEST(OutputFiles, RefusesTwoOutputsInOneFile) {
   const auto dir = ScratchDir();
   OutputFiles outputs;
   outputs.Add(dir / "a.json", "--output");
-  ExpectThrowsWith<InvalidArgumentError>([&] { outputs.Add(dir / "sub" / ".." / "a.json", "--mesh"); },
-                                         "is also given as --output");
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { outputs.Add(dir / "sub" / ".." / "a.json", "--mesh"); },
+                                                      "is also given as --output"));
 }
 
 TEST(OutputFiles, WithoutCommitNoOutputAppearsAndOldFilesStay) {
@@ -162,7 +164,7 @@ TEST(OutputFiles, CommitFailsWhenAnOutputWasNeverWritten) {
   const auto dir = ScratchDir();
   OutputFiles outputs;
   outputs.Add(dir / "a.txt", "--a");
-  ExpectThrowsWith<FileError>([&] { outputs.Commit(); }, "--a");
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { outputs.Commit(); }, "--a"));
   EXPECT_EQ(FilesIn(dir), 0u);
 }
 
@@ -187,26 +189,21 @@ TEST(AtomicOutputStream, AnAbandonedStreamLeavesTheOldFile) {
 TEST(AtomicOutputStream, RefusesAnInputAndReportsAFullDisk) {
   const auto dir = ScratchDir();
   WriteBytes(dir / "config.yaml", "x: 1\n");
-  ExpectThrowsWith<InvalidArgumentError>(
-      [&] { AtomicOutputStream out(dir / "config.yaml", "--output", {dir / "config.yaml"}); }, "is an input");
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] { AtomicOutputStream out(dir / "config.yaml", "--output", {dir / "config.yaml"}); }, "is an input"));
   AtomicOutputStream full("/dev/full", "--output");
   full.stream() << std::string(1 << 16, 'x');
-  ExpectThrowsWith<FileError>([&] { full.Commit(); }, "--output /dev/full: write failed");
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { full.Commit(); }, "--output /dev/full: write failed"));
 }
 
 TEST(RethrowWithContext, KeepsTheClassAndPrefixesOnce) {
-  try {
-    WithErrorContext("cloud.ply", [] { throw DegenerateInputError("all 5 points lie on one line"); });
-    FAIL();
-  } catch (const DegenerateInputError& e) {
-    EXPECT_STREQ(e.what(), "cloud.ply: all 5 points lie on one line");
-  }
-  try {
-    WithErrorContext("cloud.ply", [] { throw FileError("cloud.ply: cannot open"); });
-    FAIL();
-  } catch (const FileError& e) {
-    EXPECT_STREQ(e.what(), "cloud.ply: cannot open");  // already names it
-  }
+  EXPECT_EQ(ThrownMessage<DegenerateInputError>([] {
+              WithErrorContext("cloud.ply", [] { throw DegenerateInputError("all 5 points lie on one line"); });
+            }),
+            "cloud.ply: all 5 points lie on one line");
+  EXPECT_EQ(ThrownMessage<FileError>(
+                [] { WithErrorContext("cloud.ply", [] { throw FileError("cloud.ply: cannot open"); }); }),
+            "cloud.ply: cannot open");  // already names it
   EXPECT_EQ(WithErrorContext("x", [] { return 7; }), 7);
 }
 

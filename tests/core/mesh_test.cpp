@@ -8,10 +8,15 @@
 #include <regex>
 #include <string>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "test_util.hpp"
+
+using grasp::testing::IsApprox;
+using grasp::testing::ThrownMessage;
 
 namespace grasp {
 namespace {
@@ -22,7 +27,6 @@ using test::WriteBytes;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using ::testing::ThrowsMessage;
 
 // Sums over a few hundred triangles of products of values ~0.05 m: a few
 // hundred ulps of the result at most.
@@ -54,7 +58,7 @@ std::vector<Eigen::Matrix3d> Corners(const TriangleMesh& mesh) {
 void ExpectMeshReadError(const std::string& file_name, const std::string& content, const std::string& expected) {
   const auto path = ScratchDir() / file_name;
   WriteBytes(path, content);
-  EXPECT_THAT([&] { ReadMesh(path); }, ThrowsMessage<FileError>(AllOf(StartsWith(path.string()), HasSubstr(expected))))
+  EXPECT_THAT(ThrownMessage<FileError>([&] { ReadMesh(path); }), AllOf(StartsWith(path.string()), HasSubstr(expected)))
       << file_name;
 }
 
@@ -64,8 +68,8 @@ TEST(MeshGeometry, UnitCube) {
   const TriangleMesh cube = UnitCube();
   EXPECT_NEAR(SurfaceArea(cube), 6.0, 6.0 * kRelativeTolerance);
   EXPECT_NEAR(SignedVolume(cube), 1.0, kRelativeTolerance);
-  EXPECT_TRUE(SolidCentroid(cube).isApprox(Eigen::Vector3d(0.5, 0.5, 0.5), kRelativeTolerance));
-  EXPECT_TRUE(SurfaceCentroid(cube).isApprox(Eigen::Vector3d(0.5, 0.5, 0.5), kRelativeTolerance));
+  EXPECT_TRUE(IsApprox(SolidCentroid(cube), Eigen::Vector3d(0.5, 0.5, 0.5), kRelativeTolerance));
+  EXPECT_TRUE(IsApprox(SurfaceCentroid(cube), Eigen::Vector3d(0.5, 0.5, 0.5), kRelativeTolerance));
   const Eigen::AlignedBox3d box = BoundingBox(cube);
   EXPECT_EQ(box.min(), Eigen::Vector3d::Zero());
   EXPECT_EQ(box.max(), Eigen::Vector3d::Ones());
@@ -80,7 +84,7 @@ TEST(MeshGeometry, InsideOutMeshHasNegativeVolume) {
   for (auto& t : cube.triangles) std::swap(t[1], t[2]);
   EXPECT_NEAR(SignedVolume(cube), -1.0, kRelativeTolerance);
   // The centroid does not depend on the orientation.
-  EXPECT_TRUE(SolidCentroid(cube).isApprox(Eigen::Vector3d(0.5, 0.5, 0.5), kRelativeTolerance));
+  EXPECT_TRUE(IsApprox(SolidCentroid(cube), Eigen::Vector3d(0.5, 0.5, 0.5), kRelativeTolerance));
   EXPECT_TRUE(AnalyzeEdges(cube).closed_and_oriented());  // consistently (inward) oriented
 }
 
@@ -138,27 +142,25 @@ TEST(ClosedSolid, DropsTrianglesWithARepeatedVertex) {
 TEST(ClosedSolid, RefusesOpenMixedFinnedAndFlatMeshesNamingTheFileAndTheEdges) {
   TriangleMesh open_box = UnitCube();
   open_box.triangles.resize(10);  // the x = 1 side missing
-  EXPECT_THAT([&] { RequireClosedSolid(open_box, "open_box.obj"); },
-              ThrowsMessage<DegenerateInputError>(
-                  AllOf(StartsWith("open_box.obj: not a closed"), HasSubstr("4 of 17 edges are bad (4 on the boundary"))));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { RequireClosedSolid(open_box, "open_box.obj"); }),
+              AllOf(StartsWith("open_box.obj: not a closed"), HasSubstr("4 of 17 edges are bad (4 on the boundary")));
 
   TriangleMesh two = UnitCube();
   two.triangles.resize(2);
-  EXPECT_THAT([&] { RequireClosedSolid(two, "two.obj"); },
-              ThrowsMessage<DegenerateInputError>(StartsWith("two.obj: 2 triangles; a closed surface needs at least 4")));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { RequireClosedSolid(two, "two.obj"); }),
+              StartsWith("two.obj: 2 triangles; a closed surface needs at least 4"));
 
   TriangleMesh mixed = UnitCube();
   std::swap(mixed.triangles[0][1], mixed.triangles[0][2]);
-  EXPECT_THAT([&] { RequireClosedSolid(mixed, "mixed.ply"); },
-              ThrowsMessage<DegenerateInputError>(AllOf(StartsWith("mixed.ply: triangles are not consistently oriented"),
-                                                        HasSubstr("3 of 18 edges"))));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { RequireClosedSolid(mixed, "mixed.ply"); }),
+              AllOf(StartsWith("mixed.ply: triangles are not consistently oriented"), HasSubstr("3 of 18 edges")));
 
   TriangleMesh fin = UnitCube();
   fin.vertices.conservativeResize(3, 9);
   fin.vertices.col(8) << 0.5, 0.5, 2.0;
   fin.triangles.push_back({4, 5, 8});
-  EXPECT_THAT([&] { RequireClosedSolid(fin, "fin.obj"); },
-              ThrowsMessage<DegenerateInputError>(HasSubstr("1 used by three or more")));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { RequireClosedSolid(fin, "fin.obj"); }),
+              HasSubstr("1 used by three or more"));
 
   // A tetrahedron with its four corners in one plane: closed and oriented, no volume.
   TriangleMesh flat;
@@ -166,8 +168,8 @@ TEST(ClosedSolid, RefusesOpenMixedFinnedAndFlatMeshesNamingTheFileAndTheEdges) {
   flat.vertices << 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0;
   flat.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   ASSERT_TRUE(AnalyzeEdges(flat).closed_and_oriented());
-  EXPECT_THAT([&] { RequireClosedSolid(flat, "flat.stl"); },
-              ThrowsMessage<DegenerateInputError>(StartsWith("flat.stl: encloses no volume")));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { RequireClosedSolid(flat, "flat.stl"); }),
+              StartsWith("flat.stl: encloses no volume"));
 }
 
 TEST(MeshGeometry, TransformKeepsVolumeAndMovesCentroid) {
@@ -178,7 +180,7 @@ TEST(MeshGeometry, TransformKeepsVolumeAndMovesCentroid) {
   const TriangleMesh moved = TransformMesh(X_AB, cube);
   EXPECT_NEAR(SignedVolume(moved), 1.0, kRelativeTolerance);
   EXPECT_NEAR(SurfaceArea(moved), 6.0, 6.0 * kRelativeTolerance);
-  EXPECT_TRUE(SolidCentroid(moved).isApprox(X_AB * Eigen::Vector3d(0.5, 0.5, 0.5), kRelativeTolerance));
+  EXPECT_TRUE(IsApprox(SolidCentroid(moved), X_AB * Eigen::Vector3d(0.5, 0.5, 0.5), kRelativeTolerance));
   EXPECT_EQ(moved.triangles, cube.triangles);
 }
 
@@ -201,15 +203,15 @@ TEST(MeshGeometry, DegenerateMeshesThrow) {
 TEST(ClosestPointOnTriangle, EveryVoronoiRegion) {
   const Eigen::Vector3d a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
   const auto closest = [&](double x, double y, double z) { return ClosestPointOnTriangle({x, y, z}, a, b, c); };
-  EXPECT_TRUE(closest(0.5, 0.5, 3).isApprox(Eigen::Vector3d(0.5, 0.5, 0)));  // interior: projection
+  EXPECT_TRUE(IsApprox(closest(0.5, 0.5, 3), Eigen::Vector3d(0.5, 0.5, 0)));  // interior: projection
   EXPECT_EQ(closest(-1, -1, 1), a);
   EXPECT_EQ(closest(3, -1, 0), b);
   EXPECT_EQ(closest(-1, 3, -2), c);
-  EXPECT_TRUE(closest(1, -5, 0).isApprox(Eigen::Vector3d(1, 0, 0)));  // edge ab
-  EXPECT_TRUE(closest(-5, 1, 0).isApprox(Eigen::Vector3d(0, 1, 0)));  // edge ac
-  EXPECT_TRUE(closest(2, 2, 0).isApprox(Eigen::Vector3d(1, 1, 0)));   // edge bc
+  EXPECT_TRUE(IsApprox(closest(1, -5, 0), Eigen::Vector3d(1, 0, 0)));  // edge ab
+  EXPECT_TRUE(IsApprox(closest(-5, 1, 0), Eigen::Vector3d(0, 1, 0)));  // edge ac
+  EXPECT_TRUE(IsApprox(closest(2, 2, 0), Eigen::Vector3d(1, 1, 0)));   // edge bc
   // Degenerate (collinear) triangle: the nearest point of the segment.
-  EXPECT_TRUE(ClosestPointOnTriangle({1, 1, 0}, a, b, Eigen::Vector3d(1, 0, 0)).isApprox(Eigen::Vector3d(1, 0, 0)));
+  EXPECT_TRUE(IsApprox(ClosestPointOnTriangle({1, 1, 0}, a, b, Eigen::Vector3d(1, 0, 0)), Eigen::Vector3d(1, 0, 0)));
 }
 
 TEST(ClosestPointOnTriangle, AgreesWithDenseSearch) {
@@ -236,6 +238,7 @@ TEST(ClosestPointOnTriangle, AgreesWithDenseSearch) {
 
 TEST(DistanceToMesh, UnitCube) {
   const TriangleMesh cube = UnitCube();
+  // 1e-15: a few ulps of the unit cube's distances.
   EXPECT_NEAR(DistanceToMesh(cube, {0.5, 0.5, 0.9}), 0.1, 1e-15);
   EXPECT_NEAR(DistanceToMesh(cube, {2, 0.5, 0.5}), 1.0, 1e-15);
   EXPECT_NEAR(DistanceToMesh(cube, {2, 2, 2}), std::sqrt(3.0), 1e-15);
@@ -294,9 +297,8 @@ TEST(WriteMesh, RejectsBadMeshes) {
   TriangleMesh bad = UnitCube();
   bad.triangles.push_back({0, 1, 8});
   EXPECT_THROW(WriteMesh(dir / "bad.ply", bad), InvalidArgumentError);
-  EXPECT_THAT(
-      [&] { WriteMesh(dir / "cube.3ds", UnitCube()); },
-      ThrowsMessage<FileError>(AllOf(StartsWith((dir / "cube.3ds").string()), HasSubstr(".obj, .stl or .ply"))));
+  EXPECT_THAT(ThrownMessage<FileError>([&] { WriteMesh(dir / "cube.3ds", UnitCube()); }),
+              AllOf(StartsWith((dir / "cube.3ds").string()), HasSubstr(".obj, .stl or .ply")));
 }
 
 // ------------------------------------------------------------ mesh files written by hand
@@ -388,7 +390,7 @@ TEST(ReadMeshErrors, Obj) {
   ExpectMeshReadError("no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces");
   ExpectMeshReadError("empty.obj", "", "empty");
   const auto missing = ScratchDir() / "missing.obj";
-  EXPECT_THAT([&] { ReadMesh(missing); }, ThrowsMessage<FileError>(StartsWith(missing.string())));
+  EXPECT_THAT(ThrownMessage<FileError>([&] { ReadMesh(missing); }), StartsWith(missing.string()));
   ExpectMeshReadError("mesh.off", "OFF\n", "unknown mesh file extension");
 }
 

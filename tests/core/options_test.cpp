@@ -6,7 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -41,13 +44,9 @@ TEST(Options, LoadsKnownKeysAndKeepsTheRest) {
 TEST(Options, RejectsUnknownKeyByName) {
   Demo d;
   auto groups = Describe(d);
-  try {
-    LoadOptionsYamlString("demo:\n  widht_m: 0.05\n", "cfg.yaml", groups);
-    FAIL() << "expected an error";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("cfg.yaml: demo.widht_m: unknown key"));
-    EXPECT_THAT(e.what(), HasSubstr("width_m"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] { LoadOptionsYamlString("demo:\n  widht_m: 0.05\n", "cfg.yaml", groups); },
+      "cfg.yaml: demo.widht_m: unknown key", "width_m"));
 }
 
 TEST(Options, RejectsUnknownGroup) {
@@ -59,13 +58,9 @@ TEST(Options, RejectsUnknownGroup) {
 TEST(Options, RejectsOutOfRangeByName) {
   Demo d;
   auto groups = Describe(d);
-  try {
-    LoadOptionsYamlString("demo:\n  width_m: 0.5\n", "cfg.yaml", groups);
-    FAIL() << "expected an error";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("demo.width_m = 0.5"));
-    EXPECT_THAT(e.what(), HasSubstr("[0, 0.2] m"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] { LoadOptionsYamlString("demo:\n  width_m: 0.5\n", "cfg.yaml", groups); }, "demo.width_m = 0.5",
+      "[0, 0.2] m"));
   EXPECT_THROW(LoadOptionsYamlString("demo:\n  count: 11\n", "cfg.yaml", groups), InvalidArgumentError);
 }
 
@@ -111,12 +106,7 @@ TEST(Options, ValidateNamesTheField) {
   Demo d;
   d.width_m = std::nan("");
   auto groups = Describe(d);
-  try {
-    ValidateOptions(groups);
-    FAIL();
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("demo.width_m"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { ValidateOptions(groups); }, "demo.width_m"));
 }
 
 }  // namespace
@@ -134,12 +124,9 @@ TEST(Options, ChoiceFieldLoadsSavesAndRejects) {
   LoadOptionsYamlString("paint:\n  colour: blue\n", "c", groups);
   EXPECT_EQ(colour, Colour::kBlue);
   EXPECT_THAT(SaveOptionsYamlString(groups), ::testing::HasSubstr("colour: blue"));
-  try {
-    LoadOptionsYamlString("paint:\n  colour: purple\n", "c", groups);
-    FAIL();
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("paint.colour = 'purple': expected one of: red, green, blue"));
-  }
+  EXPECT_TRUE(
+      ThrowsWithMessage<InvalidArgumentError>([&] { LoadOptionsYamlString("paint:\n  colour: purple\n", "c", groups); },
+                                              "paint.colour = 'purple': expected one of: red, green, blue"));
   EXPECT_EQ(colour, Colour::kBlue);
 }
 
@@ -157,7 +144,7 @@ TEST(Options, InfinitySavesAsYamlInfinity) {
   EXPECT_THAT(yaml, ::testing::HasSubstr("h_m: -.inf"));
   height = 0.0;
   LoadOptionsYamlString(yaml, "saved", groups);
-  EXPECT_TRUE(std::isinf(height) && height < 0);
+  EXPECT_EQ(height, -std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

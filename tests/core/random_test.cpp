@@ -41,6 +41,7 @@ TEST(Rng, NormalHasRequestedMoments) {
   const double var = sum_sq / n - mean * mean;
   // Standard error of the mean is 2/sqrt(n) ~ 0.0045; allow 5 of them.
   EXPECT_NEAR(mean, 1.5, 0.023);
+  // The sample variance's standard error is σ² sqrt(2/n) = 0.013; 0.06 is 4.7 of them.
   EXPECT_NEAR(var, 4.0, 0.06);
 }
 
@@ -50,6 +51,7 @@ TEST(Rng, UnitVectorIsUnitAndUnbiased) {
   const int n = 100000;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d v = rng.UnitVector();
+    // normalised in double: an ulp or two of 1; 1e-12 still catches any unnormalised draw.
     ASSERT_NEAR(v.norm(), 1.0, 1e-12);
     sum += v;
   }
@@ -61,6 +63,7 @@ TEST(Rng, UniformIntHitsEveryValue) {
   Rng rng(11);
   int counts[6] = {0, 0, 0, 0, 0, 0};
   for (int i = 0; i < 60000; ++i) ++counts[rng.UniformInt(0, 5)];
+  // Binomial counts: σ = sqrt(60000 · 1/6 · 5/6) = 91; 500 is 5.5σ.
   for (int c : counts) EXPECT_NEAR(c, 10000, 500);
 }
 

@@ -6,15 +6,19 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/resting_pose.hpp"
+
+using grasp::testing::IsApprox;
+using grasp::testing::ThrownMessage;
 
 namespace grasp {
 namespace {
 
 using ::testing::AllOf;
 using ::testing::HasSubstr;
-using ::testing::ThrowsMessage;
 
 constexpr double kMm = 1e-3;
 constexpr double kMm2 = 1e-6;
@@ -145,7 +149,7 @@ TEST_P(ThesisObjectTest, MatchesTheAnalyticGeometry) {
   EXPECT_FALSE(model.description.empty());
   EXPECT_NEAR(SignedVolume(model.mesh), e.volume_m3, e.volume_m3 * kRelativeTolerance);
   EXPECT_NEAR(SurfaceArea(model.mesh), e.area_m2, e.area_m2 * kRelativeTolerance);
-  EXPECT_TRUE(SolidCentroid(model.mesh).isApprox(e.centroid, kRelativeTolerance))
+  EXPECT_TRUE(IsApprox(SolidCentroid(model.mesh), e.centroid, kRelativeTolerance))
       << SolidCentroid(model.mesh).transpose() << " vs " << e.centroid.transpose();
   const Eigen::AlignedBox3d box = BoundingBox(model.mesh);
   EXPECT_LE((box.min() - e.box_min).cwiseAbs().maxCoeff(), kPositionTolerance) << box.min().transpose();
@@ -230,9 +234,8 @@ TEST(ThesisObjects, ListHasAllFiveInThesisOrder) {
 }
 
 TEST(ThesisObjects, UnknownNameListsTheValidOnes) {
-  EXPECT_THAT([] { ThesisObjectFromName("sphere"); },
-              ThrowsMessage<InvalidArgumentError>(
-                  AllOf(HasSubstr("'sphere'"), HasSubstr("block, cube, l_block, t_block, hex_nut"))));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([] { ThesisObjectFromName("sphere"); }),
+              AllOf(HasSubstr("'sphere'"), HasSubstr("block, cube, l_block, t_block, hex_nut")));
 }
 
 TEST(ThesisObjects, HexNutMassMatchesSteel) {
@@ -246,6 +249,7 @@ TEST(ThesisObjects, HexNutMassMatchesSteel) {
 TEST(ThesisObjects, CloudDensityComesFromTheNut) {
   const double density = ThesisCloudDensityPerM2();
   const double nut_area = SurfaceArea(MakeThesisObject(ThesisObject::kHexNut).mesh);
+  // 1e-9 points: a quotient and a product of doubles, ulps of 2704.
   EXPECT_NEAR(density * nut_area, kThesisModelPoints, 1e-9);
   // About 2.29e5 per m², a mean spacing near 2.1 mm.
   EXPECT_NEAR(1.0 / std::sqrt(density), 2.09e-3, 0.01e-3);
@@ -253,19 +257,19 @@ TEST(ThesisObjects, CloudDensityComesFromTheNut) {
 
 // ------------------------------------------------------------ resting poses
 
-TEST(RestingPose, FlatIsIdentity) { EXPECT_TRUE(RestingPoseFlat().isApprox(Eigen::Isometry3d::Identity(), 0.0)); }
+TEST(RestingPose, FlatIsIdentity) { EXPECT_TRUE(IsApprox(RestingPoseFlat(), Eigen::Isometry3d::Identity(), 0.0)); }
 
 TEST(RestingPose, RollPitchYawConvention) {
   constexpr double kAngle = 0.3;
   const double c = std::cos(kAngle), s = std::sin(kAngle);
   // Roll turns y towards z about x; pitch turns z towards x about y; yaw turns x towards y about z.
-  EXPECT_TRUE((RollPitchYawRotation(kAngle, 0, 0) * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d(0, c, s)));
-  EXPECT_TRUE((RollPitchYawRotation(0, kAngle, 0) * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d(s, 0, c)));
-  EXPECT_TRUE((RollPitchYawRotation(0, 0, kAngle) * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(c, s, 0)));
+  EXPECT_TRUE(IsApprox(RollPitchYawRotation(kAngle, 0, 0) * Eigen::Vector3d::UnitY(), Eigen::Vector3d(0, c, s)));
+  EXPECT_TRUE(IsApprox(RollPitchYawRotation(0, kAngle, 0) * Eigen::Vector3d::UnitZ(), Eigen::Vector3d(s, 0, c)));
+  EXPECT_TRUE(IsApprox(RollPitchYawRotation(0, 0, kAngle) * Eigen::Vector3d::UnitX(), Eigen::Vector3d(c, s, 0)));
   // Composition order: R = Rz(yaw) Ry(pitch) Rx(roll).
   const Eigen::Matrix3d expected =
       RollPitchYawRotation(0, 0, 0.5) * RollPitchYawRotation(0, 0.2, 0) * RollPitchYawRotation(0.1, 0, 0);
-  EXPECT_TRUE(RollPitchYawRotation(0.1, 0.2, 0.5).isApprox(expected, 1e-15));
+  EXPECT_TRUE(IsApprox(RollPitchYawRotation(0.1, 0.2, 0.5), expected, 1e-15));
 }
 
 TEST(RestingPose, TiltedPoseTouchesTheTable) {
@@ -278,11 +282,11 @@ TEST(RestingPose, TiltedPoseTouchesTheTable) {
     EXPECT_EQ(X_WO.translation().x(), 0.1);
     EXPECT_EQ(X_WO.translation().y(), -0.2);
     EXPECT_GT(X_WO.translation().z(), 0.0);  // tilted, so a bottom corner dips below the origin's height
-    EXPECT_TRUE(X_WO.linear().isApprox(RollPitchYawRotation(25 * kDeg, 10 * kDeg, 30 * kDeg), 1e-15));
+    EXPECT_TRUE(IsApprox(X_WO.linear(), RollPitchYawRotation(25 * kDeg, 10 * kDeg, 30 * kDeg), 1e-15));
   }
   // No tilt: the object stays where it lies flat.
   const TriangleMesh block = MakeThesisObject(ThesisObject::kRectangularBlock).mesh;
-  EXPECT_TRUE(TiltedPose(block, 0, 0, 0).isApprox(RestingPoseFlat(), 1e-15));
+  EXPECT_TRUE(IsApprox(TiltedPose(block, 0, 0, 0), RestingPoseFlat(), 1e-15));
 }
 
 TEST(RestingPose, TiltedPoseRejectsBadInput) {

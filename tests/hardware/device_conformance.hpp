@@ -31,10 +31,17 @@ constexpr double kPoseTolerance = 1e-9;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool IsRigid(const Eigen::Isometry3d& X) {
+// Finite, R Rᵀ = I and det R = 1 to kPoseTolerance.
+::testing::AssertionResult IsRigid(const Eigen::Isometry3d& X) {
   const Eigen::Matrix3d R = X.linear();
-  return X.matrix().allFinite() && (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
-         std::abs(R.determinant() - 1.0) < 1e-9;
+  const double orthogonality = (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double determinant = R.determinant();
+  if (X.matrix().allFinite() && orthogonality < kPoseTolerance && std::abs(determinant - 1.0) < kPoseTolerance) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << "not a rigid transform: max |R Rᵀ - I| = " << orthogonality
+                                       << ", det R = " << determinant << "\n"
+                                       << X.matrix();
 }
 
 ::testing::AssertionResult PosesNear(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double tolerance) {

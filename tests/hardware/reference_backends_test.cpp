@@ -6,10 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/hardware/reference_backends.hpp"
 #include "grasp/hardware/status.hpp"
 #include "grasp/hardware/thesis_poses.hpp"
+
+using grasp::testing::IsApprox;
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -82,7 +87,7 @@ TEST(KinematicArm, ToolThatLeavesTheBoxIsRefused) {
   long_tool.translation() = Eigen::Vector3d(0.5, 0.0, 0.0);  // tool x points down at the start pose
   const Status status = arm.SetToolTransform(long_tool);
   EXPECT_EQ(status.code, StatusCode::kOutOfReach) << status.ToString();
-  EXPECT_TRUE(arm.ToolTransform().isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_TRUE(IsApprox(arm.ToolTransform(), Eigen::Isometry3d::Identity()));
 }
 
 TEST(KinematicArm, OptionsAreValidatedByName) {
@@ -90,12 +95,7 @@ TEST(KinematicArm, OptionsAreValidatedByName) {
   KinematicArmOptions inverted;
   inverted.workspace_min_m = {0.0, 0.0, 0.5};
   inverted.workspace_max_m = {1.0, 1.0, 0.4};
-  try {
-    KinematicArm arm(inverted, clock);
-    FAIL() << "inverted box accepted";
-  } catch (const InvalidArgumentError& error) {
-    EXPECT_NE(std::string(error.what()).find("workspace_min_m"), std::string::npos) << error.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { KinematicArm arm(inverted, clock); }, "workspace_min_m"));
   KinematicArmOptions outside;
   outside.initial_X_BT = At(2.0, 0.0, 0.3);
   EXPECT_THROW(KinematicArm(outside, clock), InvalidArgumentError);
@@ -167,43 +167,43 @@ TEST(StaticLaser, ParametersNeedBothPositionAndOrientation) {
 
 TEST(ThesisPoses, Table51ToolTranslations) {
   const Eigen::Isometry3d grasping = ThesisToolTransform(ThesisTool::kGrasping);
-  EXPECT_TRUE(grasping.translation().isApprox(Eigen::Vector3d(0.10224, -0.10224, 0.0261), 1e-12));
+  EXPECT_TRUE(IsApprox(grasping.translation(), Eigen::Vector3d(0.10224, -0.10224, 0.0261), 1e-12));
   // |(x, y)| is L_g = 144.59 mm of eq. (4-2).
   EXPECT_NEAR(grasping.translation().head<2>().norm(), 0.14459, kTableRoundingM);
   // −45° about z: x maps to (cos 45°, −sin 45°, 0).
   const Eigen::Vector3d x_axis = grasping.linear() * Eigen::Vector3d::UnitX();
-  EXPECT_TRUE(x_axis.isApprox(Eigen::Vector3d(std::sqrt(0.5), -std::sqrt(0.5), 0.0), 1e-12));
-  EXPECT_TRUE(ThesisToolTransform(ThesisTool::kImageCapture)
-                  .translation()
-                  .isApprox(Eigen::Vector3d(0.0, 0.0, -0.01008), 1e-12));
+  EXPECT_TRUE(IsApprox(x_axis, Eigen::Vector3d(std::sqrt(0.5), -std::sqrt(0.5), 0.0), 1e-12));
+  EXPECT_TRUE(IsApprox(ThesisToolTransform(ThesisTool::kImageCapture).translation(),
+                       Eigen::Vector3d(0.0, 0.0, -0.01008), 1e-12));
   const Eigen::Isometry3d pose_tool = ThesisToolTransform(ThesisTool::kPoseImageCapture);
-  EXPECT_TRUE(pose_tool.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-15));
-  EXPECT_TRUE(pose_tool.translation().isApprox(Eigen::Vector3d(0.088, -0.088, 0.0269), 1e-12));
+  EXPECT_TRUE(IsApprox(pose_tool.linear(), Eigen::Matrix3d::Identity(), 1e-15));
+  EXPECT_TRUE(IsApprox(pose_tool.translation(), Eigen::Vector3d(0.088, -0.088, 0.0269), 1e-12));
 }
 
 TEST(ThesisPoses, StartAndPosePositionsPointTheToolDown) {
   for (const Eigen::Isometry3d& X : {ThesisStartPose(), ThesisPosePositionPose()}) {
     // Pitch 90°: the tool's x axis (CRS approach) points along −z of the base.
-    EXPECT_TRUE((X.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));
+    EXPECT_TRUE(IsApprox(X.linear() * Eigen::Vector3d::UnitX(), Eigen::Vector3d(0, 0, -1), 1e-12));
   }
-  EXPECT_TRUE(ThesisStartPose().translation().isApprox(Eigen::Vector3d(0.430, 0.0, 0.316), 1e-12));
-  EXPECT_TRUE(ThesisPosePositionPose().translation().isApprox(Eigen::Vector3d(0.666, 0.020, 0.410), 1e-12));
+  EXPECT_TRUE(IsApprox(ThesisStartPose().translation(), Eigen::Vector3d(0.430, 0.0, 0.316), 1e-12));
+  EXPECT_TRUE(IsApprox(ThesisPosePositionPose().translation(), Eigen::Vector3d(0.666, 0.020, 0.410), 1e-12));
 }
 
 TEST(ThesisPoses, LaserPoseIsEquation44) {
   const Eigen::Isometry3d X = ThesisLaserPose();
+  // 1e-12: a determinant of cos/sin entries rounded to double, a few ulps of 1.
   EXPECT_NEAR(X.linear().determinant(), 1.0, 1e-12);
   EXPECT_NEAR(X.translation().head<2>().norm(), 0.155, 1e-12);  // L_l
   // The plane normal z_L is (cos 30°, sin 30°, 0) in the flange frame.
-  EXPECT_TRUE(X.linear().col(2).isApprox(Eigen::Vector3d(std::sqrt(3.0) / 2.0, 0.5, 0.0), 1e-12));
+  EXPECT_TRUE(IsApprox(X.linear().col(2), Eigen::Vector3d(std::sqrt(3.0) / 2.0, 0.5, 0.0), 1e-12));
 }
 
 TEST(ThesisPoses, RpyAndYprAgree) {
   const Eigen::Isometry3d a = PoseFromXyzRpy({1, 2, 3}, {0.1, 0.2, 0.3});
   const Eigen::Isometry3d b = PoseFromXyzYpr({1, 2, 3}, {0.3, 0.2, 0.1});
-  EXPECT_TRUE(a.isApprox(b, 1e-15));
+  EXPECT_TRUE(IsApprox(a, b, 1e-15));
   const Eigen::Matrix3d Rx = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  EXPECT_TRUE(PoseFromXyzRpy({0, 0, 0}, {0.1, 0, 0}).linear().isApprox(Rx, 1e-15));
+  EXPECT_TRUE(IsApprox(PoseFromXyzRpy({0, 0, 0}, {0.1, 0, 0}).linear(), Rx, 1e-15));
 }
 
 TEST(Status, NamesTheCodeAndReason) {

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/hardware/reference_backends.hpp"
 #include "grasp/hardware/registry.hpp"
 #include "test_util.hpp"
+
+using grasp::testing::ThrownMessage;
 
 namespace grasp {
 namespace {
@@ -39,16 +42,6 @@ std::unique_ptr<Gripper> MakeUserGripper(const BackendContext& context) {
   return std::make_unique<KinematicGripper>(options, context.clock);
 }
 
-template <typename Function>
-std::string ErrorOf(Function&& function) {
-  try {
-    function();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "(no exception)";
-}
-
 TEST(BackendRegistry, BuiltinsAreRegistered) {
   const BackendRegistry registry = BuiltinBackends();
   EXPECT_THAT(registry.ArmNames(), ElementsAre("kinematic"));
@@ -75,7 +68,7 @@ TEST(BackendRegistry, UsersRegisterByTypeAndByFunction) {
 
 TEST(BackendRegistry, BadRegistrationsThrow) {
   BackendRegistry registry = BuiltinBackends();
-  EXPECT_THAT(ErrorOf([&] { registry.Register<KinematicArm>("kinematic"); }), HasSubstr("already registered"));
+  EXPECT_THAT(ThrownMessage([&] { registry.Register<KinematicArm>("kinematic"); }), HasSubstr("already registered"));
   EXPECT_THROW(registry.Register<BlinkLaser>(""), InvalidArgumentError);
   EXPECT_THROW(registry.Register<BlinkLaser>("two words"), InvalidArgumentError);
   EXPECT_THROW(registry.RegisterArm("empty", nullptr), InvalidArgumentError);
@@ -85,7 +78,9 @@ TEST(BackendRegistry, UnknownBackendListsTheRegisteredOnes) {
   const BackendRegistry registry = BuiltinBackends();
   ManualClock clock;
   const BackendParams params("test");
-  EXPECT_THAT(ErrorOf([&] { (void)registry.MakeArm("mujoco", BackendContext{params, clock, {}}); }),
+  EXPECT_THAT(ThrownMessage([&] {
+                (void)registry.MakeArm("mujoco", BackendContext{params, clock, {}});
+              }),
               HasSubstr("unknown arm backend 'mujoco' (registered: kinematic)"));
 }
 
@@ -94,7 +89,9 @@ TEST(BackendRegistry, UnknownParameterIsRejectedByName) {
   ManualClock clock;
   BackendParams params("cell.yaml: workcell.gripper.params");
   params.SetScalar("max_widht_m", "0.06");
-  const std::string message = ErrorOf([&] { (void)registry.MakeGripper("kinematic", BackendContext{params, clock, {}}); });
+  const std::string message = ThrownMessage([&] {
+    (void)registry.MakeGripper("kinematic", BackendContext{params, clock, {}});
+  });
   EXPECT_THAT(message, HasSubstr("cell.yaml: workcell.gripper.params.max_widht_m: unknown parameter"));
   EXPECT_THAT(message, HasSubstr("max_width_m"));  // listed among the known ones
 }
@@ -108,13 +105,15 @@ TEST(BackendParams, ValuesAreCheckedAndNamed) {
   params.SetList("bad_corner", {"1", "x", "3"});
   params.SetScalar("big", "7");
   params.SetScalar("plus", "+0.5");
-  EXPECT_THAT(ErrorOf([&] { (void)params.Number("speed", 1.0); }), HasSubstr("src.speed = fast: expected a finite number"));
-  EXPECT_THAT(ErrorOf([&] { (void)params.Integer("count", 1, 0, 10); }), HasSubstr("src.count = 2.5"));
-  EXPECT_THAT(ErrorOf([&] { (void)params.Flag("flag", false); }), HasSubstr("expected true or false"));
-  EXPECT_THAT(ErrorOf([&] { (void)params.Vector3("corner", Eigen::Vector3d::Zero()); }),
+  EXPECT_THAT(ThrownMessage([&] { (void)params.Number("speed", 1.0); }),
+              HasSubstr("src.speed = fast: expected a finite number"));
+  EXPECT_THAT(ThrownMessage([&] { (void)params.Integer("count", 1, 0, 10); }), HasSubstr("src.count = 2.5"));
+  EXPECT_THAT(ThrownMessage([&] { (void)params.Flag("flag", false); }), HasSubstr("expected true or false"));
+  EXPECT_THAT(ThrownMessage([&] { (void)params.Vector3("corner", Eigen::Vector3d::Zero()); }),
               HasSubstr("src.corner = [1, 2]: expected a list of 3 finite numbers"));
   EXPECT_THROW((void)params.Vector3("bad_corner", Eigen::Vector3d::Zero()), InvalidArgumentError);
-  EXPECT_THAT(ErrorOf([&] { (void)params.Number("big", 1.0, 0.0, 5.0); }), HasSubstr("expected a number in [0, 5]"));
+  EXPECT_THAT(ThrownMessage([&] { (void)params.Number("big", 1.0, 0.0, 5.0); }),
+              HasSubstr("expected a number in [0, 5]"));
   EXPECT_THROW((void)params.Number("corner", 1.0), InvalidArgumentError);  // a list is not a number
   EXPECT_DOUBLE_EQ(params.Number("plus", 0.0), 0.5);
   EXPECT_DOUBLE_EQ(params.Number("absent", 0.25), 0.25);
@@ -148,7 +147,7 @@ TEST(PluginLoader, LoadsBackendsByPathOnce) {
 
 TEST(PluginLoader, MissingFileNamesThePath) {
   BackendRegistry registry;
-  const std::string message = ErrorOf([&] { registry.LoadPlugin("/no/such/libplugin.so"); });
+  const std::string message = ThrownMessage([&] { registry.LoadPlugin("/no/such/libplugin.so"); });
   EXPECT_THAT(message, HasSubstr("/no/such/libplugin.so: plug-in file does not exist"));
   EXPECT_THROW(registry.LoadPlugin("/no/such/libplugin.so"), FileError);
 }
@@ -158,7 +157,7 @@ TEST(PluginLoader, NotASharedLibraryReportsDlerror) {
   test::WriteText(dir / "libfake.so", "just text");
   BackendRegistry registry;
   EXPECT_THROW(registry.LoadPlugin(dir / "libfake.so"), FileError);
-  const std::string message = ErrorOf([&] { registry.LoadPlugin(dir / "libfake.so"); });
+  const std::string message = ThrownMessage([&] { registry.LoadPlugin(dir / "libfake.so"); });
   EXPECT_THAT(message, HasSubstr("libfake.so: not a loadable shared library: "));
   EXPECT_THAT(message, HasSubstr("libfake.so"));
 }
@@ -166,14 +165,14 @@ TEST(PluginLoader, NotASharedLibraryReportsDlerror) {
 TEST(PluginLoader, LibraryWithoutTheVersionSymbolIsRefused) {
   BackendRegistry registry;
   EXPECT_THROW(registry.LoadPlugin(GRASP_NOT_A_PLUGIN_PATH), InvalidArgumentError);
-  EXPECT_THAT(ErrorOf([&] { registry.LoadPlugin(GRASP_NOT_A_PLUGIN_PATH); }),
+  EXPECT_THAT(ThrownMessage([&] { registry.LoadPlugin(GRASP_NOT_A_PLUGIN_PATH); }),
               HasSubstr("missing entry point grasp_plugin_abi_version()"));
   EXPECT_TRUE(registry.PluginPaths().empty());
 }
 
 TEST(PluginLoader, MissingEntryPointIsRefused) {
   BackendRegistry registry;
-  const std::string message = ErrorOf([&] { registry.LoadPlugin(GRASP_TEST_PLUGIN_NO_ENTRY_PATH); });
+  const std::string message = ThrownMessage([&] { registry.LoadPlugin(GRASP_TEST_PLUGIN_NO_ENTRY_PATH); });
   EXPECT_THAT(message, HasSubstr("grasp_test_plugin_no_entry"));
   EXPECT_THAT(message, HasSubstr("missing entry point grasp_register_backends"));
   EXPECT_TRUE(registry.PluginPaths().empty());
@@ -182,7 +181,7 @@ TEST(PluginLoader, MissingEntryPointIsRefused) {
 TEST(PluginLoader, AbiMismatchIsRefusedBeforeItsCodeRuns) {
   BackendRegistry registry;
   // The bad plug-in's entry point aborts: reaching it would kill the test.
-  EXPECT_THAT(ErrorOf([&] { registry.LoadPlugin(GRASP_TEST_PLUGIN_BAD_ABI_PATH); }),
+  EXPECT_THAT(ThrownMessage([&] { registry.LoadPlugin(GRASP_TEST_PLUGIN_BAD_ABI_PATH); }),
               HasSubstr("plug-in ABI version 999, expected 1"));
   EXPECT_THROW(registry.LoadPlugin(GRASP_TEST_PLUGIN_BAD_ABI_PATH), InvalidArgumentError);
 }
@@ -191,7 +190,7 @@ TEST(PluginLoader, FailedRegistrationLeavesTheRegistryUnchanged) {
   BackendRegistry registry = BuiltinBackends();
   registry.Register<BlinkLaser>("blink");
   registry.RegisterCamera("plugin_camera", [](const BackendContext&) -> std::unique_ptr<Camera> { return nullptr; });
-  const std::string message = ErrorOf([&] { registry.LoadPlugin(GRASP_TEST_PLUGIN_PATH); });
+  const std::string message = ThrownMessage([&] { registry.LoadPlugin(GRASP_TEST_PLUGIN_PATH); });
   EXPECT_THAT(message, HasSubstr("registering its backends failed"));
   EXPECT_THAT(message, HasSubstr("camera backend 'plugin_camera' is already registered"));
   EXPECT_THAT(registry.ArmNames(), ElementsAre("kinematic"));

@@ -1,9 +1,12 @@
 // ReplayCamera: order, colour order, pacing, exhaustion, loop, bad files.
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/hardware/replay_camera.hpp"
 #include "test_util.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -113,12 +116,7 @@ TEST(ReplayCamera, UndecodableFileIsNoFrameAndSkipped) {
 TEST(ReplayCamera, MissingOrEmptyFolderIsAFileError) {
   ManualClock clock;
   const auto dir = test::ScratchDir();
-  try {
-    ReplayCamera camera(InFolder(dir / "nowhere"), clock);
-    FAIL() << "missing folder accepted";
-  } catch (const FileError& error) {
-    EXPECT_NE(std::string(error.what()).find("nowhere"), std::string::npos) << error.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<FileError>([&] { ReplayCamera camera(InFolder(dir / "nowhere"), clock); }, "nowhere"));
   test::WriteText(dir / "readme.txt", "no images here");
   EXPECT_THROW(ReplayCamera(InFolder(dir), clock), FileError);
   ReplayCameraOptions bad_rate = InFolder(dir);

@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/hardware/thesis_poses.hpp"
 #include "grasp/hardware/workcell.hpp"
 #include "test_util.hpp"
+
+using grasp::testing::ThrownMessage;
 
 namespace grasp {
 namespace {
@@ -14,12 +17,7 @@ namespace {
 using ::testing::HasSubstr;
 
 std::string ErrorOf(const std::string& yaml) {
-  try {
-    (void)LoadWorkcellString(yaml, "cell.yaml", "/tmp", BuiltinBackends());
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "(no exception)";
+  return ThrownMessage([&] { (void)LoadWorkcellString(yaml, "cell.yaml", "/tmp", BuiltinBackends()); });
 }
 
 TEST(Workcell, LoadsEveryDeviceAndAPlugin) {
@@ -56,15 +54,15 @@ workcell:
   ASSERT_TRUE(pose_view.status.IsOk());
   EXPECT_EQ(pose_view.image.width, 20);
   EXPECT_THAT(cell.registry.PluginPaths(), ::testing::SizeIs(1));
-  EXPECT_THAT([&] { (void)cell.GetCamera("overhead"); },
-              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("no camera 'overhead' (cameras: eye_in_hand, pose)")));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { (void)cell.GetCamera("overhead"); }),
+              HasSubstr("no camera 'overhead' (cameras: eye_in_hand, pose)"));
 }
 
 TEST(Workcell, DevicesAreOptional) {
   const Workcell cell = LoadWorkcellString("workcell: {laser: {backend: static}}", "cell.yaml", "/tmp", BuiltinBackends());
   EXPECT_EQ(cell.arm, nullptr);
-  EXPECT_THAT([&] { (void)cell.GetArm(); },
-              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("cell.yaml: the workcell has no arm")));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { (void)cell.GetArm(); }),
+              HasSubstr("cell.yaml: the workcell has no arm"));
   EXPECT_NE(dynamic_cast<SteadyClock*>(cell.clock.get()), nullptr) << "steady is the default clock";
 }
 
@@ -73,6 +71,7 @@ TEST(Workcell, AGivenClockIsUsed) {
   const Workcell cell = LoadWorkcellString("workcell: {clock: steady, gripper: {backend: kinematic}}", "cell.yaml",
                                            "/tmp", BuiltinBackends(), std::move(clock));
   ASSERT_TRUE(cell.GetGripper().Close(10.0).IsOk());
+  // 1e-12 s: one division and one sum, a few ulps of 42 s.
   EXPECT_NEAR(cell.clock->NowS(), 42.0 + 0.070 / 0.1, 1e-12);
 }
 

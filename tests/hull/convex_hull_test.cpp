@@ -15,10 +15,16 @@
 #include <string>
 #include <vector>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "hull_test_clouds.hpp"
 #include "hull_test_util.hpp"
+
+using grasp::testing::ExactlyEqual;
+using grasp::testing::ThrownMessage;
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -85,12 +91,11 @@ TEST(FanAreaCentroid, ZeroAreaGivesTheMeanOfTheVertices) {
 }
 
 TEST(FanAreaCentroid, RejectsFewerThanThreeVertices) {
-  try {
-    (void)FanAreaCentroid({{0, 0, 0}, {1, 0, 0}});
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("polygon has 2 vertices; expected at least 3"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] {
+        (void)FanAreaCentroid({{0, 0, 0}, {1, 0, 0}});
+      },
+      "polygon has 2 vertices; expected at least 3"));
 }
 
 // ---------------------------------------------------------------------------
@@ -414,6 +419,7 @@ TEST(ConvexHullProperties, HoldOnManyRandomClouds) {
       overlap_bound +=
           std::max(kConvexSlack * facet.area, std::max(cloud.allowance, 1e-3 * diagonal) * PolygonExtent(facet));
       ASSERT_GE(facet.vertices.size(), 3u);
+      // normalised in double: ulps of 1.
       EXPECT_NEAR(facet.normal.norm(), 1.0, 1e-12);
       // Outward: the solid's centre is behind every facet.
       EXPECT_LT(facet.normal.dot(hull.solid_centroid) + facet.offset, 0.0);
@@ -575,13 +581,10 @@ void ExpectDegenerate(const Eigen::Matrix3Xd& points, const HullOptions& options
   for (const HullBackend backend : {HullBackend::kCgal, HullBackend::kQhull}) {
     HullOptions with_backend = options;
     with_backend.backend = backend;
-    try {
-      (void)ComputeConvexHull(points, with_backend);
-      ADD_FAILURE() << "expected DegenerateInputError (" << expected << ") from " << HullBackendName(backend);
-    } catch (const DegenerateInputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr(expected)) << HullBackendName(backend);
-      EXPECT_THAT(e.what(), AnyOf(HasSubstr("a hull needs at least 4 non-coplanar points"), HasSubstr("finite")));
-    }
+    const std::string message =
+        ThrownMessage<DegenerateInputError>([&] { (void)ComputeConvexHull(points, with_backend); });
+    EXPECT_THAT(message, HasSubstr(expected)) << HullBackendName(backend);
+    EXPECT_THAT(message, AnyOf(HasSubstr("a hull needs at least 4 non-coplanar points"), HasSubstr("finite")));
   }
 }
 
@@ -685,24 +688,13 @@ TEST(HullOptions, NegativeAllowanceIsRejectedByName) {
   const auto points = test::SamplePrismSurface(test::BoxPrism(0.05, 0.05, 0.05), {.face_points = 100}, rng);
   HullOptions options = test::NoFilter();
   options.off_plane_allowance_m = -0.001;
-  try {
-    (void)ComputeConvexHull(points, options);
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("hull.off_plane_allowance_m = -0.001: expected a value in [0, 1] m"));
-  }
+  EXPECT_TRUE(
+      ThrowsWithMessage<InvalidArgumentError>([&] { (void)ComputeConvexHull(points, options); },
+                                              "hull.off_plane_allowance_m = -0.001: expected a value in [0, 1] m"));
   options.off_plane_allowance_m = 0.002;
   options.min_point_height_m = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(
-      {
-        try {
-          (void)ComputeConvexHull(points, options);
-        } catch (const InvalidArgumentError& e) {
-          EXPECT_THAT(e.what(), HasSubstr("hull.min_point_height_m = nan"));
-          throw;
-        }
-      },
-      InvalidArgumentError);
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { (void)ComputeConvexHull(points, options); },
+                                                      "hull.min_point_height_m = nan"));
   options.min_point_height_m = 0.0;
   options.backend = static_cast<HullBackend>(7);
   EXPECT_THROW((void)ComputeConvexHull(points, options), InvalidArgumentError);
@@ -713,12 +705,8 @@ TEST(HullOptions, BackendNames) {
   EXPECT_EQ(HullBackendFromName("qhull"), HullBackend::kQhull);
   EXPECT_STREQ(HullBackendName(HullBackend::kCgal), "cgal");
   EXPECT_STREQ(HullBackendName(HullBackend::kQhull), "qhull");
-  try {
-    (void)HullBackendFromName("CGAL");
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("hull.backend = 'CGAL': expected 'cgal' or 'qhull'"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { (void)HullBackendFromName("CGAL"); },
+                                                      "hull.backend = 'CGAL': expected 'cgal' or 'qhull'"));
 }
 
 TEST(HullOptions, YamlRoundTrip) {
@@ -727,7 +715,7 @@ TEST(HullOptions, YamlRoundTrip) {
   EXPECT_EQ(groups[0].name, "hull");
   EXPECT_THAT(SaveOptionsYamlString(groups), HasSubstr("backend: cgal"));
   LoadOptionsYamlString("hull:\n  min_point_height_m: -.inf\n", "test.yaml", groups);
-  EXPECT_TRUE(std::isinf(options.min_point_height_m) && options.min_point_height_m < 0);
+  EXPECT_EQ(options.min_point_height_m, -std::numeric_limits<double>::infinity());
   LoadOptionsYamlString("hull:\n  off_plane_allowance_m: 0.003\n  min_point_height_m: 0.004\n  backend: qhull\n",
                         "test.yaml", groups);
   EXPECT_EQ(options.off_plane_allowance_m, 0.003);
@@ -743,19 +731,13 @@ TEST(HullOptions, YamlRoundTrip) {
   // -.inf (no height filter) survives a save and load.
   options.min_point_height_m = -std::numeric_limits<double>::infinity();
   LoadOptionsYamlString(SaveOptionsYamlString(groups), "saved.yaml", reloaded_groups);
-  EXPECT_TRUE(std::isinf(reloaded.min_point_height_m) && reloaded.min_point_height_m < 0);
-  try {
-    LoadOptionsYamlString("hull:\n  backend: magic\n", "bad.yaml", reloaded_groups);
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("bad.yaml: hull.backend = 'magic': expected one of: cgal, qhull"));
-  }
-  try {
-    LoadOptionsYamlString("hull:\n  off_plane_allowance_m: -0.5\n", "bad.yaml", reloaded_groups);
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("bad.yaml: hull.off_plane_allowance_m = -0.5"));
-  }
+  EXPECT_EQ(reloaded.min_point_height_m, -std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] { LoadOptionsYamlString("hull:\n  backend: magic\n", "bad.yaml", reloaded_groups); },
+      "bad.yaml: hull.backend = 'magic': expected one of: cgal, qhull"));
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] { LoadOptionsYamlString("hull:\n  off_plane_allowance_m: -0.5\n", "bad.yaml", reloaded_groups); },
+      "bad.yaml: hull.off_plane_allowance_m = -0.5"));
 }
 
 }  // namespace
@@ -783,8 +765,8 @@ TEST(ConvexHull, SameCloudSameFacetsBitForBitWithinAProcess) {
     ASSERT_EQ(again.facets.size(), first.facets.size()) << "call " << i;
     for (std::size_t f = 0; f < first.facets.size(); ++f) {
       EXPECT_EQ(again.facets[f].area, first.facets[f].area) << "call " << i << ", facet " << f;
-      EXPECT_TRUE(again.facets[f].normal == first.facets[f].normal) << "call " << i << ", facet " << f;
-      EXPECT_TRUE(again.facets[f].centroid == first.facets[f].centroid) << "call " << i << ", facet " << f;
+      EXPECT_TRUE(ExactlyEqual(again.facets[f].normal, first.facets[f].normal)) << "call " << i << ", facet " << f;
+      EXPECT_TRUE(ExactlyEqual(again.facets[f].centroid, first.facets[f].centroid)) << "call " << i << ", facet " << f;
       EXPECT_EQ(again.facets[f].vertices, first.facets[f].vertices) << "call " << i << ", facet " << f;
     }
   }

@@ -19,12 +19,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/hull/convex_hull.hpp"
 #include "hull/hull_internal.hpp"
 #include "hull_test_clouds.hpp"
 #include "hull_test_util.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -78,6 +81,7 @@ TEST(QhullAgreement, WithoutMergingBothComputeTheSameHull) {
     // …so the same solid: volume, surface area, both centres.
     EXPECT_NEAR(ours.volume, theirs.volume, kExactRelative * ours.volume);
     EXPECT_NEAR(test::TriangleArea(ours), test::TriangleArea(theirs), kExactRelative * ours.area);
+    // Centres and offsets to 1e-12 m: the same triangles summed in another order, rounding of ~0.05 m coordinates.
     EXPECT_NEAR((ours.solid_centroid - theirs.solid_centroid).norm(), 0.0, 1e-12);
     // Qhull's own totals agree with ours (its "C-0" facets are planar).
     const internal::QhullHullData raw = internal::RunQhull(cloud.points, 0.0);
@@ -92,10 +96,12 @@ void ExpectSameFacets(const ConvexHull& ours, const ConvexHull& theirs) {
     const HullFacet* match = test::FacetClosestTo(theirs, facet.normal);
     EXPECT_LT(test::AngleBetween(facet.normal, match->normal), kExactAngle);
     EXPECT_NEAR(facet.area, match->area, kExactRelative * facet.area);
+    // 1e-12 m: the same plane from the same vertices, rounding only.
     EXPECT_NEAR(facet.offset, match->offset, 1e-12);
     EXPECT_NEAR((facet.centroid - match->centroid).norm(), 0.0, 1e-12);
   }
   EXPECT_NEAR(ours.volume, theirs.volume, kExactRelative * ours.volume);
+  // 1e-12 m: rounding only, as above.
   EXPECT_NEAR((ours.surface_centroid - theirs.surface_centroid).norm(), 0.0, 1e-12);
 }
 
@@ -267,13 +273,8 @@ TEST(QhullAgreement, QhullErrorsBecomeDegenerateInputErrors) {
   for (int i = 0; i < 200; ++i) sheet.col(i) = Eigen::Vector3d(rng.Uniform(0, 0.1), rng.Uniform(0, 0.1), 0.02);
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
-  try {
-    (void)internal::RunQhull(sheet, 0.002);
-    ADD_FAILURE() << "expected DegenerateInputError";
-  } catch (const DegenerateInputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("Qhull (\"qhull C-0.002\") failed on 200 points"));
-    EXPECT_THAT(e.what(), HasSubstr("QH6154"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<DegenerateInputError>([&] { (void)internal::RunQhull(sheet, 0.002); },
+                                                      "Qhull (\"qhull C-0.002\") failed on 200 points", "QH6154"));
   EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
   // A thin sheet 1e-8 of its size thick passes our check, and both backends.

@@ -157,14 +157,16 @@ void ExpectValidGrasps(const PlanResult& result, const PlannerOptions& options) 
     EXPECT_EQ(g.terms.area + g.terms.com + g.terms.centre, 0.0);
     EXPECT_GE(g.width_m, options.gripper.min_separation_m);
     EXPECT_LE(g.width_m, options.gripper.max_separation_m);
+    // 1e-12: the same norm recomputed (ulps of 0.05 m) and a unit normal (ulps of 1).
     EXPECT_NEAR(g.width_m, (g.p_opposite - g.p_facet).norm(), 1e-12);
     EXPECT_NEAR(g.normal.norm(), 1.0, 1e-12);
     // Antipodal: the axis within the friction cone at p1 (about −n1).
     const Eigen::Vector3d axis = Axis(g);
     EXPECT_LE(std::acos(std::clamp(axis.dot(-g.normal), -1.0, 1.0)), cone + 1e-9);
-    EXPECT_TRUE((g.tip_centre - 0.5 * (g.p_facet + g.p_opposite)).norm() < 1e-12);
+    // 1e-12 m: the tip centre is the contacts' midpoint, recomputed (ulps of 0.1 m coordinates).
+    EXPECT_LT((g.tip_centre - 0.5 * (g.p_facet + g.p_opposite)).norm(), 1e-12);
     EXPECT_GE(g.tip_centre.z(), options.min_tip_height_m);
-    EXPECT_TRUE((pose.X_WG.translation() - g.tip_centre).norm() < 1e-12);
+    EXPECT_LT((pose.X_WG.translation() - g.tip_centre).norm(), 1e-12);
     EXPECT_NEAR(std::abs(pose.X_WG.linear().col(0).dot(g.normal)), 1.0, 1e-9);  // x_G along the closing axis
     // One grasp per contact pair, in either order.
     std::vector<double> a(g.p_facet.data(), g.p_facet.data() + 3), b(g.p_opposite.data(), g.p_opposite.data() + 3);
@@ -285,6 +287,7 @@ TEST(Antipodal, GivenNormalsAreUsed) {
     EXPECT_EQ(planned.candidate.normal, Eigen::Vector3d(0, planned.candidate.normal.y() > 0 ? 1 : -1, 0));
     // On the grid every +y point has its exact opposite: the exit is on the line.
     EXPECT_EQ(planned.candidate.grip_val, 1.0);
+    // 1e-12 m: grid points exactly opposite; rounding of the distance only.
     EXPECT_NEAR(planned.candidate.width_m, kBlock.y(), 1e-12);
   }
 

@@ -4,9 +4,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 #include "test_shapes.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -136,7 +139,8 @@ TEST(Constraints, ModellingErrorBandRemovesNormalsNear60Degrees) {
   EXPECT_GT(Rejected(r, Constraint::kModellingErrorBand), 0u);
   for (const auto& g : r.grasps) {
     const double gamma = std::acos(std::abs(g.candidate.normal.z()));
-    EXPECT_FALSE(gamma > 55.0 * kPi / 180 && gamma < 65.0 * kPi / 180);
+    EXPECT_THAT(gamma,
+                ::testing::Not(::testing::AllOf(::testing::Gt(55.0 * kPi / 180), ::testing::Lt(65.0 * kPi / 180))));
   }
   PlannerOptions off;
   off.error_band_beta_rad = 0.0;
@@ -160,12 +164,8 @@ TEST(Constraints, TableCollisionForTiltedJawsNearTheTable) {
 TEST(Constraints, OptionsAreValidatedByName) {
   PlannerOptions options;
   options.gripper.min_separation_m = 0.08;
-  try {
-    PlanGrasps(BoxHull(Eigen::Vector3d::Constant(0.05), FlatPose()), options);
-    FAIL();
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("gripper.min_separation_m"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] { PlanGrasps(BoxHull(Eigen::Vector3d::Constant(0.05), FlatPose()), options); }, "gripper.min_separation_m"));
   options = {};
   options.min_facet_area_m2 = -1.0;
   EXPECT_THROW(ValidatePlannerOptions(options), InvalidArgumentError);

@@ -99,6 +99,7 @@ TEST(PlannerOnClouds, ChosenGraspFollowsTranslationAndRotationAboutZ) {
     // The same facet/point pair, moved: the chosen contact geometry does not
     // depend on the frame. (The tip centre does for tilted facets: (6-44 … 6-46)
     // take the mid x/y extent in world axes.)
+    // 1e-9: the moved cloud's coordinates are rounded after the rigid motion, and the hull's vertices with them.
     EXPECT_NEAR(a.width_m, b.width_m, 1e-9) << "yaw " << yaw;
     EXPECT_LT((X * a.p_opposite - b.p_opposite).norm(), 1e-9);
     EXPECT_LT((X.linear() * a.normal - b.normal).norm(), 1e-9);
@@ -126,7 +127,9 @@ TEST(PlannerOnClouds, ShufflingTheCloudChangesNothing) {
   EXPECT_EQ(a.rejected, b.rejected);
   EXPECT_EQ(a.feasible, b.feasible);
   EXPECT_EQ(a.classes.size(), b.classes.size());
+  // 1e-12: the same candidate scored twice, summed in another order at most.
   EXPECT_NEAR(a.grasps.front().candidate.grip_val, b.grasps.front().candidate.grip_val, 1e-12);
+  // 1e-12 m: the same contact found twice, rounding only.
   EXPECT_LT((a.grasps.front().candidate.p_opposite - b.grasps.front().candidate.p_opposite).norm(), 1e-12);
 }
 
@@ -162,6 +165,7 @@ TEST(PlannerOnClouds, SurfaceCentroidOptionUsesTheThesisCentre) {
     const Eigen::Vector3d& centre = o->use_surface_centroid ? hull.surface_centroid : hull.solid_centroid;
     const Eigen::Vector3d dir = (g.p_opposite - g.p_facet).normalized();
     const Eigen::Vector3d r = centre - g.p_facet;
+    // 1e-12 m: the same distance recomputed, ulps of 0.1 m.
     EXPECT_NEAR(g.d_com_m, (r - r.dot(dir) * dir).norm(), 1e-12);
   }
   EXPECT_GT(a.grip_val, 0.0);

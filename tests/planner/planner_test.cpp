@@ -103,6 +103,7 @@ TEST(Planner, ResultFollowsTranslationAndRotationAboutZ) {
     ASSERT_EQ(moved.status, PlanStatus::kOk);
     const auto& a = base.grasps.front().candidate;
     const auto& b = moved.grasps.front().candidate;
+    // A rigid motion of the cloud: the same grasp up to the rounding of the moved coordinates (kGeomTol-sized).
     EXPECT_NEAR(a.grip_val, b.grip_val, 1e-9);
     EXPECT_NEAR(a.width_m, b.width_m, 1e-9);
     EXPECT_NEAR((X.linear() * a.normal).dot(b.normal), 1.0, 1e-9);
@@ -134,6 +135,7 @@ TEST(Planner, ShufflingThePointsChangesNothing) {
   EXPECT_EQ(a.rejected, b.rejected);
   EXPECT_EQ(a.feasible, b.feasible);
   ASSERT_EQ(a.classes.size(), b.classes.size());
+  // 1e-12: the same candidate scored twice, summed in another order at most.
   EXPECT_NEAR(a.grasps.front().candidate.grip_val, b.grasps.front().candidate.grip_val, 1e-12);
 }
 
@@ -184,6 +186,7 @@ TEST(Planner, GripValIsTheWeightedSumOfItsTerms) {
   ASSERT_FALSE(result.grasps.empty());
   for (const auto& g : result.grasps) {
     const auto& c = g.candidate;
+    // 1e-12: the same weighted sum of terms of size ≤ 1, recomputed.
     EXPECT_NEAR(c.grip_val, 3.0 * c.terms.area + 2.0 * c.terms.com + 0.5 * c.terms.centre, 1e-12);
     EXPECT_NEAR(c.terms.area, c.facet_area_m2 / hull.area, 1e-12);  // (6-43) A_f / A_ob
     EXPECT_GE(c.terms.com, 0.0);

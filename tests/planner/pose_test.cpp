@@ -84,6 +84,7 @@ TEST(GraspPose, AnglesReproduceTheRotation) {
                                   .toRotationMatrix();
     EXPECT_NEAR((R - p.X_WG.linear()).norm(), 0.0, 1e-12);
     // θy is the tilt of the approach from straight down.
+    // 1e-9 rad: acos loses accuracy near a straight-down approach (its derivative is unbounded at 1).
     EXPECT_NEAR(std::abs(p.theta_y), std::acos(-p.approach.z()), 1e-9);
     EXPECT_NEAR(p.X_WG.linear().determinant(), 1.0, 1e-12);
   }
@@ -109,6 +110,7 @@ TEST(GraspPose, GripperFramePutsTheJawOnTheFacetAndClosesAlongItsNormal) {
     const auto& f = hull.facets[static_cast<std::size_t>(c.facet)];
     const Eigen::Vector3d x_G = g.pose.X_WG.linear().col(0);
     EXPECT_NEAR(std::abs(x_G.dot(f.normal)), 1.0, 1e-12);
+    // 1e-15 m: the translation is the tip centre copied; an ulp of 0.1 m is 1.4e-17.
     EXPECT_NEAR((g.pose.X_WG.translation() - c.tip_centre).norm(), 0.0, 1e-15);
     // The jaw on the facet's side: tc + (width / 2) N.
     const Eigen::Vector3d jaw = c.tip_centre + 0.5 * c.width_m * f.normal;

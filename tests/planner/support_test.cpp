@@ -7,9 +7,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 #include "test_shapes.hpp"
+
+using grasp::testing::ThrownMessage;
 
 namespace grasp {
 namespace {
@@ -116,6 +119,7 @@ TEST(Support, AJawOverABumpIsRejectedAndAcceptedWithoutIt) {
   const PlanResult clear = PlanGrasps(FlatBlock(), options);
   ASSERT_EQ(clear.status, PlanStatus::kOk) << clear.Summary();
   EXPECT_EQ(Rejected(clear, Constraint::kSupportCollision), 0u);
+  // 1 mm: the block's 57 mm side as measured on the hull of the sampled cloud.
   EXPECT_NEAR(clear.grasps.front().candidate.width_m, 0.057, 1e-3);
 
   options.support = PlaneAndBump();
@@ -211,19 +215,19 @@ TEST(Support, BadSupportAndOptionsNameTheField) {
   PlannerOptions options;
   options.support = SupportSurface{
       0.0, {SupportSphere{Eigen::Vector3d::Zero(), 0.01}, SupportSphere{Eigen::Vector3d::Zero(), -0.01}}};
-  EXPECT_THAT([&] { PlanGrasps(FlatBlock(), options); },
-              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("support.spheres[1].radius_m")));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { PlanGrasps(FlatBlock(), options); }),
+              HasSubstr("support.spheres[1].radius_m"));
   options.support = SupportSurface{std::nan(""), {}};
-  EXPECT_THAT([&] { PlanGrasps(FlatBlock(), options); },
-              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("support.plane_z_m")));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { PlanGrasps(FlatBlock(), options); }),
+              HasSubstr("support.plane_z_m"));
   PlannerOptions clearance;
   clearance.support_clearance_m = -0.001;
-  EXPECT_THAT([&] { ValidatePlannerOptions(clearance); },
-              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("planner.support_clearance_m")));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { ValidatePlannerOptions(clearance); }),
+              HasSubstr("planner.support_clearance_m"));
   PlannerOptions housing;
   housing.gripper.housing_height_m = -1.0;
-  EXPECT_THAT([&] { ValidatePlannerOptions(housing); },
-              ::testing::ThrowsMessage<InvalidArgumentError>(HasSubstr("gripper.housing_height_m")));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { ValidatePlannerOptions(housing); }),
+              HasSubstr("gripper.housing_height_m"));
 }
 
 }  // namespace

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <string>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/render/renderer.hpp"
 #include "render_test_util.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -84,7 +87,7 @@ TEST(RenderDeterminism, PixelNoiseHasTheRequestedStandardDeviation) {
   const double n = static_cast<double>(noisy.data.size());
   const double mean = sum / n, stddev = std::sqrt(sum2 / n - mean * mean);
   // Rounding to 8 bits adds a variance of 1/12 grey level² (0.26 % of σ = 4 in σ); 950k samples give a sampling
-  // error of 0.07 %: 5 % is the brief's bound with ample margin.
+  // error of 0.07 %: 5 % is 19 times their sum, and still catches a σ off by √2 or by the rounding step.
   constexpr double kRelativeTolerance = 0.05;
   EXPECT_NEAR(stddev, kSigma, kRelativeTolerance * kSigma);
   EXPECT_NEAR(mean, 0.0, 0.05);  // zero-mean noise, rounding half up of a value with a random fraction
@@ -93,12 +96,7 @@ TEST(RenderDeterminism, PixelNoiseHasTheRequestedStandardDeviation) {
 /// Expects fn() to throw InvalidArgumentError whose message contains `field`.
 template <typename Fn>
 void ExpectThrowNaming(const Fn& fn, const std::string& field) {
-  try {
-    fn();
-    ADD_FAILURE() << "no throw for " << field;
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { fn(); }, field));
 }
 
 TEST(RenderBadInput, ThrowsNamingTheField) {

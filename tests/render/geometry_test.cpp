@@ -7,10 +7,13 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "common/eigen_expect.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/render/renderer.hpp"
 #include "render_test_util.hpp"
+
+using grasp::testing::IsApprox;
 
 namespace grasp {
 namespace {
@@ -125,6 +128,8 @@ TEST(RenderLabels, BoxCoverageMatchesAnalyticSlabTestThroughDistortedCamera) {
         if (boundary) nearest = std::min(nearest, std::hypot(x - double{corner.x}, y - double{corner.y}));
       }
     }
+    // One pixel: the corner projects to a sub-pixel point; the nearest boundary pixel centre is within √2/2 px of it
+    // unless the silhouette is misplaced.
     constexpr double kCornerTolerancePx = 1.0;
     EXPECT_LE(nearest, kCornerTolerancePx) << "corner at (" << corner.x << ", " << corner.y << ")";
   }
@@ -198,6 +203,8 @@ TEST(RenderCastRay, RefinedHitPointsLieOnTheSurface) {
   ASSERT_TRUE(cap.has_value());
   EXPECT_EQ(cap->label, SphereLabel(renderer.Scene(), 0));
   EXPECT_NEAR((cap->p_W - scene.spheres[0].centre_W).norm(), 0.015, kDoubleTolerance);
+  // 1e-9: the hit point is exact to kDoubleTolerance (1e-12 m); divided by the 15 mm radius, ~1e-10 on the unit
+  // normal.
   EXPECT_NEAR((cap->normal_W - (cap->p_W - scene.spheres[0].centre_W) / 0.015).norm(), 0.0, 1e-9);
 
   // The table, and nothing beyond its rectangle or upwards.
@@ -220,7 +227,7 @@ TEST(RenderSetMeshPose, MatchesARendererBuiltAtThatPose) {
   moved.SetMeshPose(0, X_WM);
   scene.meshes[0].X_WM = X_WM;
   const Renderer fresh(scene);
-  EXPECT_TRUE(moved.Scene().meshes[0].X_WM.isApprox(X_WM));
+  EXPECT_TRUE(IsApprox(moved.Scene().meshes[0].X_WM, X_WM));
   EXPECT_EQ(moved.Labels(camera), fresh.Labels(camera));
   const auto lights = RingLight(camera);
   EXPECT_EQ(moved.Render(camera, lights).data, fresh.Render(camera, lights).data);

@@ -5,9 +5,12 @@
 #include <cmath>
 #include <optional>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/render/renderer.hpp"
 #include "render_test_util.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -84,7 +87,9 @@ TEST(RenderLaser, StripeFollowsTheAnalyticPlaneBoxIntersection) {
   const Span spans[] = {{2 * kBlockHalf.z(), -0.022, 0.022, MeshLabel(0)},
                         {0.0, 0.045, 0.15, kLabelTable},
                         {0.0, -0.15, -0.045, kLabelTable}};
-  constexpr double kCentroidTolerancePx = 0.5;  // the brief's bound; the stripe is 2.7 px wide (FWHM) here
+  // Half a pixel: a stripe drawn one row or column off (a wrong ray or plane) moves the centroid by a whole pixel,
+  // while sampling the 2.7 px wide (FWHM) stripe at pixel centres and rounding it to 8 bits moves it by less.
+  constexpr double kCentroidTolerancePx = 0.5;
   int rows_checked = 0;
   double worst_px = 0.0;
   for (const Span& span : spans) {
@@ -223,12 +228,7 @@ TEST(RenderLaser, BadSheetThrowsNamingTheField) {
   const Renderer renderer{RenderScene{}};
   const TsaiCamera camera = SideCamera();
   const auto expect_throw = [&](LaserSheet laser, const std::string& field) {
-    try {
-      (void)renderer.Render(camera, {}, &laser);
-      ADD_FAILURE() << "no throw for " << field;
-    } catch (const InvalidArgumentError& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { (void)renderer.Render(camera, {}, &laser); }, field));
   };
   LaserSheet laser = VerticalLaser();
   laser.line_width_m = 0.0;

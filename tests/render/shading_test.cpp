@@ -4,10 +4,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/eigen_expect.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/render/renderer.hpp"
 #include "render_test_util.hpp"
+
+using grasp::testing::IsApprox;
 
 namespace grasp {
 namespace {
@@ -173,7 +176,7 @@ TEST(RenderShading, RingLightAndPoseCameraLightsPresets) {
     EXPECT_NEAR(p_C.head<2>().norm(), RingLightOptions{}.radius_m, 1e-12);
     total += led.intensity;
   }
-  EXPECT_TRUE(total.isApprox(Rgb::Constant(kRingLightIntensity)));
+  EXPECT_TRUE(IsApprox(total, Rgb::Constant(kRingLightIntensity)));
   const auto halogens = PoseCameraLights({0, 0, 1}, {0, 0, -1});
   ASSERT_EQ(halogens.size(), 2u);
   EXPECT_GT(halogens[0].intensity.x(), halogens[0].intensity.z());  // warm

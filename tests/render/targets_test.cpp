@@ -5,10 +5,13 @@
 #include <numbers>
 #include <string>
 
+#include "common/expect_error.hpp"
 #include "grasp/camera/dot_grid.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/render/renderer.hpp"
 #include "render_test_util.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -58,7 +61,8 @@ TEST(RenderRingTargets, CentroidAndBitsReadBackHeadOn) {
     }
     ASSERT_GT(sw, 0.0) << "id " << target.id;
     // Head-on, the rings are concentric circles to within the perspective of a 6 mm disc at 0.25 m (< 0.01 px);
-    // the bound is the brief's and leaves room for the edge filter's rounding to 8 bits.
+    // 0.3 px leaves room for the 8-bit rounding of the discs' anti-aliased rims and still catches a centre
+    // projected one pixel off.
     constexpr double kCentroidTolerancePx = 0.3;
     EXPECT_NEAR(sx / sw, centre.x(), kCentroidTolerancePx) << "id " << target.id;
     EXPECT_NEAR(sy / sw, centre.y(), kCentroidTolerancePx) << "id " << target.id;
@@ -118,12 +122,7 @@ TEST(RenderRingTargets, ReadableTiltedAndOnlyOnTheirFace) {
 
 TEST(RenderRingTargets, ValidationNamesTheField) {
   const auto expect_throw = [](RingTarget target, const std::string& field) {
-    try {
-      ValidateRingTarget(target, "t");
-      ADD_FAILURE() << "no throw for " << field;
-    } catch (const InvalidArgumentError& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { ValidateRingTarget(target, "t"); }, field));
   };
   RingTarget target;
   EXPECT_NO_THROW(ValidateRingTarget(target));
@@ -159,12 +158,7 @@ TEST(RenderRingTargets, ValidationNamesTheField) {
   EXPECT_THROW(Renderer{scene}, InvalidArgumentError);
   scene = BlockWithTargets();
   scene.meshes[0].mesh_M = TriangleMesh{};
-  try {
-    Renderer renderer(scene);
-    ADD_FAILURE();
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("empty mesh"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { Renderer renderer(scene); }, "empty mesh"));
 }
 
 TEST(RenderDotGridCard, DetectDotGridFindsEveryDotAtItsProjection) {
@@ -192,6 +186,7 @@ TEST(RenderDotGridCard, DetectDotGridFindsEveryDotAtItsProjection) {
   for (std::size_t k = 0; k < detection.correspondences.size(); ++k) {
     const GridIndex index = detection.indices[k];
     const Eigen::Vector3d p_T = DotPosition(card.grid, index.row, index.col);
+    // 1e-12 m: the same grid formula, ulps of 0.1 m.
     EXPECT_LT((detection.correspondences[k].p_W - p_T).norm(), 1e-12) << "labels differ from the card's";
     const Eigen::Vector2d expected = *camera.Project(card.X_WT * p_T);
     const double error = (detection.correspondences[k].pixel - expected).norm();

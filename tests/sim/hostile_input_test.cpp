@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/mesh.hpp"
 #include "grasp/core/thesis_objects.hpp"
@@ -24,6 +25,9 @@
 #include "grasp/sim/sim_object.hpp"
 #include "test_meshes.hpp"
 
+using grasp::testing::ThrownMessage;
+using grasp::testing::ThrowsWithOneLineMessage;
+
 namespace grasp {
 namespace {
 
@@ -31,7 +35,6 @@ using ::testing::AllOf;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
-using ::testing::ThrowsMessage;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -114,20 +117,6 @@ std::vector<Eigen::Vector3d> BruteForceSupportNormals(const std::vector<Triangle
   return normals;
 }
 
-// Runs f and expects an InvalidArgumentError (or subclass) whose message is one
-// line containing `field`.
-template <typename F>
-void ExpectNamed(F&& f, const std::string& field) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one naming " << field;
-  } catch (const InvalidArgumentError& e) {
-    const std::string message = e.what();
-    EXPECT_THAT(message, HasSubstr(field));
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  }
-}
-
 // ------------------------------------------------------------ options
 
 TEST(HostileOptions, GripperOutOfRangeIsRefusedByNameBeforeAnyModel) {
@@ -135,7 +124,8 @@ TEST(HostileOptions, GripperOutOfRangeIsRefusedByNameBeforeAnyModel) {
   for (const double opening : {1e6, 1e300, 0.0, -0.07, 0.31, kNaN, kInf}) {
     SceneOptions scene;
     scene.gripper.max_opening_m = opening;
-    ExpectNamed([&] { PhysicsWorld(block, scene); }, "gripper.max_opening_m");
+    EXPECT_TRUE(
+        ThrowsWithOneLineMessage<InvalidArgumentError>([&] { PhysicsWorld(block, scene); }, "gripper.max_opening_m"));
   }
   SceneOptions wide;
   wide.gripper.max_opening_m = 0.3;  // the top of the range still builds
@@ -143,7 +133,7 @@ TEST(HostileOptions, GripperOutOfRangeIsRefusedByNameBeforeAnyModel) {
   const auto gripper = [&](auto set, const char* field) {
     SceneOptions scene;
     set(scene.gripper);
-    ExpectNamed([&] { PhysicsWorld(block, scene); }, field);
+    EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { PhysicsWorld(block, scene); }, field));
   };
   gripper([](SimGripperOptions& g) { g.jaw_depth_m = 2.0; }, "gripper.jaw_depth_m");
   gripper([](SimGripperOptions& g) { g.jaw_width_m = kNaN; }, "gripper.jaw_width_m");
@@ -152,14 +142,15 @@ TEST(HostileOptions, GripperOutOfRangeIsRefusedByNameBeforeAnyModel) {
   gripper([](SimGripperOptions& g) { g.grip_force_n = -kInf; }, "gripper.grip_force_n");
   SceneOptions scene;
   scene.contact.timestep_s = kNaN;
-  ExpectNamed([&] { PhysicsWorld(block, scene); }, "contact.timestep_s");
+  EXPECT_TRUE(
+      ThrowsWithOneLineMessage<InvalidArgumentError>([&] { PhysicsWorld(block, scene); }, "contact.timestep_s"));
 }
 
 TEST(HostileOptions, PlayfieldOutOfRangeIsRefusedByNameWithoutAllocating) {
   const auto refused = [](auto set, const char* field) {
     PlayfieldOptions p;
     set(p);
-    ExpectNamed([&] { MakePlayfieldBumps(p); }, field);
+    EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { MakePlayfieldBumps(p); }, field));
   };
   // 1e-9 m would be 3e8 × 4e8 bumps: refused before any is made.
   refused([](PlayfieldOptions& p) { p.bump_pitch_m = 1e-9; }, "playfield.bump_pitch_m");
@@ -192,33 +183,39 @@ TEST(HostileOptions, DropAndExecutionOptionsAreBoundedSoNoLoopRunsAway) {
   X_WO.translation() << -0.545, 0.0, 0.1;
   SettleOptions forever;
   forever.max_time_s = 1e9;
-  ExpectNamed([&] { world.DropFrom(X_WO, forever); }, "settle.max_time_s");
+  EXPECT_TRUE(
+      ThrowsWithOneLineMessage<InvalidArgumentError>([&] { world.DropFrom(X_WO, forever); }, "settle.max_time_s"));
   SettleOptions nan_quiet;
   nan_quiet.quiet_time_s = kNaN;
-  ExpectNamed([&] { world.DropFrom(X_WO, nan_quiet); }, "settle.quiet_time_s");
+  EXPECT_TRUE(
+      ThrowsWithOneLineMessage<InvalidArgumentError>([&] { world.DropFrom(X_WO, nan_quiet); }, "settle.quiet_time_s"));
   DropOptions far;
   far.x_min_m = -1e300;
   Rng rng(1);
-  ExpectNamed([&] { world.Drop(rng, far); }, "drop.x");
+  EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { world.Drop(rng, far); }, "drop.x"));
   Eigen::Isometry3d X_far = X_WO;
   X_far.translation().x() = 1e12;
-  ExpectNamed([&] { world.DropFrom(X_far); }, "X_WO_initial");
+  EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { world.DropFrom(X_far); }, "X_WO_initial"));
 
   GraspCommand grasp;
   grasp.X_WG.translation() << -0.545, 0.0, 0.02;
   grasp.approach_point_W << -0.545, 0.0, 0.12;
   GraspCommand distant = grasp;
   distant.approach_point_W.z() = 1e6;
-  ExpectNamed([&] { world.ExecuteGrasp(X_WO, distant); }, "grasp.approach_point_W");
+  EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { world.ExecuteGrasp(X_WO, distant); },
+                                                             "grasp.approach_point_W"));
   ExecutionOptions slow;
   slow.approach_speed_mps = 1e-9;  // 0.1 m would take 1.5e8 s
-  ExpectNamed([&] { world.ExecuteGrasp(X_WO, grasp, slow); }, "approach move");
+  EXPECT_TRUE(
+      ThrowsWithOneLineMessage<InvalidArgumentError>([&] { world.ExecuteGrasp(X_WO, grasp, slow); }, "approach move"));
   ExecutionOptions long_hold;
   long_hold.hold_time_s = 1e7;
-  ExpectNamed([&] { world.ExecuteGrasp(X_WO, grasp, long_hold); }, "hold_time_s");
+  EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { world.ExecuteGrasp(X_WO, grasp, long_hold); },
+                                                             "hold_time_s"));
   ExecutionOptions nan_lift;
   nan_lift.lift_m = kNaN;
-  ExpectNamed([&] { world.ExecuteGrasp(X_WO, grasp, nan_lift); }, "lift_m");
+  EXPECT_TRUE(
+      ThrowsWithOneLineMessage<InvalidArgumentError>([&] { world.ExecuteGrasp(X_WO, grasp, nan_lift); }, "lift_m"));
 }
 
 // ------------------------------------------------------------ drop status
@@ -256,19 +253,24 @@ TEST(DropStatus, SettledNotSettledOffPlayfieldAndOffTable) {
 TEST(HostileObjects, MassSizeAndInertiaOutOfRangeAreRefusedByName) {
   const TriangleMesh box = CentredBox(0.085, 0.057, 0.040);
   for (const double mass : {0.0, -1.0, 1e300, kNaN, kInf, 1e-4, 21.0}) {
-    ExpectNamed([&] { MakeSimObject("box", box, {box}, mass); }, "mass_kg");
+    EXPECT_TRUE(
+        ThrowsWithOneLineMessage<InvalidArgumentError>([&] { MakeSimObject("box", box, {box}, mass); }, "mass_kg"));
   }
   EXPECT_NO_THROW(MakeSimObject("box", box, {box}, kMinSimObjectMassKg));
   EXPECT_NO_THROW(MakeSimObject("box", box, {box}, kMaxSimObjectMassKg));
   const TriangleMesh two_km = CentredBox(2000.0, 1000.0, 500.0);
-  ExpectNamed([&] { MakeSimObject("huge", two_km, {two_km}, 1.0); }, "largest bounding-box extent 2000 m");
+  EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { MakeSimObject("huge", two_km, {two_km}, 1.0); },
+                                                             "largest bounding-box extent 2000 m"));
   const TriangleMesh speck = CentredBox(1e-4, 1e-4, 1e-4);
-  ExpectNamed([&] { MakeSimObject("speck", speck, {speck}, 0.01); }, "largest bounding-box extent 0.0001 m");
+  EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { MakeSimObject("speck", speck, {speck}, 0.01); },
+                                                             "largest bounding-box extent 0.0001 m"));
   TriangleMesh far = box;
   far.vertices.colwise() += Eigen::Vector3d(50.0, 0.0, 0.0);
-  ExpectNamed([&] { MakeSimObject("far", far, {far}, 0.1); }, "from the object frame's origin");
+  EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { MakeSimObject("far", far, {far}, 0.1); },
+                                                             "from the object frame's origin"));
   const TriangleMesh needle = CentredBox(0.45, 0.0002, 0.0002);
-  ExpectNamed([&] { MakeSimObject("needle", needle, {needle}, 0.01); }, "too thin for the simulator");
+  EXPECT_TRUE(ThrowsWithOneLineMessage<InvalidArgumentError>([&] { MakeSimObject("needle", needle, {needle}, 0.01); },
+                                                             "too thin for the simulator"));
   TriangleMesh nan_vertex = box;
   nan_vertex.vertices(0, 3) = kNaN;
   EXPECT_THROW(MakeSimObject("nan", nan_vertex, {nan_vertex}, 0.1), Error);
@@ -279,34 +281,32 @@ TEST(HostileMeshes, OpenMixedAndFlatMeshFilesAreRefusedNamingTheFile) {
   TriangleMesh open_box = CentredBox(0.05, 0.05, 0.05);
   open_box.triangles.resize(10);
   const auto open_path = WriteObj(dir / "open_box.obj", open_box);
-  EXPECT_THAT([&] { LoadSimObjectFromMesh(open_path, 0.1); },
-              ThrowsMessage<DegenerateInputError>(AllOf(StartsWith(open_path.string()), HasSubstr("4 of 17 edges"))));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { LoadSimObjectFromMesh(open_path, 0.1); }),
+              AllOf(StartsWith(open_path.string()), HasSubstr("4 of 17 edges")));
 
   TriangleMesh two = CentredBox(0.05, 0.05, 0.05);
   two.triangles.resize(2);
   const auto two_path = WriteObj(dir / "two.obj", two);
-  EXPECT_THAT([&] { LoadSimObjectFromMesh(two_path, 0.1); },
-              ThrowsMessage<DegenerateInputError>(StartsWith(two_path.string())));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { LoadSimObjectFromMesh(two_path, 0.1); }),
+              StartsWith(two_path.string()));
 
   TriangleMesh mixed = CentredBox(0.05, 0.05, 0.05);
   std::swap(mixed.triangles[4][1], mixed.triangles[4][2]);
   const auto mixed_path = WriteObj(dir / "mixed.obj", mixed);
-  EXPECT_THAT([&] { LoadSimObjectFromMesh(mixed_path, 0.1); },
-              ThrowsMessage<DegenerateInputError>(
-                  AllOf(StartsWith(mixed_path.string()), HasSubstr("not consistently oriented: 3 of 18 edges"))));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { LoadSimObjectFromMesh(mixed_path, 0.1); }),
+              AllOf(StartsWith(mixed_path.string()), HasSubstr("not consistently oriented: 3 of 18 edges")));
 
   // A tiny closed cube used to reach MuJoCo ("inertia must have positive
   // eigenvalues", two lines); now our own one line names the file and the size.
   const auto tiny_path = WriteObj(dir / "tiny.obj", CentredBox(1e-4, 1e-4, 1e-4));
-  EXPECT_THAT([&] { LoadSimObjectFromMesh(tiny_path, 0.1); },
-              ThrowsMessage<InvalidArgumentError>(
-                  AllOf(StartsWith(tiny_path.string()), HasSubstr("largest bounding-box extent"), Not(HasSubstr("\n")))));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { LoadSimObjectFromMesh(tiny_path, 0.1); }),
+              AllOf(StartsWith(tiny_path.string()), HasSubstr("largest bounding-box extent"), Not(HasSubstr("\n"))));
 
   const auto ok_path = WriteObj(dir / "cube.obj", CentredBox(0.05, 0.05, 0.05));
-  EXPECT_THAT([&] { LoadSimObjectFromMesh(ok_path, 1e300); },
-              ThrowsMessage<InvalidArgumentError>(AllOf(StartsWith(ok_path.string()), HasSubstr("mass_kg = 1e+300"))));
-  EXPECT_THAT([&] { LoadSimObjectFromMesh(ok_path, 0.1, {open_path}); },
-              ThrowsMessage<DegenerateInputError>(StartsWith(open_path.string())));
+  EXPECT_THAT(ThrownMessage<InvalidArgumentError>([&] { LoadSimObjectFromMesh(ok_path, 1e300); }),
+              AllOf(StartsWith(ok_path.string()), HasSubstr("mass_kg = 1e+300")));
+  EXPECT_THAT(ThrownMessage<DegenerateInputError>([&] { LoadSimObjectFromMesh(ok_path, 0.1, {open_path}); }),
+              StartsWith(open_path.string()));
 }
 
 TEST(HostileMeshes, AnInsideOutMeshIsTurnedOutwardAndNoted) {
@@ -347,6 +347,7 @@ TEST(SupportNormals, ALargeSphereIsNearLinear) {
   const TriangleMesh sphere = UvSphere(0.04, 160);
   const SimObject ball = MakeSimObject("ball", sphere, {sphere}, 0.1);
   EXPECT_EQ(ball.support_normals_O.size(), 160u * 158u + 2u * 160u);
+  // normalised in double: ulps of 1.
   for (const auto& n : ball.support_normals_O) EXPECT_NEAR(n.norm(), 1.0, 1e-12);
 }
 
@@ -358,9 +359,8 @@ TEST(MujocoHandlers, WarningsLeaveNoLogFileAndErrorsThrowOneLine) {
   std::filesystem::current_path(dir);
   PhysicsWorld world(MakeSimThesisObject(ThesisObject::kCube), SceneOptions{});  // installs the handlers
   mju_warning("a test warning\nsecond line");
-  EXPECT_THAT([] { mju_error("a test error\nsecond line"); },
-              ThrowsMessage<SimulationError>(AllOf(StartsWith("MuJoCo error: a test error second line"),
-                                                   Not(HasSubstr("\n")))));
+  EXPECT_THAT(ThrownMessage<SimulationError>([] { mju_error("a test error\nsecond line"); }),
+              AllOf(StartsWith("MuJoCo error: a test error second line"), Not(HasSubstr("\n"))));
   // MuJoCo still works after an error was thrown through it.
   Rng rng(5);
   EXPECT_TRUE(world.Drop(rng).settled);

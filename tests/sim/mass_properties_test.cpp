@@ -23,6 +23,7 @@ TEST(MassProperties, BoxMatchesAnalyticInertia) {
   const Eigen::Vector3d lo(0.1, -0.2, 0.03);  // off the origin: the shift to Cm is exercised
   const MassProperties mp = ComputeMassProperties({Box(lo, lo + Eigen::Vector3d(a, b, c))}, mass);
   EXPECT_NEAR(mp.volume_m3, a * b * c, kRelTol * a * b * c);
+  // 1e-15 m: a few ulps of the 0.2 m coordinates.
   EXPECT_NEAR((mp.p_OCm - (lo + 0.5 * Eigen::Vector3d(a, b, c))).norm(), 0.0, 1e-15);
   const Eigen::Vector3d expected(mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(mp.I_Cm_O(i, i), expected(i), kRelTol * expected(i)) << i;
@@ -35,6 +36,7 @@ TEST(MassProperties, TwoPiecesEqualOneBox) {
   const MassProperties split =
       ComputeMassProperties({Box(lo, Eigen::Vector3d(0.03, 0.05, 0.02)), Box(Eigen::Vector3d(0.03, 0, 0), hi)}, 0.2);
   EXPECT_NEAR((whole.I_Cm_O - split.I_Cm_O).norm(), 0.0, kRelTol * whole.I_Cm_O.norm());
+  // 1e-15 m: a few ulps of the 0.05 m coordinates.
   EXPECT_NEAR((whole.p_OCm - split.p_OCm).norm(), 0.0, 1e-15);
 }
 

@@ -6,10 +6,15 @@
 #include <cmath>
 #include <filesystem>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/sim/sim_object.hpp"
+
+using grasp::testing::ExactlyEqual;
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -201,12 +206,8 @@ TEST(Options, BadValuesNameTheField) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   SceneOptions scene;
   scene.gripper.grip_force_n = -1.0;
-  try {
-    PhysicsWorld world(block, scene);
-    FAIL() << "accepted a negative grip force";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("gripper.grip_force_n"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(
+      ThrowsWithMessage<InvalidArgumentError>([&] { PhysicsWorld world(block, scene); }, "gripper.grip_force_n"));
   SceneOptions bumps;
   bumps.playfield.bump_height_max_m = 0.1;
   EXPECT_THROW(PhysicsWorld(block, bumps), InvalidArgumentError);
@@ -233,9 +234,9 @@ TEST(Repeatability, SameSeedSamePerturbationAndTheRequestedSpread) {
   Rng a(9), b(9);
   const GraspCommand pa = PerturbGraspCommand(command, options, a);
   const GraspCommand pb = PerturbGraspCommand(command, options, b);
-  EXPECT_TRUE(pa.X_WG.matrix() == pb.X_WG.matrix());
-  EXPECT_TRUE(pa.approach_point_W == pb.approach_point_W);
-  EXPECT_FALSE(pa.X_WG.matrix() == command.X_WG.matrix());
+  EXPECT_TRUE(ExactlyEqual(pa.X_WG.matrix(), pb.X_WG.matrix()));
+  EXPECT_TRUE(ExactlyEqual(pa.approach_point_W, pb.approach_point_W));
+  EXPECT_FALSE(ExactlyEqual(pa.X_WG.matrix(), command.X_WG.matrix()));
   // The approach point moves rigidly with the tip frame.
   EXPECT_NEAR((pa.X_WG.inverse() * pa.approach_point_W - Eigen::Vector3d(0, 0, -0.045)).norm(), 0.0, 1e-12);
 
@@ -264,17 +265,17 @@ TEST(Repeatability, ZeroDrawsNothingAndBadValuesNameTheField) {
   command.approach_point_W = Eigen::Vector3d(0, 0, 0.05);
   Rng rng(3), untouched(3);
   const GraspCommand same = PerturbGraspCommand(command, {0.0, 0.0}, rng);
-  EXPECT_TRUE(same.X_WG.matrix() == command.X_WG.matrix());
+  EXPECT_TRUE(ExactlyEqual(same.X_WG.matrix(), command.X_WG.matrix()));
   EXPECT_EQ(rng.Uniform01(), untouched.Uniform01());  // no draw was made
   // The defaults are the thesis's sizes (Tables 9-2, 9-3 in quadrature).
+  // The defaults are rounded (0.27 mm, 6.9 mrad): within 0.01 mm and 0.1 mrad of the quadrature.
   EXPECT_NEAR(RepeatabilityOptions{}.position_stddev_m, std::sqrt(0.318 * 0.318 - 0.167 * 0.167) * 1e-3, 1e-5);
   EXPECT_NEAR(RepeatabilityOptions{}.rotation_stddev_rad, std::sqrt(0.008 * 0.008 - 0.004 * 0.004), 1e-4);
-  try {
-    PerturbGraspCommand(command, {-1e-3, 0.0}, rng);
-    FAIL() << "accepted a negative deviation";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("repeatability.position_stddev_m"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] {
+        PerturbGraspCommand(command, {-1e-3, 0.0}, rng);
+      },
+      "repeatability.position_stddev_m"));
   EXPECT_THROW(PerturbGraspCommand(command, {0.0, NAN}, rng), InvalidArgumentError);
 }
 
@@ -289,6 +290,7 @@ TEST(Tilts, SummaryCountsPercentilesAndHistogram) {
   EXPECT_EQ(d.drops, 5);
   EXPECT_EQ(d.settled, 4);
   EXPECT_EQ(d.tilted, 3);  // > 5°
+  // Order statistics of exact degree inputs: rounding of the degree → radian conversion only.
   EXPECT_NEAR(d.min_rad, 0.0, 1e-12);
   EXPECT_NEAR(d.median_rad, 10.0 * kDeg, 1e-12);
   EXPECT_NEAR(d.p25_rad, 2.0 * kDeg, 1e-12);
@@ -327,6 +329,7 @@ TEST(MujocoCollisionVertices, ReducesAHugePieceKeepingItsSupportFunction) {
   EXPECT_GE(kept.cols(), 5000);  // not thrown away wholesale
   // Every kept point is an input vertex (so the hull can only shrink).
   for (Eigen::Index k = 0; k < kept.cols(); k += 97) {
+    // an input vertex kept unchanged: only the norm's rounding (ulps of the radius).
     EXPECT_NEAR(kept.col(k).norm(), kRadius, 1e-15);
   }
   // Support function: in any direction the kept hull reaches within 0.2 mm of the full one.
@@ -335,6 +338,7 @@ TEST(MujocoCollisionVertices, ReducesAHugePieceKeepingItsSupportFunction) {
     const Eigen::Vector3d dir = rng.UnitVector();
     const double full = (dir.transpose() * sphere).maxCoeff();
     const double reduced = (dir.transpose() * kept).maxCoeff();
+    // 1e-15 m: the kept points are input points; rounding of the dot products only.
     EXPECT_LE(reduced, full + 1e-15);
     worst = std::max(worst, full - reduced);
   }

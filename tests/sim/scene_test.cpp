@@ -4,7 +4,10 @@
 
 #include <cmath>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -30,12 +33,8 @@ TEST(Playfield, LayoutIsDeterministicAndCoversTheGrid) {
 TEST(Playfield, BadOptionsNameTheField) {
   PlayfieldOptions options;
   options.bump_height_max_m = 0.05;  // above the sphere's diameter
-  try {
-    MakePlayfieldBumps(options);
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("bump_height_max_m = 0.05"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(
+      ThrowsWithMessage<InvalidArgumentError>([&] { MakePlayfieldBumps(options); }, "bump_height_max_m = 0.05"));
   options = {};
   options.bump_pitch_m = -1.0;
   EXPECT_THROW(MakePlayfieldBumps(options), InvalidArgumentError);

@@ -4,11 +4,14 @@
 #include <vector>
 
 #include "../hardware/device_conformance.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/hardware/thesis_poses.hpp"
 #include "grasp/sim/render_scene_builder.hpp"
 #include "grasp/sim/sim_backends.hpp"
 #include "grasp/sim/sim_devices.hpp"
 #include "grasp/sim/views.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -92,13 +95,11 @@ TEST(SimBackends, BadParametersNameTheKey) {
   ManualClock clock;
   BackendParams params("cell.yaml: workcell.camera.params");
   params.SetScalar("view", "slanted:12");
-  try {
-    (void)SimBackends().MakeCamera("sim_camera", BackendContext{params, clock, {}});
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("cell.yaml: workcell.camera.params"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("slanted:12"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] {
+        (void)SimBackends().MakeCamera("sim_camera", BackendContext{params, clock, {}});
+      },
+      "cell.yaml: workcell.camera.params", "slanted:12"));
   BackendParams object("p");
   object.SetScalar("object", "teapot");
   EXPECT_THROW((void)SimBackends().MakeCamera("sim_camera", BackendContext{object, clock, {}}), InvalidArgumentError);

@@ -5,11 +5,14 @@
 #include <cmath>
 #include <memory>
 
+#include "common/eigen_expect.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/hardware/thesis_poses.hpp"
 #include "grasp/sim/render_scene_builder.hpp"
 #include "grasp/sim/views.hpp"
+
+using grasp::testing::MaxAbsDiffWithin;
 
 namespace grasp {
 namespace {
@@ -92,8 +95,8 @@ TEST(SimLaser, StripeShowsOnlyWhileTheLaserIsOn) {
   laser_options.X_FL = ThesisLaserPose();
   SimLaser laser(laser_options);
   laser.SetPlaneInWorld(scan.X_WL);
-  EXPECT_TRUE((laser.PlaneInWorld().matrix() - scan.X_WL.matrix()).cwiseAbs().maxCoeff() < 1e-12);
-  EXPECT_TRUE((laser.PlanePose().matrix() - ThesisLaserPose().matrix()).cwiseAbs().maxCoeff() < 1e-12);
+  EXPECT_TRUE(MaxAbsDiffWithin(laser.PlaneInWorld(), scan.X_WL, 1e-12));
+  EXPECT_TRUE(MaxAbsDiffWithin(laser.PlanePose(), ThesisLaserPose(), 1e-12));
   camera.SetLaser(&laser);
   EXPECT_EQ(RedPixels(camera.Capture().image), 0);
   ASSERT_TRUE(laser.SetOn(true).IsOk());

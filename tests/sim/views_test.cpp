@@ -5,7 +5,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
+
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -49,6 +52,7 @@ TEST(Views, SlantedViewsLieOnTheTable51Circle) {
     EXPECT_NEAR(d.z(), 0.309 * std::cos(std::numbers::pi / 6), kPoseTol) << "view " << k;
     // (5-6): θ_k = −1.92 + (k − 1) π/6 about z_w from +x_w.
     const double theta = -1.92 + (k - 1) * std::numbers::pi / 6;
+    // 1e-9 rad: atan2 of a direction exact to kPoseTol.
     EXPECT_NEAR(std::remainder(std::atan2(d.y(), d.x()) - theta, 2 * std::numbers::pi), 0.0, 1e-9) << "view " << k;
     const auto px = camera.Project(c);
     ASSERT_TRUE(px.has_value());
@@ -93,12 +97,7 @@ TEST(Views, PoseCameraLooksAtThePosePositionFromTheSide) {
 TEST(Views, BadInputNamesTheProblem) {
   ViewOptions options;
   options.h_m = -0.3;
-  try {
-    OverheadCameraPose(kCentre, options);
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("h_m"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { OverheadCameraPose(kCentre, options); }, "h_m"));
   EXPECT_THROW(OverheadCameraPose({std::nan(""), 0.0}), InvalidArgumentError);
   EXPECT_THROW(LookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()),
                InvalidArgumentError);

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/mesh.hpp"
 #include "grasp/core/surface_sampling.hpp"
@@ -14,6 +16,9 @@
 #include "grasp/workcell/oracle_cloud.hpp"
 #include "grasp/workcell/trial.hpp"
 #include "test_objects.hpp"
+
+using grasp::testing::ExactlyEqual;
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -29,6 +34,7 @@ SceneOptions FlatScene() {
 
 TEST(BoxMesh, IsClosedAndOutward) {
   const TriangleMesh box = testing::BoxMesh({0.1, 0.2, 0.3});
+  // 1e-12: a dozen triangles' terms of size ~0.01, rounding only.
   EXPECT_NEAR(SignedVolume(box), 0.006, 1e-12);
   EXPECT_NEAR(SurfaceArea(box), 2 * (0.02 + 0.03 + 0.06), 1e-12);
 }
@@ -48,6 +54,7 @@ TEST(OracleCloud, LiesOnTheSettledSurfaceAboveTheTable) {
   for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
     ASSERT_GT(cloud.points(2, i), 0.0) << "point " << i;
     ASSERT_LT(DistanceToMesh(mesh_W, cloud.points.col(i)), kOnSurfaceTolM) << "point " << i;
+    // normalised in double: ulps of 1.
     ASSERT_NEAR(cloud.normals.col(i).norm(), 1.0, 1e-12);
   }
 }
@@ -93,8 +100,8 @@ TEST(OracleTrial, SameSeedSameRecordBitForBit) {
   const TrialRecord a = RunOracleTrial(world, block, 11);
   const TrialRecord b = RunOracleTrial(world, block, 11);
   const TrialRecord other = RunOracleTrial(world, block, 12);
-  EXPECT_TRUE(a.drop.X_WO.matrix() == b.drop.X_WO.matrix());
-  EXPECT_FALSE(a.drop.X_WO.matrix() == other.drop.X_WO.matrix());
+  EXPECT_TRUE(ExactlyEqual(a.drop.X_WO.matrix(), b.drop.X_WO.matrix()));
+  EXPECT_FALSE(ExactlyEqual(a.drop.X_WO.matrix(), other.drop.X_WO.matrix()));
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.held, b.held);
   EXPECT_EQ(a.reason, b.reason);
@@ -102,10 +109,10 @@ TEST(OracleTrial, SameSeedSameRecordBitForBit) {
   EXPECT_EQ(a.cloud_points, b.cloud_points);
   ASSERT_EQ(a.grasp.has_value(), b.grasp.has_value());
   if (a.grasp) {
-    EXPECT_TRUE(a.grasp->pose.X_WG.matrix() == b.grasp->pose.X_WG.matrix());
+    EXPECT_TRUE(ExactlyEqual(a.grasp->pose.X_WG.matrix(), b.grasp->pose.X_WG.matrix()));
     EXPECT_EQ(a.grasp->candidate.grip_val, b.grasp->candidate.grip_val);
     ASSERT_TRUE(a.execution && b.execution);
-    EXPECT_TRUE(a.execution->X_GO.matrix() == b.execution->X_GO.matrix());
+    EXPECT_TRUE(ExactlyEqual(a.execution->X_GO.matrix(), b.execution->X_GO.matrix()));
   }
 }
 
@@ -114,7 +121,7 @@ TEST(OracleTrial, DropAndObserveIsTheTrialsFirstAttempt) {
   PhysicsWorld world(block, {});
   const OracleObservation observation = DropAndObserve(world, block, 4);
   const TrialRecord record = RunOracleTrial(world, block, 4);
-  EXPECT_TRUE(observation.drop.X_WO.matrix() == record.drop.X_WO.matrix());
+  EXPECT_TRUE(ExactlyEqual(observation.drop.X_WO.matrix(), record.drop.X_WO.matrix()));
   EXPECT_EQ(observation.cloud_W.size(), record.cloud_points);
 }
 
@@ -144,12 +151,8 @@ TEST(OracleTrial, BadOptionsNameTheField) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   TrialOptions options;
   options.max_alternatives = -1;
-  try {
-    RunOracleTrial(block, FlatScene(), 1, options);
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("max_alternatives"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { RunOracleTrial(block, FlatScene(), 1, options); },
+                                                      "max_alternatives"));
   EXPECT_THROW(TrialPlannerFromName("random"), InvalidArgumentError);
   EXPECT_THROW(SimSurfaceFromName("sand"), InvalidArgumentError);
   EXPECT_EQ(SimSurfaceFromName(SimSurfaceName(SimSurface::kFlatTable)), SimSurface::kFlatTable);
@@ -182,7 +185,7 @@ TEST(OracleTrial, KnowingThePlayfieldAvoidsTheBumps) {
     ASSERT_TRUE(aware.grasp.has_value());
     EXPECT_GT(aware.grasp->candidate.support_raise_m, 0.0) << "seed " << seed;
     // The same drop: only the planner's knowledge differs.
-    EXPECT_TRUE(aware.drop.X_WO.matrix() == blind.drop.X_WO.matrix());
+    EXPECT_TRUE(ExactlyEqual(aware.drop.X_WO.matrix(), blind.drop.X_WO.matrix()));
   }
 }
 
@@ -200,6 +203,7 @@ TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
   // with the process's allocation history, see docs/results.md.)
   const Eigen::Isometry3d delta = a.grasp->pose.X_WG.inverse() * *a.X_WG_executed;
   const Eigen::Isometry3d delta_b = b.grasp->pose.X_WG.inverse() * *b.X_WG_executed;
+  // 1e-12: last-bit differences of ~0.1 m poses, through one inverse and one product.
   EXPECT_LT((delta.matrix() - delta_b.matrix()).norm(), 1e-12);
   // Within 6 σ of the thesis sizes (a 6σ miss on one of 6 axes: p < 1e-8).
   EXPECT_GT(delta.translation().norm(), 0.0);
@@ -209,14 +213,10 @@ TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
   options.repeatability = {0.0, 0.0};
   const TrialRecord exact = RunOracleTrial(world, block, 3, options);
   ASSERT_TRUE(exact.X_WG_executed.has_value());
-  EXPECT_TRUE(exact.X_WG_executed->matrix() == exact.grasp->pose.X_WG.matrix());
+  EXPECT_TRUE(ExactlyEqual(*exact.X_WG_executed, exact.grasp->pose.X_WG));
   options.repeatability.rotation_stddev_rad = -1.0;
-  try {
-    RunOracleTrial(world, block, 3, options);
-    FAIL() << "expected InvalidArgumentError";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("repeatability.rotation_stddev_rad"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { RunOracleTrial(world, block, 3, options); },
+                                                      "repeatability.rotation_stddev_rad"));
 }
 
 TEST(OracleTrial, PlayfieldSupportIsTheBumps) {
@@ -230,6 +230,7 @@ TEST(OracleTrial, PlayfieldSupportIsTheBumps) {
       const double d2 = (p - b.centre_W.head<2>()).squaredNorm();
       if (d2 < b.radius_m * b.radius_m) top = std::max(top, b.centre_W.z() + std::sqrt(b.radius_m * b.radius_m - d2));
     }
+    // 1e-15 m: the same sphere-cap formula, an ulp of 0.05 m is 7e-18.
     EXPECT_NEAR(SupportHeightAt(*support, p), top, 1e-15);
   }
   EXPECT_EQ(support->plane_z_m, 0.0);
