@@ -8,8 +8,14 @@
 #include <cmath>
 #include <concepts>
 
+#include "common/eigen_expect.hpp"
+#include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/geometry.hpp"
+
+using grasp::testing::IsApprox;
+using grasp::testing::MaxAbsDiffWithin;
+using grasp::testing::ThrowsWithMessage;
 
 namespace grasp {
 namespace {
@@ -27,8 +33,7 @@ TEST(WorkcellFrames, WorldRobotBaseIs41) {
   expected(1, 1) = -1.0;
   EXPECT_EQ(H, expected);
   // Its own inverse: the x and y axes are opposed, z shared.
-  EXPECT_EQ((RobotBaseInWorld() * RobotBaseInWorld().inverse()).Matrix(), Eigen::Matrix4d::Identity());
-  EXPECT_TRUE((RobotBaseInWorld().X() * RobotBaseInWorld().X()).matrix().isIdentity(kTight));
+  EXPECT_TRUE(MaxAbsDiffWithin(RobotBaseInWorld().X() * RobotBaseInWorld().X(), Eigen::Matrix4d::Identity(), kTight));
 }
 
 TEST(WorkcellFrames, GripperIs42WithThesisValues) {
@@ -116,9 +121,10 @@ TEST(FramePose, ComposesAndMapsPoints) {
   const X_WR_t X_WR(a);
   const X_RC_t X_RC(b);
   const auto X_WC = X_WR * X_RC;
-  EXPECT_TRUE(X_WC.X().isApprox(a * b, 1e-15));
+  EXPECT_TRUE(IsApprox(X_WC.X(), a * b, 1e-15));
   const FramePoint<Frame::kCamera> p_C{Eigen::Vector3d(0.1, -0.2, 0.3)};
   const FramePoint<Frame::kWorld> p_W = X_WC * p_C;
+  // 1e-15 m: a few ulps of the 0.3 m coordinates.
   EXPECT_NEAR((p_W.p - a * (b * p_C.p)).norm(), 0.0, 1e-15);
   EXPECT_NEAR(((X_WC.inverse() * p_W).p - p_C.p).norm(), 0.0, 1e-15);
 }
@@ -130,31 +136,22 @@ TEST(FrameGraph, ComposesAlongTheWorkcellTree) {
   const FrameGraph graph = MakeWorkcellFrameGraph({}, X_RbR);
   const auto X_WC = graph.Get<Frame::kWorld, Frame::kCamera>();
   const auto expected = RobotBaseInWorld() * X_RbR * CameraInRobot();
-  EXPECT_TRUE(X_WC.X().isApprox(expected.X(), 1e-14));
+  EXPECT_TRUE(IsApprox(X_WC.X(), expected.X(), 1e-14));
   // Reverse direction and sibling frames.
-  EXPECT_TRUE(graph.Get(Frame::kCamera, Frame::kWorld).isApprox(expected.X().inverse(), 1e-14));
+  EXPECT_TRUE(IsApprox(graph.Get(Frame::kCamera, Frame::kWorld), expected.X().inverse(), 1e-14));
   const Eigen::Isometry3d X_GL = graph.Get(Frame::kGripper, Frame::kLaser);
-  EXPECT_TRUE(X_GL.isApprox(GripperInRobot().X().inverse() * LaserInRobot().X(), 1e-14));
+  EXPECT_TRUE(IsApprox(X_GL, GripperInRobot().X().inverse() * LaserInRobot().X(), 1e-14));
   const std::vector<Frame> path = graph.Path(Frame::kWorld, Frame::kLaser);
   EXPECT_EQ(path, (std::vector<Frame>{Frame::kWorld, Frame::kRobotBase, Frame::kRobot, Frame::kLaser}));
-  EXPECT_TRUE(graph.Get(Frame::kRobot, Frame::kRobot).isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_TRUE(IsApprox(graph.Get(Frame::kRobot, Frame::kRobot), Eigen::Isometry3d::Identity()));
 }
 
 TEST(FrameGraph, RejectsLoopsDisconnectedFramesAndNonRigidTransforms) {
   FrameGraph graph = MakeWorkcellFrameGraph({}, RobotInRobotBase({0, 0, 0.5}, {0, 0, 0}));
-  try {
-    (void)graph.Get(Frame::kWorld, Frame::kObject);
-    FAIL() << "expected an error";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("no chain of transforms from w to o"));
-  }
-  try {
-    graph.Set(Frame::kWorld, Frame::kCamera, Eigen::Isometry3d::Identity());
-    FAIL() << "expected an error";
-  } catch (const InvalidArgumentError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("w - rb - r - c"));
-    EXPECT_THAT(e.what(), HasSubstr("loop"));
-  }
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { (void)graph.Get(Frame::kWorld, Frame::kObject); },
+                                                      "no chain of transforms from w to o"));
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>(
+      [&] { graph.Set(Frame::kWorld, Frame::kCamera, Eigen::Isometry3d::Identity()); }, "w - rb - r - c", "loop"));
   Eigen::Isometry3d shear = Eigen::Isometry3d::Identity();
   shear.matrix()(0, 1) = 0.1;
   EXPECT_THROW(graph.Set(Frame::kWorld, Frame::kObject, shear), InvalidArgumentError);
@@ -163,7 +160,7 @@ TEST(FrameGraph, RejectsLoopsDisconnectedFramesAndNonRigidTransforms) {
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
   moved.translation() << 0.1, 0.2, 0.3;
   graph.Set(Frame::kRobot, Frame::kRobotBase, moved);
-  EXPECT_TRUE(graph.Get(Frame::kRobotBase, Frame::kRobot).isApprox(moved.inverse(), 1e-15));
+  EXPECT_TRUE(IsApprox(graph.Get(Frame::kRobotBase, Frame::kRobot), moved.inverse(), 1e-15));
   graph.Set(Frame::kWorld, Frame::kObject, moved);
   EXPECT_TRUE(graph.Connected(Frame::kObject, Frame::kCamera));
 }
@@ -183,6 +180,7 @@ TEST(FrameGraph, RobotPoseFromControllerAngles) {
       (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
+  // 1e-15: a few ulps of unit-size rotation entries.
   EXPECT_NEAR((X.X().linear() - R).norm(), 0.0, 1e-15);
   EXPECT_EQ(X.X().translation(), Eigen::Vector3d(1, 2, 3));
   EXPECT_THROW(RobotInRobotBase({std::nan(""), 0, 0}, {0, 0, 0}), InvalidArgumentError);
