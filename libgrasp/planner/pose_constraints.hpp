@@ -29,7 +29,7 @@ Eigen::Matrix3d GripperRotation(const Eigen::Vector3d& n);
 
 /// The support collision (docs/planner.md): the smallest raise Δ >= 0 of the
 /// tip centre back along the approach (tc' = tc − Δ z_G) at which both jaw
-/// plates (jaw_width × finger_width × jaw_depth each, swept from the open
+/// plates (jaw_width × jaw_thickness × jaw_depth each, swept from the open
 /// position in to the contacts at ±width/2 and along the approach from the
 /// approach point) and the housing above them keep options.support_clearance_m
 /// from options.support (its plane and spheres). Δ is bounded by the

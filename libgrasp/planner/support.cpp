@@ -67,7 +67,7 @@ std::optional<double> SupportRaise(const Eigen::Matrix3d& R_WG, const Eigen::Vec
   }
 
   // The gripper volume in G at Δ = 0. Each plate sweeps along x_G from the
-  // open position (inner face at max_separation/2) in to its contact at
+  // open position (inner face at max_opening/2) in to its contact at
   // width/2 (closing), and along z_G from the approach point (−approach
   // distance) to tc; the housing spans the open jaws above them.
   const double hw = std::min(0.5 * width, 0.5 * g.max_opening_m);
