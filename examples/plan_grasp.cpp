@@ -15,8 +15,11 @@ int main(int argc, char** argv) {
   }
   try {
     const grasp::PointCloud cloud = grasp::ReadPointCloud(argv[1]);       // metres, z up, table at z = 0
-    const grasp::ConvexHull hull = grasp::ComputeConvexHull(cloud.points);  // 2 mm facet merging (§6.2)
-    const grasp::PlanResult plan = grasp::PlanGrasps(hull);                 // thesis defaults (§6.4)
+    const grasp::PlannerOptions options;                                    // thesis defaults (§6.4)
+    const Eigen::Matrix3Xd above =                                          // 5 mm above the table (§6.4.5)
+        grasp::SelectPoints(cloud.points, grasp::PointsAboveSupport(cloud.points, options));
+    const grasp::ConvexHull hull = grasp::ComputeConvexHull(above);          // 2 mm facet merging (§6.2)
+    const grasp::PlanResult plan = grasp::PlanGrasps(hull, options);
     if (plan.status != grasp::PlanStatus::kOk) {
       std::printf("%s\n", plan.Summary().c_str());
       return 0;

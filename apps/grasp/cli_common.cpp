@@ -9,6 +9,7 @@
 
 #include "grasp/core/error.hpp"
 #include "grasp/core/file_io.hpp"
+#include "grasp/core/point_cloud.hpp"
 
 namespace grasp::cli {
 
@@ -87,6 +88,7 @@ PlanningConfig LoadPlanningConfig(const std::string& path) {
   if (path.empty()) return config;
   std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull)};
   for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
+  groups.push_back(DescribeAntipodalOptions(config.antipodal));
   LoadOptionsYamlFile(path, groups);
   ValidatePlannerOptions(config.planner);
   return config;
@@ -95,6 +97,7 @@ PlanningConfig LoadPlanningConfig(const std::string& path) {
 std::string PlanningConfigYaml(PlanningConfig config) {
   std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull)};
   for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
+  groups.push_back(DescribeAntipodalOptions(config.antipodal));
   return SaveOptionsYamlString(groups);
 }
 
@@ -123,9 +126,28 @@ nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
   };
 }
 
-nlohmann::json HullSummaryJson(const ConvexHull& hull) {
+PlanningHull ComputePlanningHull(const std::string& cloud_path, const Eigen::Matrix3Xd& points,
+                                 const PlanningConfig& config) {
+  return WithErrorContext(cloud_path, [&] {
+    PlanningHull planning;
+    planning.points_in = static_cast<std::size_t>(points.cols());
+    if (!points.allFinite()) CheckFinite(points, "ComputeConvexHull: cloud");  // names the point by its file index
+    planning.kept = PointsAboveSupport(points, config.planner);  // §6.4.5, the one place the filter runs
+    if (planning.kept.size() < 4) {
+      throw DegenerateInputError(fmt::format(
+          "cloud has {} points at least planner.min_point_height_m = {} m above the table (of {} given); a hull "
+          "needs at least 4 non-coplanar points",
+          planning.kept.size(), config.planner.min_point_height_m, planning.points_in));
+    }
+    planning.hull = ComputeConvexHull(SelectPoints(points, planning.kept), config.hull);
+    return planning;
+  });
+}
+
+nlohmann::json HullSummaryJson(const PlanningHull& planning) {
+  const ConvexHull& hull = planning.hull;
   return {
-      {"points_in", hull.points_in},
+      {"points_in", planning.points_in},
       {"points_used", hull.points.cols()},
       {"vertices", hull.vertex_indices.size()},
       {"facets", hull.facets.size()},

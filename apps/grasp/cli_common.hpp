@@ -61,11 +61,25 @@ CLI::Validator SeedNumber();
 namespace grasp::cli {
 
 /// Options of the hull and planner stages, as one YAML file holds them
-/// (groups "hull", "gripper", "weights", "planner"; docs/cli.md).
+/// (groups "hull", "gripper", "weights", "planner", "antipodal"; docs/cli.md).
 struct PlanningConfig {
   HullOptions hull;
   PlannerOptions planner;
+  AntipodalOptions antipodal;
 };
+
+/// The hull the planners plan on: the §6.4.5 filter (PointsAboveSupport with
+/// planner.min_point_height_m) applied once, then ComputeConvexHull of the
+/// points kept. Every hull index is an index into `kept`'s selection.
+struct PlanningHull {
+  ConvexHull hull;
+  std::vector<int> kept;     ///< indices into the cloud of the points given to the hull
+  std::size_t points_in = 0; ///< points in the cloud, before the filter
+};
+/// Throws DegenerateInputError naming the filter when fewer than 4 points
+/// pass it (prefixed with `cloud_path`, like every hull error).
+PlanningHull ComputePlanningHull(const std::string& cloud_path, const Eigen::Matrix3Xd& points,
+                                 const PlanningConfig& config);
 
 /// Defaults, overridden by the file when `path` is not empty. Throws FileError
 /// or InvalidArgumentError naming the file and key.
@@ -78,8 +92,9 @@ std::string PlanningConfigYaml(PlanningConfig config);
 /// `thesis` = from the thesis planner (the grip_val terms are written, else null).
 nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis);
 
-/// The "hull" object of `grasp plan` / `grasp hull` output.
-nlohmann::json HullSummaryJson(const ConvexHull& hull);
+/// The "hull" object of `grasp plan` / `grasp hull` output: points_in (the
+/// cloud), points_used (given to the hull, after the §6.4.5 filter), …
+nlohmann::json HullSummaryJson(const PlanningHull& planning);
 
 /// Seconds since `start` on the steady clock.
 double SecondsSince(std::chrono::steady_clock::time_point start);

@@ -26,10 +26,11 @@ int RunHull(const HullArgs& args) {
   if (!args.mesh.empty()) MeshFormatFromPath(args.mesh);  // a bad extension fails before the work
   const PlanningConfig config = LoadPlanningConfig(args.config);
   const PointCloud cloud = ReadPointCloud(args.cloud);
-  const ConvexHull hull = WithErrorContext(args.cloud, [&] { return ComputeConvexHull(cloud.points, config.hull); });
+  const PlanningHull planning = ComputePlanningHull(args.cloud, cloud.points, config);  // §6.4.5 filter, then the hull
+  const ConvexHull& hull = planning.hull;
   const double hull_s = SecondsSince(start);
 
-  nlohmann::json out = HullSummaryJson(hull);
+  nlohmann::json out = HullSummaryJson(planning);
   out["facet_list"] = nlohmann::json::array();
   for (const auto& f : hull.facets) {
     nlohmann::json vertices = nlohmann::json::array();
@@ -60,7 +61,7 @@ Command HullCommand() {
           [](CLI::App& sub) -> std::function<int()> {
             auto args = std::make_shared<HullArgs>();
             sub.add_option("CLOUD", args->cloud, "point cloud (.ply, .pcd, .xyz), metres")->required();
-            sub.add_option("--config", args->config, "YAML options (group hull; docs/cli.md)");
+            sub.add_option("--config", args->config, "YAML options (group hull; planner.min_point_height_m for the 5 mm filter; docs/cli.md)");
             sub.add_option("--mesh", args->mesh, "also write the triangulated hull (.ply or .obj)");
             sub.add_option("--output", args->output, "write the JSON here instead of stdout");
             return [args] { return RunHull(*args); };

@@ -39,12 +39,14 @@ int RunPlan(const PlanArgs& args) {
   const PointCloud cloud = ReadPointCloud(args.cloud);
 
   const auto hull_start = std::chrono::steady_clock::now();
-  const ConvexHull hull = WithErrorContext(args.cloud, [&] { return ComputeConvexHull(cloud.points, config.hull); });
+  const PlanningHull planning = ComputePlanningHull(args.cloud, cloud.points, config);  // §6.4.5 filter, then the hull
+  const ConvexHull& hull = planning.hull;
   const double hull_s = SecondsSince(hull_start);
 
   const bool thesis = args.planner == "thesis";
   const auto plan_start = std::chrono::steady_clock::now();
-  const PlanResult result = thesis ? PlanGrasps(hull, config.planner) : PlanAntipodalGrasps(hull, config.planner);
+  const PlanResult result =
+      thesis ? PlanGrasps(hull, config.planner) : PlanAntipodalGrasps(hull, config.planner, config.antipodal);
   const double plan_s = SecondsSince(plan_start);
 
   nlohmann::json out;
@@ -63,11 +65,13 @@ int RunPlan(const PlanArgs& args) {
                               {"best_grip_val", c.best_grip_val ? nlohmann::json(*c.best_grip_val) : nlohmann::json(nullptr)}});
   }
   nlohmann::json rejected = nlohmann::json::object();
-  for (std::size_t i = 0; i < kConstraintCount; ++i) rejected[ConstraintName(static_cast<Constraint>(i))] = result.rejected[i];
+  for (const Constraint c : PlannerConstraints(thesis ? PlannerKind::kThesis : PlannerKind::kAntipodal)) {
+    rejected[ConstraintName(c)] = result.Rejected(c);
+  }
   out["rejected"] = rejected;
   out["candidates"] = result.candidates;
   out["feasible"] = result.feasible;
-  out["hull"] = HullSummaryJson(hull);
+  out["hull"] = HullSummaryJson(planning);
   out["timing_s"] = {{"hull", hull_s}, {"plan", plan_s}, {"total", SecondsSince(start)}};
   WriteOutput(output, out.dump(2));
   outputs.Commit();
@@ -85,7 +89,7 @@ Command PlanCommand() {
                            "unless --print-config)");
             sub.add_flag("--print-config", args->print_config,
                          "print the effective options (defaults + --config) as YAML and exit");
-            sub.add_option("--config", args->config, "YAML options (groups hull, gripper, weights, planner; docs/cli.md)");
+            sub.add_option("--config", args->config, "YAML options (groups hull, gripper, weights, planner, antipodal; docs/cli.md)");
             sub.add_option("--top", args->top, "how many of the best grasps to print")->check(CLI::Range(1, 1000000));
             sub.add_option("--output", args->output, "write the JSON here instead of stdout");
             sub.add_option("--planner", args->planner, "thesis (facet/opposite point, §6.4) or antipodal (baseline)")

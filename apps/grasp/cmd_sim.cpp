@@ -65,7 +65,9 @@ nlohmann::json ExecutionJson(const ExecutionResult& run) {
 nlohmann::json TrialJson(const TrialRecord& r) {
   const bool thesis = r.planner == TrialPlanner::kThesis;
   nlohmann::json rejected = nlohmann::json::object();
-  for (std::size_t i = 0; i < kConstraintCount; ++i) rejected[ConstraintName(static_cast<Constraint>(i))] = r.rejected[i];
+  for (const Constraint c : PlannerConstraints(thesis ? PlannerKind::kThesis : PlannerKind::kAntipodal)) {
+    rejected[ConstraintName(c)] = r.rejected[static_cast<std::size_t>(c)];
+  }
   nlohmann::json alternatives = nlohmann::json::array();
   for (const auto& g : r.alternatives) alternatives.push_back(GraspJson(g, thesis));
   nlohmann::json execution = nullptr;
@@ -309,6 +311,7 @@ int RunTrials(const TrialArgs& args) {
   options.planner = TrialPlannerFromName(args.planner);
   options.hull = config.hull;
   options.planner_options = config.planner;
+  options.antipodal = config.antipodal;
   if (args.object.gripper_max_opening_m != 0.0) {
     options.planner_options.gripper.max_separation_m = args.object.gripper_max_opening_m;
   }

@@ -15,7 +15,9 @@ namespace {
 
 std::string FieldNames(const OptionGroup& group) {
   std::string names;
-  for (const auto& field : group.fields) names += (names.empty() ? "" : ", ") + field.name;
+  for (const auto& field : group.fields) {
+    if (!std::holds_alternative<MovedKey>(field.value)) names += (names.empty() ? "" : ", ") + field.name;
+  }
   return names;
 }
 
@@ -47,6 +49,10 @@ void ValidateField(const std::string& where, const OptionField& field) {
 // Parses one scalar node into the field; throws naming where.key on a type mismatch.
 void ApplyScalar(const std::string& where, const OptionField& field, const YAML::Node& node) {
   const std::string key = where + field.name;
+  if (const auto* moved = std::get_if<MovedKey>(&field.value)) {
+    throw InvalidArgumentError(
+        fmt::format("{}: this key has moved to {}; write it there instead", key, moved->new_place));
+  }
   if (!node.IsScalar()) {
     throw InvalidArgumentError(fmt::format("{}: expected a scalar value", key));
   }
@@ -112,6 +118,10 @@ OptionField FlagField(std::string name, bool& value, std::string doc) {
 
 OptionField TextField(std::string name, std::string& value, std::string doc) {
   return OptionField{std::move(name), "", std::move(doc), &value};
+}
+
+OptionField MovedField(std::string name, std::string new_place) {
+  return OptionField{std::move(name), "", "moved to " + new_place, MovedKey{std::move(new_place)}};
 }
 
 void ValidateOptions(std::span<const OptionGroup> groups) {
@@ -183,6 +193,7 @@ std::string SaveOptionsYamlString(std::span<const OptionGroup> groups) {
   for (const auto& group : groups) {
     out += group.name + ":\n";
     for (const auto& field : group.fields) {
+      if (std::holds_alternative<MovedKey>(field.value)) continue;  // lives elsewhere now
       const bool numeric = std::holds_alternative<double*>(field.value) || std::holds_alternative<int*>(field.value);
       out += fmt::format("  # {}{}{}\n", field.doc, field.unit.empty() ? "" : fmt::format(" [{}]", field.unit),
                          numeric ? ", valid " + RangeText(field) : std::string());

@@ -3,20 +3,75 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Extreme_points_traits_adapter_3.h>
 #include <CGAL/convex_hull_3.h>
+#include <CGAL/Convex_hull_vertex_base_2.h>
 #include <CGAL/property_map.h>
+
+#include <boost/property_map/property_map.hpp>
 
 #include <algorithm>
 #include <cstddef>
+#include <functional>
 #include <numeric>
+#include <type_traits>
 #include <vector>
 
 #include "grasp/core/error.hpp"
 #include "hull_internal.hpp"
 
+// Determinism. CGAL 5.5's quickhull (ch_quickhull_3_scan, find_visible_set)
+// collects the horizon of each new point in a std::map keyed by vertex
+// handles, which std::less orders by address, and starts the horizon walk at
+// the map's first entry. Where the horizon starts decides the order of the
+// new faces, so which face each outside point is assigned to, so the order
+// in which points are inserted — and on points that are exactly coplanar
+// (sampled faces of a box are, often, in the exact predicates) which hull
+// triangulation comes out and which points end as vertices. Addresses depend
+// on what the process allocated before, so the hull depended on process
+// history (in its last bits, after the facet merging sums over triangles).
+// The fix: the hull runs on our own point map type, so its vertex handles are
+// types of this program, and std::less for them orders by the input index the
+// vertex holds — unique per vertex, independent of addresses. The quickhull
+// then depends on the input only (tests/hull/determinism_test.cpp).
+namespace grasp::internal {
+
+using HullKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+/// Input index → CGAL point: a readable property map of our own (see above).
+struct HullPointMap {
+  using key_type = std::size_t;
+  using value_type = HullKernel::Point_3;
+  using reference = const HullKernel::Point_3&;
+  using category = boost::readable_property_map_tag;
+  const std::vector<HullKernel::Point_3>* points = nullptr;
+  friend reference get(const HullPointMap& map, key_type index) { return (*map.points)[index]; }
+};
+
+// The default base traits, as make_extreme_points_traits_adapter chooses them
+// (Convex_hull_traits_3 of the kernel: its exact plane-side predicates).
+using HullTraits = CGAL::Extreme_points_traits_adapter_3<HullPointMap>;
+
+template <typename T>
+struct IsHullVertex : std::false_type {};
+template <typename Vb>
+struct IsHullVertex<CGAL::Convex_hull_vertex_base_2<CGAL::GT3_for_CH3<HullTraits>, Vb>> : std::true_type {};
+
+}  // namespace grasp::internal
+
+/// Vertex handles of our quickhull ordered by the input index they hold (their
+/// point() is that index: Extreme_points_traits_adapter_3's Point_3 is the key).
+template <typename DSC, bool Const>
+  requires grasp::internal::IsHullVertex<typename DSC::value_type>::value
+struct std::less<CGAL::internal::CC_iterator<DSC, Const>> {
+  bool operator()(const CGAL::internal::CC_iterator<DSC, Const>& a,
+                  const CGAL::internal::CC_iterator<DSC, Const>& b) const {
+    return a->point() < b->point();
+  }
+};
+
 namespace grasp::internal {
 
 HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points) {
-  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Kernel = HullKernel;
   using Index = std::size_t;
   const auto n = static_cast<std::size_t>(points.cols());
   GRASP_CHECK(n >= 4, "CgalConvexHull needs at least 4 points");
@@ -41,8 +96,8 @@ HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points) {
   std::vector<std::array<Index, 3>> faces;
   CGAL::Convex_hull_3::internal::Indexed_triangle_set<std::vector<Index>, std::vector<std::array<Index, 3>>> output(
       hull_ids, faces);
-  CGAL::convex_hull_3(ids.begin(), ids.end(), output,
-                      CGAL::make_extreme_points_traits_adapter(CGAL::make_property_map(cgal_points)));
+  const HullPointMap point_map{&cgal_points};
+  CGAL::convex_hull_3(ids.begin(), ids.end(), output, HullTraits(point_map));
   GRASP_CHECK(faces.size() >= 4, "CGAL returned a hull with fewer than 4 triangles for a 3-D cloud");
 
   HullTriangles result;

@@ -1,5 +1,4 @@
-// ComputeConvexHull: options, input checks, the height filter (§6.4.5), the
-// two backends, and the hull-level quantities (6-12 … 6-14, volume, solid
+// ComputeConvexHull: options, input checks, the two backends, and the hull-level quantities (6-12 … 6-14, volume, solid
 // centre of mass).
 #include "grasp/hull/convex_hull.hpp"
 
@@ -29,35 +28,16 @@ void ValidateHullOptions(const HullOptions& options) {
   }
 }
 
-/// "above the 0.005 m height filter (of 10 given)" or "" when the filter is off.
-std::string FilterText(double min_height, std::size_t points_in) {
-  if (std::isinf(min_height) && min_height < 0) return fmt::format("(of {} given, no height filter)", points_in);
-  return fmt::format("above the {} m height filter (of {} given)", min_height, points_in);
-}
-
-/// Points with z >= min_height (§6.4.5: the 5 mm minimum tip height).
-Eigen::Matrix3Xd ApplyHeightFilter(const Eigen::Matrix3Xd& points, double min_height) {
-  Eigen::Index kept = 0;
-  for (Eigen::Index i = 0; i < points.cols(); ++i) kept += points(2, i) >= min_height ? 1 : 0;
-  if (kept == points.cols()) return points;
-  Eigen::Matrix3Xd filtered(3, kept);
-  Eigen::Index j = 0;
-  for (Eigen::Index i = 0; i < points.cols(); ++i) {
-    if (points(2, i) >= min_height) filtered.col(j++) = points.col(i);
-  }
-  return filtered;
-}
-
 constexpr const char* kNeedText = "a hull needs at least 4 non-coplanar points";
 
 /// Throws unless at least 4 points remain and they are not all one point.
 /// Returns the bounding-box diagonal L, the cloud's length scale.
-double CheckCountAndSize(const Eigen::Matrix3Xd& points, const std::string& filter_text) {
+double CheckCountAndSize(const Eigen::Matrix3Xd& points) {
   const Eigen::Index n = points.cols();
-  if (n < 4) throw DegenerateInputError(fmt::format("cloud has {} points {}; {}", n, filter_text, kNeedText));
+  if (n < 4) throw DegenerateInputError(fmt::format("cloud has {} points; {}", n, kNeedText));
   const double diagonal = (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).norm();
   if (!(diagonal > 0.0)) {
-    throw DegenerateInputError(fmt::format("all {} points {} are the same point ({}, {}, {}); {}", n, filter_text,
+    throw DegenerateInputError(fmt::format("all {} points are the same point ({}, {}, {}); {}", n,
                                            points(0, 0), points(1, 0), points(2, 0), kNeedText));
   }
   return diagonal;
@@ -68,23 +48,22 @@ double CheckCountAndSize(const Eigen::Matrix3Xd& points, const std::string& filt
 /// be the hull-vertex candidates only: they have the same convex hull as the
 /// cloud, so the cloud is flat exactly when they are; `count` is the number of
 /// points the message reports.
-void CheckSpansThreeDimensions(const Eigen::Matrix3Xd& points, Eigen::Index count, double diagonal,
-                               const std::string& filter_text) {
+void CheckSpansThreeDimensions(const Eigen::Matrix3Xd& points, Eigen::Index count, double diagonal) {
   const double tolerance = internal::kDegenerateRelative * diagonal;
   const internal::CloudSpread spread = internal::MeasureSpread(points);
   const double line_distance = spread.from_line;
   if (line_distance <= tolerance) {
     throw DegenerateInputError(fmt::format(
-        "all {} points {} lie on one line (the farthest is {:.3g} m from it; tolerance {:.3g} m = 1e-9 x the "
+        "all {} points lie on one line (the farthest is {:.3g} m from it; tolerance {:.3g} m = 1e-9 x the "
         "bounding-box diagonal); {}",
-        count, filter_text, line_distance, tolerance, kNeedText));
+        count, line_distance, tolerance, kNeedText));
   }
   const double plane_distance = spread.from_plane;
   if (plane_distance <= tolerance) {
     throw DegenerateInputError(fmt::format(
-        "all {} points {} lie in one plane (the farthest is {:.3g} m from it; tolerance {:.3g} m = 1e-9 x the "
+        "all {} points lie in one plane (the farthest is {:.3g} m from it; tolerance {:.3g} m = 1e-9 x the "
         "bounding-box diagonal); {}",
-        count, filter_text, plane_distance, tolerance, kNeedText));
+        count, plane_distance, tolerance, kNeedText));
   }
 }
 
@@ -146,9 +125,7 @@ OptionGroup DescribeHullOptions(HullOptions& options) {
       "hull",
       {NumberField("off_plane_allowance_m", options.off_plane_allowance_m, 0.0, 1.0, "m",
                    "a facet vertex may lie this far off the facet's plane (thesis §6.2.3: 2 mm)"),
-       NumberField("min_point_height_m", options.min_point_height_m, -std::numeric_limits<double>::infinity(),
-                   std::numeric_limits<double>::infinity(), "m",
-                   "points below this height are removed before the hull (thesis §6.4.5: 5 mm); -.inf keeps all"),
+       MovedField("min_point_height_m", "planner.min_point_height_m"),
        ChoiceField("backend", options.backend, {"cgal", "qhull"},
                    "hull algorithm: cgal (CGAL + our merging) or qhull (Qhull C-<allowance>)")}};
 }
@@ -199,10 +176,8 @@ ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& 
   if (!points.allFinite()) CheckFinite(points, "ComputeConvexHull: cloud");  // throws, naming the point
 
   ConvexHull hull;
-  hull.points_in = static_cast<std::size_t>(points.cols());
-  hull.points = ApplyHeightFilter(points, options.min_point_height_m);  // §6.4.5
-  const std::string filter_text = FilterText(options.min_point_height_m, hull.points_in);
-  const double length_scale = CheckCountAndSize(hull.points, filter_text);
+  hull.points = points;  // exactly the points given: every index below is a column of the input
+  const double length_scale = CheckCountAndSize(hull.points);
   // The allowance of §6.2.3 plus a roundoff slack (see hull_internal.hpp).
   const double allowance = options.off_plane_allowance_m + internal::kRoundoffRelative * length_scale;
 
@@ -213,7 +188,7 @@ ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& 
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       candidate_points.col(static_cast<Eigen::Index>(k)) = hull.points.col(candidates[k]);
     }
-    CheckSpansThreeDimensions(candidate_points, hull.points.cols(), length_scale, filter_text);
+    CheckSpansThreeDimensions(candidate_points, hull.points.cols(), length_scale);
     const internal::HullTriangles mesh = internal::CgalConvexHull(candidate_points);
     hull.vertex_indices.reserve(mesh.vertex_indices.size());
     for (const int v : mesh.vertex_indices) hull.vertex_indices.push_back(candidates[static_cast<std::size_t>(v)]);
@@ -224,7 +199,7 @@ ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& 
     }
     hull.facets = internal::MergeCoplanarTriangles(hull.points, hull.triangles, allowance, length_scale);
   } else {
-    CheckSpansThreeDimensions(hull.points, hull.points.cols(), length_scale, filter_text);
+    CheckSpansThreeDimensions(hull.points, hull.points.cols(), length_scale);
     const internal::QhullHullData qhull = internal::RunQhull(hull.points, options.off_plane_allowance_m);
     hull.vertex_indices = qhull.vertex_indices;
     hull.facets = FacetsFromQhull(hull.points, qhull, hull.triangles);

@@ -1,6 +1,8 @@
 grasp_add_library(NAME planner
   SRCS
     antipodal_planner.cpp
+    normal_estimation.cpp
+    point_grid.cpp
     grasp_planner.cpp
     grasp_pose.cpp
     planner_options.cpp

@@ -184,14 +184,90 @@ const char* ConstraintName(Constraint constraint) {
     case Constraint::kModellingErrorBand: return "modelling_error_band";
     case Constraint::kTableCollision: return "table_collision";
     case Constraint::kTipHeight: return "tip_height";
-    case Constraint::kSupportCollision:
-      return "support_collision";
+    case Constraint::kSupportCollision: return "support_collision";
+    case Constraint::kNoSecondContact: return "no_second_contact";
+    case Constraint::kFrictionCone:
+      return "friction_cone";
   }
   return "unknown";
 }
 
 bool IsObjectConstraint(Constraint constraint) {
-  return static_cast<int>(constraint) <= static_cast<int>(Constraint::kOutsideFacet);
+  return static_cast<int>(constraint) <= static_cast<int>(Constraint::kOutsideFacet) ||
+         constraint == Constraint::kNoSecondContact || constraint == Constraint::kFrictionCone;
+}
+
+std::vector<Constraint> PlannerConstraints(PlannerKind planner) {
+  std::vector<Constraint> list;
+  for (std::size_t i = 0; i < kConstraintCount; ++i) {
+    const auto c = static_cast<Constraint>(i);
+    const bool antipodal_only = c == Constraint::kNoSecondContact || c == Constraint::kFrictionCone;
+    const bool thesis_only =
+        c == Constraint::kFacetArea || c == Constraint::kContactBand || c == Constraint::kOutsideFacet;
+    if (planner == PlannerKind::kThesis ? !antipodal_only : !thesis_only) list.push_back(c);
+  }
+  return list;
+}
+
+void ValidateHullForPlanning(const ConvexHull& hull, const char* who) {
+  const Eigen::Index n = hull.points.cols();
+  auto bad = [who](const std::string& what) { throw InvalidArgumentError(fmt::format("{}: hull.{}", who, what)); };
+  auto vector_text = [](const Eigen::Vector3d& v) { return fmt::format("({}, {}, {})", v.x(), v.y(), v.z()); };
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!hull.points.col(i).allFinite()) {
+      bad(fmt::format("points column {} = {}: expected finite coordinates", i, vector_text(hull.points.col(i))));
+    }
+  }
+  auto check_index = [&](const std::string& where, int index) {
+    if (index < 0 || index >= n) {
+      bad(fmt::format("{} = {}: expected an index into hull.points, in [0, {})", where, index, n));
+    }
+  };
+  for (std::size_t k = 0; k < hull.vertex_indices.size(); ++k) {
+    check_index(fmt::format("vertex_indices[{}]", k), hull.vertex_indices[k]);
+  }
+  for (std::size_t t = 0; t < hull.triangles.size(); ++t) {
+    for (std::size_t k = 0; k < 3; ++k) check_index(fmt::format("triangles[{}][{}]", t, k), hull.triangles[t][k]);
+  }
+  // A unit normal from normalize() is within a few ulps of length 1; 1e-9
+  // allows any rounding of a computed normal and catches a scaled or zero one.
+  constexpr double kUnitTolerance = 1e-9;
+  for (std::size_t f = 0; f < hull.facets.size(); ++f) {
+    const HullFacet& facet = hull.facets[f];
+    const std::string where = fmt::format("facets[{}]", f);
+    if (facet.vertices.size() < 3) {
+      bad(fmt::format("{}.vertices has {} vertices: expected a polygon of at least 3", where, facet.vertices.size()));
+    }
+    for (std::size_t v = 0; v < facet.vertices.size(); ++v) {
+      if (!facet.vertices[v].allFinite()) {
+        bad(fmt::format("{}.vertices[{}] = {}: expected finite coordinates", where, v, vector_text(facet.vertices[v])));
+      }
+    }
+    const double length = facet.normal.norm();
+    if (!(std::abs(length - 1.0) <= kUnitTolerance)) {
+      bad(fmt::format("{}.normal = {} has length {}: expected a unit vector (within {})", where,
+                      vector_text(facet.normal), length, kUnitTolerance));
+    }
+    if (!std::isfinite(facet.offset)) bad(fmt::format("{}.offset = {}: expected a finite value", where, facet.offset));
+    if (!(std::isfinite(facet.area) && facet.area >= 0.0)) {
+      bad(fmt::format("{}.area = {}: expected a finite, non-negative area", where, facet.area));
+    }
+    if (!facet.centroid.allFinite()) {
+      bad(fmt::format("{}.centroid = {}: expected finite coordinates", where, vector_text(facet.centroid)));
+    }
+    for (std::size_t m = 0; m < facet.member_points.size(); ++m) {
+      check_index(fmt::format("{}.member_points[{}]", where, m), facet.member_points[m]);
+    }
+  }
+  if (!(std::isfinite(hull.area) && hull.area >= 0.0)) {
+    bad(fmt::format("area = {}: expected a finite, non-negative area", hull.area));
+  }
+  if (!hull.solid_centroid.allFinite()) {
+    bad(fmt::format("solid_centroid = {}: expected finite coordinates", vector_text(hull.solid_centroid)));
+  }
+  if (!hull.surface_centroid.allFinite()) {
+    bad(fmt::format("surface_centroid = {}: expected finite coordinates", vector_text(hull.surface_centroid)));
+  }
 }
 
 std::string PlanResult::Summary() const {
@@ -213,6 +289,7 @@ std::string PlanResult::Summary() const {
 
 PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   ValidatePlannerOptions(options);
+  ValidateHullForPlanning(hull, "PlanGrasps");
   PlanResult result;
   const Eigen::Matrix3Xd& points = hull.points;
   const auto& facets = hull.facets;

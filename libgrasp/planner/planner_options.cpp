@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
+#include <span>
 
 #include "grasp/core/error.hpp"
 
@@ -45,6 +47,10 @@ std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& o) {
                        "width beta of the modelling-error band, §6.4.4.4 (ours: 10 deg; 0 disables)"),
            NumberField("min_tip_height_m", o.min_tip_height_m, 0.0, 1.0, "m",
                        "minimum tip-centre height, §6.4.4.6 (5 mm)"),
+           NumberField("min_point_height_m", o.min_point_height_m, -std::numeric_limits<double>::infinity(),
+                       std::numeric_limits<double>::infinity(), "m",
+                       "points less than this above the support are removed before the hull, §6.4.5 (5 mm); "
+                       "-.inf keeps all"),
            FlagField("check_table_collision", o.check_table_collision, "table-collision check (6-50 … 6-56)"),
            NumberField("support_clearance_m", o.support_clearance_m, 0.0, 1.0, "m",
                        "support collision: gripper clearance from the support (ours: 3 mm)"),
@@ -58,12 +64,53 @@ std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& o) {
            NumberField("laser_bracket_theta_z_min_rad", o.laser_bracket_theta_z_min_rad, -kPi, 0.0, "rad",
                        "lower end of the laser-bracket theta_z window, §6.5.1 (-13 pi/36)"),
            IntegerField("max_grasps", o.max_grasps, 1, 1000000, "how many of the best grasps to return"),
-           NumberField("friction_coefficient", o.friction_coefficient, 0.0, 10.0, "",
-                       "antipodal baseline: jaw friction coefficient mu"),
-           IntegerField("antipodal_samples", o.antipodal_samples, 1, 10000000,
-                        "antipodal baseline: sampled first contacts"),
-           IntegerField("antipodal_seed", o.antipodal_seed, 0, 2147483647, "antipodal baseline: sampler seed")}},
+           MovedField("friction_coefficient", "antipodal.friction_coefficient"),
+           MovedField("antipodal_samples", "antipodal.samples"),
+           MovedField("antipodal_seed", "antipodal.seed")}},
   };
+}
+
+OptionGroup DescribeAntipodalOptions(AntipodalOptions& o) {
+  return OptionGroup{"antipodal",
+                     {NumberField("friction_coefficient", o.friction_coefficient, 0.0, 10.0, "",
+                                  "jaw friction coefficient mu; cone half-angle atan mu, §6.3.1 (ours: 0.5)"),
+                      IntegerField("samples", o.samples, 1, 10000000, "sampled first contacts"),
+                      IntegerField("seed", o.seed, 0, 2147483647, "sampler seed")}};
+}
+
+void ValidateAntipodalOptions(const AntipodalOptions& options) {
+  AntipodalOptions copy = options;
+  const OptionGroup group = DescribeAntipodalOptions(copy);
+  ValidateOptions(std::span<const OptionGroup>(&group, 1));
+}
+
+std::vector<int> PointsAboveSupport(const Eigen::Matrix3Xd& points_W, const PlannerOptions& options) {
+  ValidatePlannerOptions(options);
+  const SupportSurface table;  // the plane z_w = 0
+  const SupportSurface& support = options.support ? *options.support : table;
+  std::vector<int> kept;
+  kept.reserve(static_cast<std::size_t>(points_W.cols()));
+  for (Eigen::Index i = 0; i < points_W.cols(); ++i) {
+    const Eigen::Vector3d p = points_W.col(i);
+    // Written as "not below" so that a NaN point is kept and the hull names it.
+    if (!(p.z() - SupportHeightAt(support, p.head<2>()) < options.min_point_height_m)) {
+      kept.push_back(static_cast<int>(i));
+    }
+  }
+  return kept;
+}
+
+Eigen::Matrix3Xd SelectPoints(const Eigen::Matrix3Xd& points, const std::vector<int>& indices) {
+  Eigen::Matrix3Xd selected(3, static_cast<Eigen::Index>(indices.size()));
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const int i = indices[k];
+    if (i < 0 || i >= points.cols()) {
+      throw InvalidArgumentError(
+          fmt::format("SelectPoints: index {} = {}: expected one in [0, {})", k, i, points.cols()));
+    }
+    selected.col(static_cast<Eigen::Index>(k)) = points.col(i);
+  }
+  return selected;
 }
 
 void ValidatePlannerOptions(const PlannerOptions& options) {

@@ -27,39 +27,12 @@ void ValidateTrialOptions(const TrialOptions& options) {
   ValidateRepeatabilityOptions(options.repeatability);
 }
 
-/// §6.4.5's hull-input filter measured from the support: the points (and
-/// their normals) at least min_height_m above the support's local height.
-PointCloud AboveSupport(const PointCloud& cloud_W, const SupportSurface& support, double min_height_m) {
-  std::vector<Eigen::Index> kept;
-  for (Eigen::Index i = 0; i < cloud_W.points.cols(); ++i) {
-    const Eigen::Vector3d p = cloud_W.points.col(i);
-    if (!(p.z() - SupportHeightAt(support, p.head<2>()) < min_height_m)) kept.push_back(i);
-  }
+/// The points of the cloud (and their normals) at the given indices.
+PointCloud SelectCloud(const PointCloud& cloud_W, const std::vector<int>& kept) {
   PointCloud out;
-  out.points.resize(3, static_cast<Eigen::Index>(kept.size()));
-  if (cloud_W.has_normals()) out.normals.resize(3, static_cast<Eigen::Index>(kept.size()));
-  for (std::size_t k = 0; k < kept.size(); ++k) {
-    out.points.col(static_cast<Eigen::Index>(k)) = cloud_W.points.col(kept[k]);
-    if (cloud_W.has_normals()) out.normals.col(static_cast<Eigen::Index>(k)) = cloud_W.normals.col(kept[k]);
-  }
+  out.points = SelectPoints(cloud_W.points, kept);
+  if (cloud_W.has_normals()) out.normals = SelectPoints(cloud_W.normals, kept);
   return out;
-}
-
-/// The normals of the cloud points the hull keeps (z >= min_point_height_m,
-/// the hull's own filter), or an empty matrix when the counts disagree.
-Eigen::Matrix3Xd HullNormals(const PointCloud& cloud_W, const ConvexHull& hull, const HullOptions& hull_options) {
-  if (!cloud_W.has_normals()) return {};
-  std::vector<Eigen::Index> kept;
-  for (Eigen::Index i = 0; i < cloud_W.points.cols(); ++i) {
-    if (!(cloud_W.points(2, i) < hull_options.min_point_height_m)) kept.push_back(i);
-  }
-  if (static_cast<Eigen::Index>(kept.size()) != hull.points.cols()) return {};
-  Eigen::Matrix3Xd normals(3, static_cast<Eigen::Index>(kept.size()));
-  for (std::size_t k = 0; k < kept.size(); ++k) {
-    if (cloud_W.points.col(kept[k]) != hull.points.col(static_cast<Eigen::Index>(k))) return {};
-    normals.col(static_cast<Eigen::Index>(k)) = cloud_W.normals.col(kept[k]);
-  }
-  return normals;
 }
 
 /// Why a pose has no grasp: the pose constraint (grasp angle … support
@@ -120,8 +93,9 @@ OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, s
   observation.drop = world.Drop(rng, options.drop);
   observation.cloud_W = OracleCloud(object, observation.drop.X_WO, options.cloud, rng);
   if (options.planner_knows_support) {
-    observation.cloud_W =
-        AboveSupport(observation.cloud_W, SupportSurfaceOf(world.Scene()), options.hull.min_point_height_m);
+    PlannerOptions planner_options = options.planner_options;
+    planner_options.support = SupportSurfaceOf(world.Scene());
+    observation.cloud_W = SelectCloud(observation.cloud_W, PointsAboveSupport(observation.cloud_W.points, planner_options));
   }
   return observation;
 }
@@ -152,12 +126,13 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
     record.timing.drop_s += SecondsSince(t);
 
     t = Clock::now();
-    PointCloud cloud_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
-    if (planner_options.support) {
-      cloud_W = AboveSupport(cloud_W, *planner_options.support, options.hull.min_point_height_m);
-    }
+    const PointCloud observed_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
+    // §6.4.5, the one height filter: the points min_point_height_m above the
+    // support the planner knows (the table plane z_w = 0 without one). The
+    // hull is built on exactly these, so its indices index cloud_W and its normals.
+    const PointCloud cloud_W = SelectCloud(observed_W, PointsAboveSupport(observed_W.points, planner_options));
     record.timing.cloud_s += SecondsSince(t);
-    record.cloud_points = cloud_W.size();
+    record.cloud_points = planner_options.support ? cloud_W.size() : observed_W.size();
 
     t = Clock::now();
     ConvexHull hull;
@@ -178,7 +153,7 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
     t = Clock::now();
     plan = options.planner == TrialPlanner::kThesis
                ? PlanGrasps(hull, planner_options)
-               : PlanAntipodalGrasps(hull, planner_options, HullNormals(cloud_W, hull, options.hull));
+               : PlanAntipodalGrasps(hull, planner_options, options.antipodal, cloud_W.normals);
     record.timing.plan_s += SecondsSince(t);
     if (plan.status == PlanStatus::kOk && !plan.grasps.empty()) break;
   }

@@ -104,6 +104,37 @@ TEST(PlanCli, AntipodalPlannerUsesTheSameContract) {
   EXPECT_EQ(j["status"], "ok");
   EXPECT_EQ(j["planner"], "antipodal");
   EXPECT_TRUE(j["grasps"][0].contains("X_WG"));
+  // Its own rejection names, not the thesis's facet ones.
+  for (const char* key : {"too_narrow", "too_wide", "no_second_contact", "friction_cone", "grasp_angle",
+                          "modelling_error_band", "table_collision", "tip_height", "support_collision"}) {
+    EXPECT_TRUE(j["rejected"].contains(key)) << key;
+  }
+  for (const char* key : {"facet_area", "contact_band", "outside_facet"}) EXPECT_FALSE(j["rejected"].contains(key)) << key;
+  EXPECT_GT(j["rejected"]["no_second_contact"].get<int>(), 0) << j["rejected"].dump();
+}
+
+TEST(PlanCli, MovedOptionKeysNameTheirNewPlace) {
+  const auto dir = ScratchDir();
+  const auto old_hull = dir / "old_hull.yaml";
+  std::ofstream(old_hull) << "hull:\n  min_point_height_m: 0.004\n";
+  const auto r = RunCli({"plan", kBlockFlat, "--config", old_hull.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("hull.min_point_height_m: this key has moved to planner.min_point_height_m"), std::string::npos)
+      << r.err;
+  const auto old_antipodal = dir / "old_antipodal.yaml";
+  std::ofstream(old_antipodal) << "planner:\n  antipodal_samples: 50\n";
+  const auto a = RunCli({"plan", kBlockFlat, "--planner", "antipodal", "--config", old_antipodal.string()});
+  EXPECT_EQ(a.exit_code, 2);
+  EXPECT_NE(a.err.find("planner.antipodal_samples: this key has moved to antipodal.samples"), std::string::npos)
+      << a.err;
+  // The new places work: 50 samples are 50 candidates; the filter at -.inf keeps every point.
+  const auto fine = dir / "new.yaml";
+  std::ofstream(fine) << "antipodal:\n  samples: 50\nplanner:\n  min_point_height_m: -.inf\n";
+  const auto ok = RunCli({"plan", kBlockFlat, "--planner", "antipodal", "--config", fine.string()});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const auto j = nlohmann::json::parse(ok.out);
+  EXPECT_EQ(j["candidates"], 50);
+  EXPECT_EQ(j["hull"]["points_used"], j["hull"]["points_in"]);
 }
 
 TEST(PlanCli, OutputFileAndConfig) {

@@ -1,6 +1,7 @@
 grasp_add_test(NAME test_hull
   SRCS
     convex_hull_test.cpp
+    determinism_test.cpp
     hull_test_clouds.cpp
     qhull_agreement_test.cpp
   LIBS grasp::hull grasp::core fmt::fmt)

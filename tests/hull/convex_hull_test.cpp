@@ -29,6 +29,7 @@ using test::kMm2;
 using test::kMm3;
 using ::testing::AnyOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // Coordinates are exact to ~1e-16 relative; sums over a few thousand terms
 // lose a few more digits. Quantities of exact shapes must match to 1e-9
@@ -133,7 +134,7 @@ TEST(ConvexHullBox, ThesisBlockHasSixFacetsWithExactNormalsAreasAndCentroids) {
   const auto points = test::SamplePrismSurface(test::BoxPrism(size.x(), size.y(), size.z()),
                                                {.face_points = 3000, .edge_spacing = 2 * kMm}, rng);
   const ConvexHull hull = ComputeConvexHull(points, test::NoFilter());
-  EXPECT_EQ(hull.points_in, static_cast<std::size_t>(points.cols()));
+  EXPECT_TRUE(hull.points == points) << "the hull keeps exactly the points given, in order";
   ExpectExactBox(hull, size, Eigen::Isometry3d::Identity());
 }
 
@@ -535,37 +536,35 @@ TEST(ConvexHullInvariance, TranslatingMovesEverythingByTheTranslation) {
 // ---------------------------------------------------------------------------
 // The height filter (§6.4.5).
 
-TEST(ConvexHullHeightFilter, RemovesExactlyThePointsBelowFiveMillimetres) {
+TEST(ConvexHullIndices, TheHullKeepsEveryPointGivenAndIndexesTheInput) {
+  // A box standing on the table: the hull is geometry only (no height
+  // filter), so its bottom face at z = 0 is a facet, and every index it
+  // reports names a column of the input.
   Rng rng(41);
-  const auto sampled =
+  const Eigen::Matrix3Xd points =
       test::SamplePrismSurface(test::BoxPrism(0.085, 0.057, 0.040), {.face_points = 3000, .noise = 0.3 * kMm}, rng);
-  // Ten more points exactly at the threshold: kept (z < 5 mm is removed).
-  Eigen::Matrix3Xd points(3, sampled.cols() + 10);
-  points << sampled, Eigen::Matrix3Xd::Zero(3, 10);
-  for (int i = 0; i < 10; ++i) points.col(sampled.cols() + i) = Eigen::Vector3d(-0.04 + 0.008 * i, 0.02, 0.005);
-  const HullOptions options;  // thesis defaults: 5 mm
-  ASSERT_EQ(options.min_point_height_m, 0.005);
-  Eigen::Index below = 0;
-  for (Eigen::Index i = 0; i < points.cols(); ++i) below += points(2, i) < 0.005 ? 1 : 0;
-  ASSERT_GT(below, 100) << "the bottom face and the walls' lowest 5 mm";
-
-  const ConvexHull hull = ComputeConvexHull(points, options);
-  EXPECT_EQ(hull.points_in, static_cast<std::size_t>(points.cols()));
-  EXPECT_EQ(hull.points.cols(), points.cols() - below);
-  EXPECT_GE(hull.points.row(2).minCoeff(), 0.005);
-  EXPECT_EQ((hull.points.row(2).array() == 0.005).count(), 10);
-  // The hull is cut at the threshold: its lowest facet is the 5 mm plane,
-  // reaching down to the table no more.
-  // Its vertices include the ten points at exactly 5 mm, so its plane
-  // −z + D = 0 (D = its height) lies within the allowance of z = 5 mm.
+  ASSERT_LT(points.row(2).minCoeff(), 0.005) << "the sample reaches below the planner's 5 mm filter";
+  const ConvexHull hull = ComputeConvexHull(points);
+  EXPECT_TRUE(hull.points == points);
   const HullFacet* bottom = test::FacetClosestTo(hull, -Eigen::Vector3d::UnitZ());
+  ASSERT_NE(bottom, nullptr);
   EXPECT_LT(test::AngleBetween(bottom->normal, -Eigen::Vector3d::UnitZ()), kNoisyNormalAngle);
-  for (const auto& v : bottom->vertices) EXPECT_GE(v.z(), 0.005);
-  EXPECT_NEAR(bottom->offset, 0.005, options.off_plane_allowance_m + kPlaneSlack);
-
-  HullOptions keep_all = options;
-  keep_all.min_point_height_m = -std::numeric_limits<double>::infinity();
-  EXPECT_EQ(ComputeConvexHull(points, keep_all).points.cols(), points.cols());
+  // Its plane is the table's, within the noise and the allowance (not cut at 5 mm).
+  EXPECT_NEAR(bottom->offset, 0.0, 0.3 * kMm * 4 + HullOptions{}.off_plane_allowance_m);
+  for (const HullFacet& facet : hull.facets) {
+    for (const int m : facet.member_points) {
+      ASSERT_GE(m, 0);
+      ASSERT_LT(m, points.cols());
+      // A member lies within the allowance (plus the roundoff slack) of its facet's plane.
+      EXPECT_LE(std::abs(facet.normal.dot(points.col(m)) + facet.offset),
+                HullOptions{}.off_plane_allowance_m + kPlaneSlack)
+          << "member " << m;
+    }
+  }
+  for (const int v : hull.vertex_indices) {
+    ASSERT_GE(v, 0);
+    ASSERT_LT(v, points.cols());
+  }
 }
 
 // ---------------------------------------------------------------------------
@@ -613,27 +612,17 @@ TEST(ConvexHullTetrahedron, EveryOrderOfFourPointsGivesTheOutwardHull) {
 }
 
 TEST(ConvexHullDegenerate, TooFewPoints) {
-  ExpectDegenerate(Eigen::Matrix3Xd(3, 0), test::NoFilter(), "cloud has 0 points (of 0 given, no height filter)");
+  ExpectDegenerate(Eigen::Matrix3Xd(3, 0), test::NoFilter(), "cloud has 0 points; a hull needs at least 4");
   ExpectDegenerate(Eigen::Matrix3Xd::Constant(3, 1, 0.01), test::NoFilter(), "cloud has 1 points");
   Eigen::Matrix3Xd three(3, 3);
   three << 0, 1, 0, 0, 0, 1, 0.01, 0.01, 0.02;
-  ExpectDegenerate(three, HullOptions{},
-                   "cloud has 3 points above the 0.005 m height filter (of 3 given); a hull needs at least 4 "
-                   "non-coplanar points");
-}
-
-TEST(ConvexHullDegenerate, AllPointsBelowTheHeightFilter) {
-  Rng rng(51);
-  Eigen::Matrix3Xd points(3, 10);
-  for (int i = 0; i < 10; ++i)
-    points.col(i) = Eigen::Vector3d(rng.Uniform(0, 0.1), rng.Uniform(0, 0.1), rng.Uniform(0, 0.0049));
-  ExpectDegenerate(points, HullOptions{}, "cloud has 0 points above the 0.005 m height filter (of 10 given)");
+  ExpectDegenerate(three, HullOptions{}, "cloud has 3 points; a hull needs at least 4 non-coplanar points");
 }
 
 TEST(ConvexHullDegenerate, FourCoplanarPoints) {
   Eigen::Matrix3Xd points(3, 4);
   points << 0, 0.05, 0.05, 0, 0, 0, 0.05, 0.05, 0.01, 0.01, 0.01, 0.01;
-  ExpectDegenerate(points, HullOptions{}, "all 4 points above the 0.005 m height filter (of 4 given) lie in one plane");
+  ExpectDegenerate(points, HullOptions{}, "all 4 points lie in one plane");
 }
 
 TEST(ConvexHullDegenerate, AFlatSheetOfPaperIsCoplanar) {
@@ -644,7 +633,7 @@ TEST(ConvexHullDegenerate, AFlatSheetOfPaperIsCoplanar) {
       Eigen::Translation3d(0.1, 0.2, 0.3) * Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 1, 0).normalized());
   Eigen::Matrix3Xd points(3, 2000);
   for (int i = 0; i < 2000; ++i) points.col(i) = X * Eigen::Vector3d(rng.Uniform(0, 0.2), rng.Uniform(0, 0.3), 0);
-  ExpectDegenerate(points, test::NoFilter(), "all 2000 points (of 2000 given, no height filter) lie in one plane");
+  ExpectDegenerate(points, test::NoFilter(), "all 2000 points lie in one plane");
 }
 
 TEST(ConvexHullDegenerate, CollinearPoints) {
@@ -657,7 +646,7 @@ TEST(ConvexHullDegenerate, CollinearPoints) {
 TEST(ConvexHullDegenerate, DuplicatesOfOnePoint) {
   const Eigen::Matrix3Xd points = Eigen::Vector3d(0.01, 0.02, 0.03).replicate(1, 10);
   ExpectDegenerate(points, test::NoFilter(),
-                   "all 10 points (of 10 given, no height filter) are the same point (0.01, 0.02, 0.03)");
+                   "all 10 points are the same point (0.01, 0.02, 0.03)");
 }
 
 TEST(ConvexHullDegenerate, NaNAndInfinity) {
@@ -676,7 +665,6 @@ TEST(ConvexHullDegenerate, NaNAndInfinity) {
 TEST(HullOptions, DefaultsAreTheThesisValues) {
   const HullOptions options;
   EXPECT_EQ(options.off_plane_allowance_m, 0.002);  // §6.2.3
-  EXPECT_EQ(options.min_point_height_m, 0.005);     // §6.4.5
   EXPECT_EQ(options.backend, HullBackend::kCgal);
 }
 
@@ -692,18 +680,6 @@ TEST(HullOptions, NegativeAllowanceIsRejectedByName) {
     EXPECT_THAT(e.what(), HasSubstr("hull.off_plane_allowance_m = -0.001: expected a value in [0, 1] m"));
   }
   options.off_plane_allowance_m = 0.002;
-  options.min_point_height_m = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(
-      {
-        try {
-          (void)ComputeConvexHull(points, options);
-        } catch (const InvalidArgumentError& e) {
-          EXPECT_THAT(e.what(), HasSubstr("hull.min_point_height_m = nan"));
-          throw;
-        }
-      },
-      InvalidArgumentError);
-  options.min_point_height_m = 0.0;
   options.backend = static_cast<HullBackend>(7);
   EXPECT_THROW((void)ComputeConvexHull(points, options), InvalidArgumentError);
 }
@@ -726,24 +702,26 @@ TEST(HullOptions, YamlRoundTrip) {
   const std::vector<OptionGroup> groups = {DescribeHullOptions(options)};
   EXPECT_EQ(groups[0].name, "hull");
   EXPECT_THAT(SaveOptionsYamlString(groups), HasSubstr("backend: cgal"));
-  LoadOptionsYamlString("hull:\n  min_point_height_m: -.inf\n", "test.yaml", groups);
-  EXPECT_TRUE(std::isinf(options.min_point_height_m) && options.min_point_height_m < 0);
-  LoadOptionsYamlString("hull:\n  off_plane_allowance_m: 0.003\n  min_point_height_m: 0.004\n  backend: qhull\n",
-                        "test.yaml", groups);
+  LoadOptionsYamlString("hull:\n  off_plane_allowance_m: 0.003\n  backend: qhull\n", "test.yaml", groups);
   EXPECT_EQ(options.off_plane_allowance_m, 0.003);
-  EXPECT_EQ(options.min_point_height_m, 0.004);
   EXPECT_EQ(options.backend, HullBackend::kQhull);
 
   HullOptions reloaded;
   const std::vector<OptionGroup> reloaded_groups = {DescribeHullOptions(reloaded)};
-  LoadOptionsYamlString(SaveOptionsYamlString(groups), "saved.yaml", reloaded_groups);
+  const std::string saved = SaveOptionsYamlString(groups);
+  EXPECT_THAT(saved, Not(HasSubstr("min_point_height_m"))) << "a moved key is not saved";
+  LoadOptionsYamlString(saved, "saved.yaml", reloaded_groups);
   EXPECT_EQ(reloaded.off_plane_allowance_m, 0.003);
-  EXPECT_EQ(reloaded.min_point_height_m, 0.004);
   EXPECT_EQ(reloaded.backend, HullBackend::kQhull);
-  // -.inf (no height filter) survives a save and load.
-  options.min_point_height_m = -std::numeric_limits<double>::infinity();
-  LoadOptionsYamlString(SaveOptionsYamlString(groups), "saved.yaml", reloaded_groups);
-  EXPECT_TRUE(std::isinf(reloaded.min_point_height_m) && reloaded.min_point_height_m < 0);
+  // The height filter moved to the planner (§6.4.5 belongs to whoever knows
+  // the table): the old key fails, naming the new place.
+  try {
+    LoadOptionsYamlString("hull:\n  min_point_height_m: 0.004\n", "old.yaml", reloaded_groups);
+    FAIL() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("old.yaml: hull.min_point_height_m: this key has moved to "
+                                    "planner.min_point_height_m"));
+  }
   try {
     LoadOptionsYamlString("hull:\n  backend: magic\n", "bad.yaml", reloaded_groups);
     FAIL() << "expected InvalidArgumentError";

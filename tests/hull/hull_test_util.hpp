@@ -22,10 +22,11 @@ inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
 /// The planner's large-facet threshold (§6.4.4.2: 250 mm²).
 inline constexpr double kLargeFacetArea = 250.0 * kMm2;
 
-/// Options with the height filter off, for shapes that sit at z = 0.
+/// Default options with the given backend. (The name is from when the hull
+/// had a height filter; it has none now: the §6.4.5 filter is the planner's,
+/// PointsAboveSupport, so every hull keeps every point it is given.)
 inline HullOptions NoFilter(HullBackend backend = HullBackend::kCgal) {
   HullOptions options;
-  options.min_point_height_m = -std::numeric_limits<double>::infinity();
   options.backend = backend;
   return options;
 }

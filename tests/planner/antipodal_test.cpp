@@ -16,6 +16,7 @@
 #include "grasp/core/random.hpp"
 #include "grasp/hull/convex_hull.hpp"
 #include "grasp/planner/grasp_planner.hpp"
+#include "test_shapes.hpp"
 
 namespace grasp {
 namespace {
@@ -133,14 +134,14 @@ Eigen::Matrix3Xd GridBoxNormals(const Eigen::Matrix3Xd& points, const Eigen::Vec
 Eigen::Vector3d Axis(const GraspCandidate& g) { return (g.p_opposite - g.p_facet).normalized(); }
 
 // Everything a returned antipodal grasp must satisfy, whatever the object.
-void ExpectValidGrasps(const PlanResult& result, const PlannerOptions& options) {
-  EXPECT_EQ(result.candidates, static_cast<std::size_t>(options.antipodal_samples));
+void ExpectValidGrasps(const PlanResult& result, const PlannerOptions& options, const AntipodalOptions& antipodal = {}) {
+  EXPECT_EQ(result.candidates, static_cast<std::size_t>(antipodal.samples));
   EXPECT_EQ(result.feasible + TotalRejected(result), result.candidates);
   EXPECT_TRUE(result.classes.empty());
   EXPECT_LE(result.grasps.size(), static_cast<std::size_t>(options.max_grasps));
   EXPECT_LE(result.grasps.size(), result.feasible);
   EXPECT_EQ(result.status == PlanStatus::kOk, !result.grasps.empty());
-  const double cone = std::atan(options.friction_coefficient);
+  const double cone = std::atan(antipodal.friction_coefficient);
   std::set<std::pair<std::vector<double>, std::vector<double>>> pairs;
   for (std::size_t i = 0; i < result.grasps.size(); ++i) {
     const auto& g = result.grasps[i].candidate;
@@ -174,7 +175,7 @@ void ExpectValidGrasps(const PlanResult& result, const PlannerOptions& options) 
 }
 
 struct BlockFixture {
-  ConvexHull hull = ComputeConvexHull(SampleBox(kBlock, kThesisCloudSize, kNoise, 7));
+  ConvexHull hull = testing::HullAboveTable(SampleBox(kBlock, kThesisCloudSize, kNoise, 7));
 };
 
 TEST(Antipodal, BlockIsGraspedAcrossIts57mmFaces) {
@@ -195,7 +196,12 @@ TEST(Antipodal, BlockIsGraspedAcrossIts57mmFaces) {
     EXPECT_NEAR(planned.candidate.width_m, kBlock.y(), kWidthTol);
   }
   EXPECT_GT(Rejected(result, Constraint::kTooWide), 0u);  // across the 85 mm
-  EXPECT_GT(Rejected(result, Constraint::kContactBand), 0u);  // down from the top: the bottom is cut by the hull (§6.4.5)
+  // Down from the top: the bottom is cut by the 5 mm filter (§6.4.5), so the line finds no second contact.
+  EXPECT_GT(Rejected(result, Constraint::kNoSecondContact), 0u);
+  // The thesis's own names are never counted by this planner.
+  for (const Constraint c : {Constraint::kFacetArea, Constraint::kContactBand, Constraint::kOutsideFacet}) {
+    EXPECT_EQ(result.Rejected(c), 0u) << ConstraintName(c);
+  }
 }
 
 TEST(Antipodal, SameSeedSameResultOtherSeedStillValid) {
@@ -213,10 +219,11 @@ TEST(Antipodal, SameSeedSameResultOtherSeedStillValid) {
     EXPECT_EQ(a.grasps[i].pose.X_WG.matrix(), b.grasps[i].pose.X_WG.matrix());
   }
 
-  options.antipodal_seed = 12345;
-  const PlanResult c = PlanAntipodalGrasps(block.hull, options);
+  AntipodalOptions other_seed;
+  other_seed.seed = 12345;
+  const PlanResult c = PlanAntipodalGrasps(block.hull, options, other_seed);
   ASSERT_EQ(c.status, PlanStatus::kOk) << c.Summary();
-  ExpectValidGrasps(c, options);
+  ExpectValidGrasps(c, options, other_seed);
   EXPECT_NEAR(c.grasps.front().candidate.width_m, kBlock.y(), kWidthTol);
   EXPECT_LE(std::abs(std::asin(Axis(c.grasps.front().candidate).z())), kAxisTol);
   // The seed drives the sampler: another seed draws other first contacts.
@@ -230,12 +237,13 @@ TEST(Antipodal, SameSeedSameResultOtherSeedStillValid) {
 // wide enough for the 85 mm and a friction cone of 84° (μ = 10) let almost
 // every side-face sample through.
 std::vector<double> SideFaceNormalErrors(const Eigen::Matrix3Xd& cloud, double on_face, double edge_margin) {
-  const ConvexHull hull = ComputeConvexHull(cloud);
+  const ConvexHull hull = testing::HullAboveTable(cloud);
   PlannerOptions options;
-  options.friction_coefficient = 10.0;
+  AntipodalOptions antipodal;
+  antipodal.friction_coefficient = 10.0;
   options.gripper.max_separation_m = 0.1;
   options.max_grasps = 1000000;
-  const PlanResult result = PlanAntipodalGrasps(hull, options);
+  const PlanResult result = PlanAntipodalGrasps(hull, options, antipodal);
   EXPECT_EQ(result.status, PlanStatus::kOk) << result.Summary();
   std::vector<double> errors;
   for (const auto& planned : result.grasps) {
@@ -273,11 +281,11 @@ TEST(Antipodal, EstimatedNormalsAverageTheNoise) {
 }
 
 TEST(Antipodal, GivenNormalsAreUsed) {
-  const ConvexHull hull = ComputeConvexHull(GridBox(kBlock, 0.0025));
+  const ConvexHull hull = testing::HullAboveTable(GridBox(kBlock, 0.0025));
   const Eigen::Matrix3Xd normals = GridBoxNormals(hull.points, kBlock);
   PlannerOptions options;
   options.max_grasps = 1000000;  // all of them: the same pair from both ends must appear once
-  const PlanResult given = PlanAntipodalGrasps(hull, options, normals);
+  const PlanResult given = PlanAntipodalGrasps(hull, options, {}, normals);
   ASSERT_EQ(given.status, PlanStatus::kOk) << given.Summary();
   ExpectValidGrasps(given, options);
   for (const auto& planned : given.grasps) {
@@ -289,7 +297,7 @@ TEST(Antipodal, GivenNormalsAreUsed) {
   }
 
   // Given normals are normalised: scaled ones plan the same.
-  const PlanResult scaled = PlanAntipodalGrasps(hull, options, 2.5 * normals);
+  const PlanResult scaled = PlanAntipodalGrasps(hull, options, {}, 2.5 * normals);
   EXPECT_EQ(scaled.rejected, given.rejected);
   ASSERT_EQ(scaled.grasps.size(), given.grasps.size());
   for (std::size_t i = 0; i < given.grasps.size(); ++i) {
@@ -297,19 +305,19 @@ TEST(Antipodal, GivenNormalsAreUsed) {
   }
 
   // Inward normals cast every closing line out of the object: no second contact anywhere.
-  const PlanResult inward = PlanAntipodalGrasps(hull, options, -normals);
+  const PlanResult inward = PlanAntipodalGrasps(hull, options, {}, -normals);
   EXPECT_EQ(inward.status, PlanStatus::kNoGrasp);
-  EXPECT_EQ(Rejected(inward, Constraint::kContactBand), inward.candidates);
+  EXPECT_EQ(Rejected(inward, Constraint::kNoSecondContact), inward.candidates);
 
   // A normal matrix that does not match the cloud is a bad argument, not a silent fallback.
-  EXPECT_THROW(PlanAntipodalGrasps(hull, options, normals.leftCols(normals.cols() - 1)), InvalidArgumentError);
+  EXPECT_THROW(PlanAntipodalGrasps(hull, options, {}, normals.leftCols(normals.cols() - 1)), InvalidArgumentError);
   Eigen::Matrix3Xd broken = normals;
   broken.col(3).setZero();
-  EXPECT_THROW(PlanAntipodalGrasps(hull, options, broken), InvalidArgumentError);
+  EXPECT_THROW(PlanAntipodalGrasps(hull, options, {}, broken), InvalidArgumentError);
 }
 
 TEST(Antipodal, TennisBallIsGraspedThroughItsCentre) {
-  const ConvexHull hull = ComputeConvexHull(SampleBall(kBallDiameter, kThesisCloudSize, kNoise, 11));
+  const ConvexHull hull = testing::HullAboveTable(SampleBall(kBallDiameter, kThesisCloudSize, kNoise, 11));
   PlannerOptions options;
   const PlanResult result = PlanAntipodalGrasps(hull, options);
   ASSERT_EQ(result.status, PlanStatus::kOk) << result.Summary();
@@ -329,7 +337,7 @@ TEST(Antipodal, TennisBallIsGraspedThroughItsCentre) {
 }
 
 TEST(Antipodal, ObjectWiderThanTheGripperHasNoGrasp) {
-  const ConvexHull hull = ComputeConvexHull(SampleBox({0.100, 0.090, 0.040}, kThesisCloudSize, kNoise, 5));
+  const ConvexHull hull = testing::HullAboveTable(SampleBox({0.100, 0.090, 0.040}, kThesisCloudSize, kNoise, 5));
   const PlannerOptions options;
   const PlanResult result = PlanAntipodalGrasps(hull, options);
   EXPECT_EQ(result.status, PlanStatus::kNoGrasp);
@@ -346,32 +354,35 @@ TEST(Antipodal, FrictionlessContactsFindNothingOnANoisyBlock) {
   const BlockFixture block;
   PlannerOptions options;
   const PlanResult with_friction = PlanAntipodalGrasps(block.hull, options);
-  options.friction_coefficient = 0.0;
-  const PlanResult frictionless = PlanAntipodalGrasps(block.hull, options);
+  AntipodalOptions no_friction;
+  no_friction.friction_coefficient = 0.0;
+  const PlanResult frictionless = PlanAntipodalGrasps(block.hull, options, no_friction);
   EXPECT_EQ(frictionless.status, PlanStatus::kNoGrasp);
   EXPECT_EQ(frictionless.feasible, 0u);
   // μ only enters the cone test: the same samples fail the earlier constraints,
   // and every sample that reached the cone test now fails it.
-  for (Constraint c : {Constraint::kTooNarrow, Constraint::kTooWide, Constraint::kContactBand}) {
+  for (Constraint c : {Constraint::kTooNarrow, Constraint::kTooWide, Constraint::kNoSecondContact}) {
     EXPECT_EQ(Rejected(frictionless, c), Rejected(with_friction, c)) << ConstraintName(c);
   }
   const std::size_t reached_cone_test = with_friction.candidates - Rejected(with_friction, Constraint::kTooNarrow) -
                                         Rejected(with_friction, Constraint::kTooWide) -
-                                        Rejected(with_friction, Constraint::kContactBand);
+                                        Rejected(with_friction, Constraint::kNoSecondContact);
   EXPECT_GT(reached_cone_test, 0u);
-  EXPECT_EQ(Rejected(frictionless, Constraint::kOutsideFacet), reached_cone_test);
+  EXPECT_EQ(Rejected(frictionless, Constraint::kFrictionCone), reached_cone_test);
+  EXPECT_EQ(frictionless.Rejected(Constraint::kOutsideFacet), 0u);  // its own name, not the thesis's
 }
 
 TEST(Antipodal, FrictionlessContactsKeepOnlyExactlyAlignedPairs) {
   // With exact normals on the grid block, the ±y pairs are exactly aligned
   // (axis ∥ n1 ∥ −n2, no rounding): they hold even without friction.
-  const ConvexHull hull = ComputeConvexHull(GridBox(kBlock, 0.0025));
+  const ConvexHull hull = testing::HullAboveTable(GridBox(kBlock, 0.0025));
   PlannerOptions options;
-  options.friction_coefficient = 0.0;
+  AntipodalOptions no_friction;
+  no_friction.friction_coefficient = 0.0;
   options.max_grasps = 1000;
-  const PlanResult result = PlanAntipodalGrasps(hull, options, GridBoxNormals(hull.points, kBlock));
+  const PlanResult result = PlanAntipodalGrasps(hull, options, no_friction, GridBoxNormals(hull.points, kBlock));
   ASSERT_EQ(result.status, PlanStatus::kOk) << result.Summary();
-  ExpectValidGrasps(result, options);
+  ExpectValidGrasps(result, options, no_friction);
   for (const auto& planned : result.grasps) {
     const auto& g = planned.candidate;
     EXPECT_EQ((g.p_opposite - g.p_facet).cross(g.normal).norm(), 0.0);
@@ -384,9 +395,7 @@ TEST(Antipodal, PoseConstraintsApplyAsInTheThesisPlanner) {
   // top exit through the bottom: antipodal, but inside the no-grasp cone about
   // z_w (6-48, 6-49). A raised tip height (§6.4.4.6) then removes the low ones
   // of the horizontal grasps.
-  HullOptions keep_all;
-  keep_all.min_point_height_m = -std::numeric_limits<double>::infinity();
-  const ConvexHull hull = ComputeConvexHull(SampleBox(kBlock, kThesisCloudSize, kNoise, 7, true), keep_all);
+  const ConvexHull hull = ComputeConvexHull(SampleBox(kBlock, kThesisCloudSize, kNoise, 7, true));  // every point
   PlannerOptions options;
   options.max_grasps = 1000000;
   options.min_tip_height_m = 0.020;  // the block's mid-height
@@ -404,12 +413,17 @@ TEST(Antipodal, PoseConstraintsApplyAsInTheThesisPlanner) {
 TEST(Antipodal, InvalidOptionsThrow) {
   const BlockFixture block;
   PlannerOptions options;
-  options.friction_coefficient = -0.1;
-  EXPECT_THROW(PlanAntipodalGrasps(block.hull, options), InvalidArgumentError);
-  options = PlannerOptions{};
-  options.antipodal_samples = 0;
-  EXPECT_THROW(PlanAntipodalGrasps(block.hull, options), InvalidArgumentError);
-  options = PlannerOptions{};
+  AntipodalOptions antipodal;
+  antipodal.friction_coefficient = -0.1;
+  EXPECT_THROW(PlanAntipodalGrasps(block.hull, options, antipodal), InvalidArgumentError);
+  antipodal = AntipodalOptions{};
+  antipodal.samples = 0;
+  try {
+    (void)PlanAntipodalGrasps(block.hull, options, antipodal);
+    ADD_FAILURE() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("antipodal.samples = 0"), std::string::npos) << e.what();
+  }
   options.gripper.min_separation_m = options.gripper.max_separation_m;
   EXPECT_THROW(PlanAntipodalGrasps(block.hull, options), InvalidArgumentError);
   EXPECT_THROW(PlanAntipodalGrasps(ConvexHull{}, PlannerOptions{}), InvalidArgumentError);

@@ -28,10 +28,12 @@ Eigen::Isometry3d Tilted(double roll, double z) {
 TEST(Constraints, NamesAreTheDocumentedOnes) {
   const char* expected[] = {
       "facet_area",  "too_narrow",           "too_wide",        "contact_band", "outside_facet",
-      "grasp_angle", "modelling_error_band", "table_collision", "tip_height",   "support_collision"};
+      "grasp_angle", "modelling_error_band", "table_collision", "tip_height",   "support_collision",
+      "no_second_contact", "friction_cone"};  // the last two: the antipodal baseline's own
+  static_assert(std::size(expected) == kConstraintCount);
   for (std::size_t c = 0; c < kConstraintCount; ++c) {
     EXPECT_STREQ(ConstraintName(static_cast<Constraint>(c)), expected[c]);
-    EXPECT_EQ(IsObjectConstraint(static_cast<Constraint>(c)), c <= 4);
+    EXPECT_EQ(IsObjectConstraint(static_cast<Constraint>(c)), c <= 4 || c >= 10) << expected[c];
   }
 }
 

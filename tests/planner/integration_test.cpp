@@ -13,6 +13,7 @@
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/hull/convex_hull.hpp"
 #include "grasp/planner/grasp_planner.hpp"
+#include "test_shapes.hpp"
 
 namespace grasp {
 namespace {
@@ -32,7 +33,7 @@ PointCloud Sample(ThesisObject object, const Eigen::Isometry3d& X_WO, std::uint6
 }
 
 PlanResult Plan(const Eigen::Matrix3Xd& points, const PlannerOptions& options = {}) {
-  return PlanGrasps(ComputeConvexHull(points), options);
+  return PlanGrasps(testing::HullAboveTable(points, options), options);
 }
 
 bool NearAny(double w, std::initializer_list<double> widths, double tol) {
@@ -146,7 +147,7 @@ TEST(PlannerOnClouds, NoisyBoxHasThreeClassesWhenAllWidthsFit) {
 TEST(PlannerOnClouds, SurfaceCentroidOptionUsesTheThesisCentre) {
   // The L block's surface centroid (6-13) and solid centre of mass differ, so d_com does.
   const Eigen::Matrix3Xd points = Sample(ThesisObject::kLBlock, RestingPoseFlat(), 9, false).points;
-  const ConvexHull hull = ComputeConvexHull(points);
+  const ConvexHull hull = testing::HullAboveTable(points);
   ASSERT_GT((hull.solid_centroid - hull.surface_centroid).norm(), 1e-4);
   PlannerOptions thesis;
   thesis.use_surface_centroid = true;
@@ -171,8 +172,8 @@ TEST(PlannerOnClouds, QhullHullGivesTheSameBestWidth) {
   const Eigen::Matrix3Xd points = ReadPointCloud(std::string(GRASP_SOURCE_DIR) + "/data/clouds/block_tilted_noisy.ply").points;
   HullOptions qhull;
   qhull.backend = HullBackend::kQhull;
-  const PlanResult a = PlanGrasps(ComputeConvexHull(points));
-  const PlanResult b = PlanGrasps(ComputeConvexHull(points, qhull));
+  const PlanResult a = PlanGrasps(testing::HullAboveTable(points));
+  const PlanResult b = PlanGrasps(testing::HullAboveTable(points, {}, qhull));
   ASSERT_EQ(a.status, PlanStatus::kOk);
   ASSERT_EQ(b.status, PlanStatus::kOk) << b.Summary();
   EXPECT_NEAR(a.grasps.front().candidate.width_m, b.grasps.front().candidate.width_m, kNoisyWidthTol);

@@ -9,8 +9,17 @@
 #include <Eigen/Geometry>
 
 #include "grasp/hull/convex_hull.hpp"
+#include "grasp/planner/planner_options.hpp"
 
 namespace grasp::testing {
+
+/// The hull the planner plans on: the §6.4.5 filter (PointsAboveSupport,
+/// 5 mm above the table by default), then the hull of the points kept — what
+/// `grasp plan` does.
+inline ConvexHull HullAboveTable(const Eigen::Matrix3Xd& points, const PlannerOptions& options = {},
+                                 const HullOptions& hull_options = {}) {
+  return ComputeConvexHull(SelectPoints(points, PointsAboveSupport(points, options)), hull_options);
+}
 
 /// The box [-sx/2, sx/2] x [-sy/2, sy/2] x [0, sz] in the object frame O,
 /// placed at X_WO, with surface points on a grid of about `spacing` (every
@@ -33,7 +42,6 @@ inline ConvexHull BoxHull(const Eigen::Vector3d& size, const Eigen::Isometry3d& 
   ConvexHull hull;
   hull.points.resize(3, static_cast<Eigen::Index>(points_O.size()));
   for (std::size_t p = 0; p < points_O.size(); ++p) hull.points.col(static_cast<Eigen::Index>(p)) = X_WO * points_O[p];
-  hull.points_in = points_O.size();
 
   const Eigen::Vector3d hi = lo + size;
   for (int axis = 0; axis < 3; ++axis) {

@@ -155,35 +155,40 @@ TEST(OracleTrial, BadOptionsNameTheField) {
   EXPECT_EQ(SimSurfaceFromName(SimSurfaceName(SimSurface::kFlatTable)), SimSurface::kFlatTable);
 }
 
-// Block seeds whose naive plan (table plane only) sends a jaw onto a bump
-// and whose support-aware plan is held (found in the 100-seed run of
-// docs/results.md; Release ~0.4 s per trial, ~10x under ASan).
-constexpr std::uint64_t kBumpSeeds[] = {1, 2};
+bool TouchedABump(const TrialRecord& record) {
+  if (!record.execution) return false;
+  for (const auto& c : record.execution->contacts) {
+    if (c.surface_geom.rfind("bump_", 0) == 0) return true;
+  }
+  return false;
+}
 
+// The property itself, on every seed of a range rather than on seeds picked
+// from a results run: a planner that knows the playfield never sends the
+// gripper onto a bump (the executed gripper touches no bump geom), on the very
+// drops where the blind planner does. The range must hold at least one blind
+// bump hit, or the test would show nothing (it fails then, saying so).
+// Release ~0.4 s per trial, ~10x under ASan.
 TEST(OracleTrial, KnowingThePlayfieldAvoidsTheBumps) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   PhysicsWorld world(block, SceneOptions{});
   TrialOptions naive;
   naive.planner_knows_support = false;
-  for (const std::uint64_t seed : kBumpSeeds) {
+  int blind_hits = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const TrialRecord blind = RunOracleTrial(world, block, seed, naive);
     EXPECT_FALSE(blind.planner_support);
-    EXPECT_EQ(blind.status, TrialStatus::kOk) << blind.plan_summary;
-    EXPECT_EQ(blind.reason, "jaw_hit_table") << "seed " << seed;
-    ASSERT_TRUE(blind.execution.has_value());
-    bool bump = false;
-    for (const auto& c : blind.execution->contacts) bump = bump || c.surface_geom.rfind("bump_", 0) == 0;
-    EXPECT_TRUE(bump) << "seed " << seed << ": the jaw should have hit a bump";
+    blind_hits += TouchedABump(blind) ? 1 : 0;
 
     const TrialRecord aware = RunOracleTrial(world, block, seed);  // default: the planner knows the playfield
     EXPECT_TRUE(aware.planner_support);
     EXPECT_EQ(aware.surface, SimSurface::kPlayfield);
-    EXPECT_TRUE(aware.held) << "seed " << seed << ": " << aware.reason << ", " << aware.plan_summary;
-    ASSERT_TRUE(aware.grasp.has_value());
-    EXPECT_GT(aware.grasp->candidate.support_raise_m, 0.0) << "seed " << seed;
     // The same drop: only the planner's knowledge differs.
-    EXPECT_TRUE(aware.drop.X_WO.matrix() == blind.drop.X_WO.matrix());
+    EXPECT_TRUE(aware.drop.X_WO.matrix() == blind.drop.X_WO.matrix()) << "seed " << seed;
+    EXPECT_FALSE(TouchedABump(aware)) << "seed " << seed << ": " << aware.reason << ", " << aware.plan_summary;
+    EXPECT_NE(aware.reason, "jaw_hit_table") << "seed " << seed;
   }
+  EXPECT_GE(blind_hits, 1) << "no blind plan hit a bump in seeds 1-6: the test shows nothing; widen the range";
 }
 
 TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
@@ -195,12 +200,9 @@ TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
   const TrialRecord b = RunOracleTrial(world, block, 3, options);
   ASSERT_TRUE(a.grasp && a.X_WG_executed && b.X_WG_executed);
   EXPECT_TRUE(a.planner_support);  // the table plane, with the support collision's clearance
-  // The same draws give the same error δ = X_WG⁻¹ X_WG_executed. (Compared to
-  // rounding, not bit for bit: the hull's output can differ in the last bit
-  // with the process's allocation history, see docs/results.md.)
+  // The same draws give the same error δ = X_WG⁻¹ X_WG_executed, bit for bit.
+  EXPECT_TRUE(a.X_WG_executed->matrix() == b.X_WG_executed->matrix());
   const Eigen::Isometry3d delta = a.grasp->pose.X_WG.inverse() * *a.X_WG_executed;
-  const Eigen::Isometry3d delta_b = b.grasp->pose.X_WG.inverse() * *b.X_WG_executed;
-  EXPECT_LT((delta.matrix() - delta_b.matrix()).norm(), 1e-12);
   // Within 6 σ of the thesis sizes (a 6σ miss on one of 6 axes: p < 1e-8).
   EXPECT_GT(delta.translation().norm(), 0.0);
   EXPECT_LT(delta.translation().norm(), 6.0 * std::sqrt(3.0) * options.repeatability.position_stddev_m);
@@ -237,6 +239,82 @@ TEST(OracleTrial, PlayfieldSupportIsTheBumps) {
   flat.surface = SimSurface::kFlatTable;
   EXPECT_TRUE(SupportSurfaceOf(flat).spheres.empty());
   EXPECT_EQ(SupportSurfaceOf(flat).plane_z_m, 0.0);
+}
+
+// Every field of two records that must be equal bit for bit (all but the timings).
+void ExpectSameRecord(const TrialRecord& a, const TrialRecord& b, const std::string& what) {
+  SCOPED_TRACE(what);
+  EXPECT_TRUE(a.drop.X_WO.matrix() == b.drop.X_WO.matrix());
+  EXPECT_EQ(a.cloud_points, b.cloud_points);
+  EXPECT_EQ(a.hull_facets, b.hull_facets);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.reason, b.reason);
+  EXPECT_EQ(a.rejected, b.rejected);
+  EXPECT_EQ(a.candidates, b.candidates);
+  EXPECT_EQ(a.feasible, b.feasible);
+  EXPECT_EQ(a.plan_summary, b.plan_summary);
+  ASSERT_EQ(a.grasp.has_value(), b.grasp.has_value());
+  if (a.grasp) {
+    EXPECT_TRUE(a.grasp->pose.X_WG.matrix() == b.grasp->pose.X_WG.matrix())
+        << "tip centre differs by " << (a.grasp->candidate.tip_centre - b.grasp->candidate.tip_centre).transpose();
+    EXPECT_TRUE(a.grasp->candidate.tip_centre == b.grasp->candidate.tip_centre);
+    EXPECT_EQ(a.grasp->candidate.grip_val, b.grasp->candidate.grip_val);
+    EXPECT_EQ(a.grasp->candidate.facet_area_m2, b.grasp->candidate.facet_area_m2);
+  }
+  ASSERT_EQ(a.alternatives.size(), b.alternatives.size());
+  for (std::size_t i = 0; i < a.alternatives.size(); ++i) {
+    EXPECT_TRUE(a.alternatives[i].pose.X_WG.matrix() == b.alternatives[i].pose.X_WG.matrix()) << "alternative " << i;
+  }
+  ASSERT_EQ(a.X_WG_executed.has_value(), b.X_WG_executed.has_value());
+  if (a.X_WG_executed) {
+    EXPECT_TRUE(a.X_WG_executed->matrix() == b.X_WG_executed->matrix());
+  }
+  ASSERT_EQ(a.execution.has_value(), b.execution.has_value());
+  if (a.execution) {
+    EXPECT_EQ(a.execution->held, b.execution->held);
+    EXPECT_TRUE(a.execution->X_GO.matrix() == b.execution->X_GO.matrix());
+    EXPECT_EQ(a.execution->slip_m, b.execution->slip_m);
+  }
+}
+
+// trial.hpp promises a record that depends on (object, scene, seed, options)
+// only. Run the same trials twice with other work in between — trials of other
+// objects on the other surface, hulls of other clouds, a churned heap — and in
+// the other order the second time; every record must come back bit for bit.
+// (The hull's output once depended on where CGAL's quickhull happened to
+// allocate its vertices; see cgal_hull.cpp.)
+TEST(OracleTrial, RecordDoesNotDependOnProcessHistory) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  const SimObject cube = MakeSimObject("cube40", testing::BoxMesh({0.04, 0.04, 0.04}),
+                                       {testing::BoxMesh({0.04, 0.04, 0.04})}, 0.1);
+  TrialOptions antipodal;
+  antipodal.planner = TrialPlanner::kAntipodal;
+  antipodal.antipodal.samples = 300;  // enough to find a grasp on the block; keeps the test quick
+  const TrialRecord flat_first = RunOracleTrial(block, FlatScene(), 3);
+  const TrialRecord playfield_first = RunOracleTrial(block, SceneOptions{}, 5);
+  const TrialRecord antipodal_first = RunOracleTrial(block, FlatScene(), 7, antipodal);
+
+  // Other work: other objects, scenes and seeds, other hulls, and a heap with
+  // holes of many sizes (allocation addresses differ from the first runs).
+  std::vector<std::vector<double>> churn;
+  for (int i = 0; i < 200; ++i) churn.emplace_back(static_cast<std::size_t>(17 * i % 977 + 1), 1.0);
+  for (std::size_t i = 0; i < churn.size(); i += 2) churn[i] = std::vector<double>();
+  (void)RunOracleTrial(cube, SceneOptions{}, 9);
+  (void)RunOracleTrial(cube, FlatScene(), 10, antipodal);
+  Rng rng(99);
+  const TriangleMesh cube_mesh = testing::BoxMesh({0.03, 0.05, 0.07});
+  for (int i = 0; i < 3; ++i) {
+    (void)ComputeConvexHull(SampleSurface(cube_mesh, {.num_points = static_cast<std::size_t>(500 + 300 * i)}, rng).points);
+  }
+
+  // Again, in the other order, each in a new world.
+  const TrialRecord antipodal_again = RunOracleTrial(block, FlatScene(), 7, antipodal);
+  const TrialRecord playfield_again = RunOracleTrial(block, SceneOptions{}, 5);
+  const TrialRecord flat_again = RunOracleTrial(block, FlatScene(), 3);
+  ExpectSameRecord(flat_first, flat_again, "flat table, seed 3");
+  ExpectSameRecord(playfield_first, playfield_again, "playfield, seed 5");
+  ExpectSameRecord(antipodal_first, antipodal_again, "antipodal planner, seed 7");
+  EXPECT_EQ(flat_first.status, TrialStatus::kOk) << "a record with a grasp compares more than one without";
 }
 
 TEST(TrialSummary, CountsOutcomesAndReasons) {

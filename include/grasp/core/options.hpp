@@ -11,12 +11,16 @@
 // File layout: a YAML mapping of group name to a mapping of field to value,
 //
 //   planner:
-//     max_separation_m: 0.070
 //     min_facet_area_m2: 250.0e-6
+//   gripper:
+//     jaw_depth_m: 0.060
 //   hull:
 //     off_plane_allowance_m: 0.002
 //
-// Groups and fields that the file leaves out keep their current values.
+// Groups and fields that the file leaves out keep their current values. A key
+// that has moved to another group stays listed as a MovedField, so that a file
+// still using it fails with a message naming the new place.
+// (tests/planner/contract_test.cpp loads this example verbatim.)
 #include <filesystem>
 #include <functional>
 #include <limits>
@@ -35,11 +39,17 @@ struct ChoiceRef {
   std::function<void(int)> set;
 };
 
+/// A key that no longer lives here: loading it throws, naming `new_place`
+/// ("planner.min_point_height_m"). Not validated, not saved.
+struct MovedKey {
+  std::string new_place;
+};
+
 struct OptionField {
   std::string name;  ///< YAML key, snake_case with a unit suffix (_m, _rad, _n, …)
   std::string unit;  ///< SI unit for the docs ("m", "rad", "N", "" for counts/flags)
   std::string doc;   ///< one line: what it is and where the thesis sets it
-  std::variant<double*, int*, bool*, std::string*, ChoiceRef> value;
+  std::variant<double*, int*, bool*, std::string*, ChoiceRef, MovedKey> value;
   double min = -std::numeric_limits<double>::infinity();  ///< inclusive, numbers only
   double max = std::numeric_limits<double>::infinity();   ///< inclusive, numbers only
 };
@@ -55,6 +65,8 @@ OptionField NumberField(std::string name, double& value, double min, double max,
 OptionField IntegerField(std::string name, int& value, int min, int max, std::string doc);
 OptionField FlagField(std::string name, bool& value, std::string doc);
 OptionField TextField(std::string name, std::string& value, std::string doc);
+/// A key that moved to `new_place` ("group.key"); see MovedKey.
+OptionField MovedField(std::string name, std::string new_place);
 
 /// An enum field: `names[i]` is the YAML name of the enumerator with value i.
 template <typename Enum>

@@ -18,9 +18,20 @@
 // that are not centrally symmetric (an L block shows it); the planner uses the
 // solid's by default (docs/hull.md and docs/planner.md explain why).
 //
-// Before the hull is built, points below the minimum tip height (5 mm above
-// the table, §6.4.5) are removed, so that a facet reaching down to the table
-// is cut at the height the gripper can reach instead of being discarded.
+// The hull is geometry only: it is the hull of exactly the points it is given,
+// and every index it reports (hull vertices, triangles, facet member points)
+// is a column of that input, as Open3D's hull reports them, so a caller finds
+// per-point data (normals, colours) by index. The §6.4.5 filter that removes
+// the points below the minimum tip height (5 mm above the table) belongs to
+// the caller that knows the table: PointsAboveSupport
+// (grasp/planner/planner_options.hpp), which `grasp hull`, `grasp plan` and
+// the simulated trial apply before the hull.
+//
+// Thread safety: ComputeConvexHull and FanAreaCentroid keep no state between
+// calls (no static caches, no global random state) and may run concurrently
+// on different or the same inputs; the result depends only on the arguments,
+// bit for bit, whatever the process did before (tests/hull/determinism_test.cpp).
+// The option helpers (DescribeHullOptions, HullBackendFromName) are pure too.
 //
 // Units: metres; frame: whatever frame the points are in (the planner's is the
 // world frame w, z up, table at z = 0).
@@ -43,15 +54,14 @@ struct HullOptions {
   /// Off-plane allowance: a vertex may lie up to this far from its facet's
   /// plane (§6.2.3: 2 mm). 0 keeps exactly coplanar triangles together only. [m]
   double off_plane_allowance_m = 0.002;
-  /// Points with z below this are removed before the hull is built (§6.4.5:
-  /// the 5 mm minimum tip height). Set to -inf to keep every point. [m]
-  double min_point_height_m = 0.005;
   /// Which algorithm computes the hull.
   HullBackend backend = HullBackend::kCgal;
 };
 
 /// The YAML group "hull" of HullOptions (see grasp/core/options.hpp); the
-/// fields point into `options`, the backend by name ("cgal" or "qhull").
+/// fields point into `options`, the backend by name ("cgal" or "qhull"). The
+/// old key hull.min_point_height_m is refused with a message naming its new
+/// place, planner.min_point_height_m.
 OptionGroup DescribeHullOptions(HullOptions& options);
 /// Sets options.backend from its name; throws InvalidArgumentError naming the value otherwise.
 HullBackend HullBackendFromName(const std::string& name);
@@ -70,7 +80,7 @@ struct HullFacet {
   double area = 0.0;
   /// Area-weighted centroid c_f of the fan triangles (6-10, 6-11). [m]
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  /// Indices into ConvexHull::points of the cloud points that make up this
+  /// Indices into the input (= ConvexHull::points) of the cloud points that make up this
   /// facet (its vertices and any point within the allowance of its plane and
   /// inside its polygon); the planner skips them as opposite points.
   std::vector<int> member_points;
@@ -97,11 +107,10 @@ enum class CentreOfMass {
 };
 
 struct ConvexHull {
-  /// The cloud points the hull was built from (after the height filter). [m]
+  /// A copy of the points given, in their order: column i is input point i,
+  /// and every index in this struct refers to it. [m]
   Eigen::Matrix3Xd points;
-  /// Number of points given, before the height filter.
-  std::size_t points_in = 0;
-  /// Indices into `points` of the hull's vertices.
+  /// Indices into the input of the hull's vertices (ascending).
   std::vector<int> vertex_indices;
   /// The triangulated hull as computed before merging (outward orientation),
   /// indices into `points`: for meshes and exact volume.
@@ -124,7 +133,7 @@ struct ConvexHull {
 
 /// Builds the merged convex hull of the points (3 x N, metres).
 /// Throws DegenerateInputError, naming the count or the problem, when fewer
-/// than 4 points survive the height filter, when they are all collinear or
+/// than 4 points are given, when they are all collinear or
 /// coplanar, when all are duplicates of one point, or on NaN/Inf coordinates;
 /// InvalidArgumentError for invalid options.
 ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& options = {});

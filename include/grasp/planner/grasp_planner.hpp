@@ -35,6 +35,17 @@
 // object), y_G = z_G × x_G. Units: metres and radians.
 //
 // Embeddable: this header needs only Eigen and grasp::hull.
+//
+// Embedding contract. The planners check the hull they are given and throw
+// InvalidArgumentError naming the first bad field (ValidateHullForPlanning:
+// finite points, indices in range, facets with at least 3 finite vertices,
+// unit normals, finite non-negative areas) instead of trusting it; both
+// planners throw the same type for the same bad input (InvalidArgumentError
+// for bad options and bad hulls). Thread safety: PlanGrasps,
+// PlanAntipodalGrasps and ComputeGraspPose keep no state between calls (the
+// antipodal sampler's Rng is local, seeded by AntipodalOptions::seed) and
+// may be called concurrently, also on the same hull and options; a result
+// depends only on the arguments.
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -64,12 +75,25 @@ enum class Constraint {
   kTipHeight,           ///< "tip_height": z_tc below min_tip_height_m (§6.4.4.6)
   kSupportCollision,    ///< "support_collision": jaws or housing, swept along the approach, within
                         ///< support_clearance_m of PlannerOptions::support (ours; only with a support)
+  // The antipodal baseline's own object constraints (it has no facets):
+  kNoSecondContact,     ///< "no_second_contact": the closing line from p1 along −n1 meets no cloud surface
+  kFrictionCone,        ///< "friction_cone": the grasp axis lies outside a contact's friction cone (§6.3.1)
 };
-inline constexpr std::size_t kConstraintCount = 10;
+inline constexpr std::size_t kConstraintCount = 12;
 /// The snake_case name used in JSON output and docs.
 const char* ConstraintName(Constraint constraint);
 /// True for the constraints that belong to the object, not its pose.
 bool IsObjectConstraint(Constraint constraint);
+
+enum class PlannerKind {
+  kThesis,     ///< PlanGrasps
+  kAntipodal,  ///< PlanAntipodalGrasps
+};
+/// The constraints a planner can count, in Constraint order: the thesis
+/// planner's first ten; the antipodal one's too_narrow, too_wide,
+/// no_second_contact, friction_cone and the pose constraints (grasp_angle …
+/// support_collision). The others are always 0 in its PlanResult.
+std::vector<Constraint> PlannerConstraints(PlannerKind planner);
 
 /// The three weighted terms of grip_val (6-43), each before its weight.
 struct GripTerms {
@@ -142,12 +166,24 @@ struct PlanResult {
   /// Candidates that passed every constraint.
   std::size_t feasible = 0;
 
+  /// How many candidates `constraint` removed (rejected[constraint]).
+  [[nodiscard]] std::size_t Rejected(Constraint constraint) const {
+    return rejected[static_cast<std::size_t>(constraint)];
+  }
+
   /// "ok: 412 feasible of 9731" or "no grasp: 8122 too_wide, 1609 grasp_angle".
   [[nodiscard]] std::string Summary() const;
 };
 
+/// The checks both planners make on the hull they are given (see the
+/// overview): throws InvalidArgumentError naming the field and the value,
+/// e.g. "PlanGrasps: hull.facets[2].member_points[5] = 913: expected an index
+/// into hull.points, in [0, 120)". `who` prefixes the message.
+void ValidateHullForPlanning(const ConvexHull& hull, const char* who);
+
 /// The thesis planner (§6.4, §6.5) on a merged hull. Throws InvalidArgumentError
-/// for invalid options; "no grasp" is a result, not an error.
+/// for invalid options or an invalid hull (ValidateHullForPlanning); "no
+/// grasp" is a result, not an error.
 PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options = {});
 
 /// The antipodal baseline: samples a first contact p1 on the cloud, casts the
@@ -157,25 +193,28 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options = {}
 /// per column of hull.points, outward) are used when given (3 x N), else they
 /// are estimated by a local plane fit oriented away from the hull's interior.
 /// The same pose constraints and execution geometry as the thesis planner
-/// apply. Seeded by options.antipodal_seed: same inputs, same result.
+/// apply. Seeded by antipodal.seed: same inputs, same result.
 ///
-/// Counts: `candidates` is options.antipodal_samples (draws with replacement;
-/// a point drawn twice counts twice). The shared constraint names mean, here:
-/// "contact_band" — the closing line meets no second contact; "too_narrow" /
-/// "too_wide" — the jaw separation |p2 − p1| (too_wide also when the farthest
-/// point on the line lies beyond the jaws' reach); "outside_facet" — outside
-/// the friction cone (there is no facet interior test); "facet_area" is never
-/// counted. The pose constraints use n1 as the closing axis and tc = (p1 + p2) / 2.
+/// Counts: `candidates` is antipodal.samples (draws with replacement; a point
+/// drawn twice counts twice). Its own object constraints (PlannerConstraints):
+/// "no_second_contact" — the closing line meets no second contact;
+/// "too_narrow" / "too_wide" — the jaw separation |p2 − p1| (too_wide also
+/// when the farthest point on the line lies beyond the jaws' reach);
+/// "friction_cone" — the axis outside a friction cone. The thesis's
+/// facet_area, contact_band and outside_facet are never counted. The pose
+/// constraints use n1 as the closing axis and tc = (p1 + p2) / 2.
 /// Each grasp is one contact pair: facet = -1, p_facet = p1, p_opposite = p2,
 /// opposite_point = index of p2, normal = n1, width_m = |p2 − p1|, d_com_m =
 /// distance of the centre of mass from the grasp line, dist_b_minus_dist_a_m =
 /// how far p2 lies inside the farthest point on the line; terms, facet_area_m2
 /// and dist_centre_m are 0 (GripTerms belong to the thesis's (6-43)). `classes`
 /// stays empty and class_id = -1: grasp classes are a thesis-planner concept.
-/// Throws InvalidArgumentError also for a `normals` matrix whose column count
-/// is neither 0 nor hull.points.cols(), a zero or non-finite normal, or a
-/// cloud with fewer than 2 points or non-finite coordinates.
+/// Throws InvalidArgumentError for invalid options (either struct), an
+/// invalid hull (ValidateHullForPlanning), a `normals` matrix whose column
+/// count is neither 0 nor hull.points.cols(), a zero or non-finite normal, or
+/// a cloud with fewer than 2 points.
 PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& options = {},
+                               const AntipodalOptions& antipodal = {},
                                const Eigen::Matrix3Xd& normals = Eigen::Matrix3Xd());
 
 /// Execution geometry (§6.5) for a grasp line with outward normal `normal`

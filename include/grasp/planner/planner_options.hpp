@@ -3,10 +3,15 @@
 //
 // A default-constructed PlannerOptions reproduces the thesis: jaws 102 × 60 mm
 // opening to 70 mm with ~26 N (§3.1), minimum facet area 250 mm² (§6.4.4.2),
-// minimum tip height 5 mm (§6.4.4.6), approach distance 45 mm (§6.5.2). Where
+// minimum tip height 5 mm (§6.4.4.6) and the 5 mm hull-input filter (§6.4.5),
+// approach distance 45 mm (§6.5.2). Where
 // the thesis gives no number (minimum separation, finger width, contact-band
 // threshold, modelling-error band, the grip_val weights) the default is ours
-// and docs/planner.md says why. Every field is in SI units.
+// and docs/planner.md says why. Every field is in SI units. The antipodal
+// baseline's own knobs are AntipodalOptions (YAML group "antipodal").
+//
+// Thread safety: every function here is pure (no shared state) and may be
+// called concurrently.
 #include <Eigen/Core>
 #include <numbers>
 #include <optional>
@@ -103,6 +108,12 @@ struct PlannerOptions {
   double error_band_beta_rad = 10.0 * std::numbers::pi / 180.0;
   /// Minimum tip-centre height z_tc (§6.4.4.6: 5 mm). [m]
   double min_tip_height_m = 0.005;
+  /// Hull-input filter (§6.4.5): the points less than this above the support
+  /// (the table plane z_w = 0 without one) are removed before the hull is
+  /// built (PointsAboveSupport), so that a facet reaching down to the table is
+  /// cut at the height the jaws can reach instead of being discarded. -inf
+  /// keeps every point. (Was hull.min_point_height_m.) [m]
+  double min_point_height_m = 0.005;
   /// Table-collision check (6-50 … 6-56) on or off.
   bool check_table_collision = true;
 
@@ -134,21 +145,36 @@ struct PlannerOptions {
   /// Lower end of that θ_z window (§6.5.1: −13π/36). [rad]
   double laser_bracket_theta_z_min_rad = -13.0 * std::numbers::pi / 36.0;
 
-  /// How many of the best grasps PlanGrasps returns (best first).
+  /// How many of the best grasps a planner returns (best first).
   int max_grasps = 10;
+};
 
-  /// Antipodal baseline only: friction coefficient μ of the jaw pads; the
-  /// friction-cone half-angle is atan μ (§6.3.1, Figure 6-9).
+/// The antipodal baseline's own options (PlanAntipodalGrasps); it shares the
+/// gripper, the pose constraints and the execution geometry of PlannerOptions.
+struct AntipodalOptions {
+  /// Friction coefficient μ of the jaw pads; the friction-cone half-angle is
+  /// atan μ (§6.3.1, Figure 6-9). 0.5: rubber-faced jaws on card or plastic.
   double friction_coefficient = 0.5;
-  /// Antipodal baseline only: number of sampled first contacts.
-  int antipodal_samples = 2000;
-  /// Antipodal baseline only: seed of its sampler.
-  int antipodal_seed = 1;
+  /// Number of sampled first contacts (draws with replacement).
+  int samples = 2000;
+  /// Seed of its sampler: the same seed, the same result.
+  int seed = 1;
 };
 
 /// The YAML groups "gripper", "weights" and "planner" of PlannerOptions (see
-/// grasp/core/options.hpp); the fields point into `options`.
+/// grasp/core/options.hpp); the fields point into `options`. The keys that
+/// moved out of "planner" (friction_coefficient, antipodal_samples,
+/// antipodal_seed, now in group "antipodal") are refused with a message
+/// naming their new place.
 std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& options);
+
+/// The YAML group "antipodal" of AntipodalOptions: friction_coefficient,
+/// samples, seed.
+OptionGroup DescribeAntipodalOptions(AntipodalOptions& options);
+
+/// Throws InvalidArgumentError naming the first out-of-range field
+/// ("antipodal.samples = 0: expected a value in [1, 10000000]").
+void ValidateAntipodalOptions(const AntipodalOptions& options);
 
 /// Throws InvalidArgumentError naming the first out-of-range field, or a
 /// combination that cannot work (min_separation_m >= max_separation_m), or a
@@ -159,5 +185,18 @@ void ValidatePlannerOptions(const PlannerOptions& options);
 /// Height of the support's upper surface above (x_w, y_w): the plane or the
 /// highest sphere cap covering the point. [m]
 double SupportHeightAt(const SupportSurface& support, const Eigen::Vector2d& p_W);
+
+/// The hull-input filter of §6.4.5, applied once by whoever builds the hull
+/// for planning: indices (ascending) of the points whose height above the
+/// support's local upper surface — options.support, else the table plane
+/// z_w = 0 — is not below options.min_point_height_m (a point exactly at the
+/// threshold is kept; -inf keeps all). Select them with
+/// `points(Eigen::placeholders::all, indices)`; the hull's indices are then
+/// indices into that selection. Throws InvalidArgumentError for invalid
+/// options (ValidatePlannerOptions).
+std::vector<int> PointsAboveSupport(const Eigen::Matrix3Xd& points_W, const PlannerOptions& options);
+
+/// The selected points, as PointsAboveSupport's caller keeps them.
+Eigen::Matrix3Xd SelectPoints(const Eigen::Matrix3Xd& points, const std::vector<int>& indices);
 
 }  // namespace grasp

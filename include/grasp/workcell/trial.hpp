@@ -17,7 +17,8 @@
 // The planner is told the support by default (planner_knows_support): the
 // table plane and the playfield's bumps as PlannerOptions::support, and the
 // cloud cut §6.4.5-style 5 mm above the local support instead of above
-// z_w = 0 — the perfect model includes the known playfield, as the thesis's
+// z_w = 0 (PointsAboveSupport, applied once, before the hull; the hull's
+// indices then index that cut cloud and its normals) — the perfect model includes the known playfield, as the thesis's
 // program kept "the height of the playfield, stored as a variable" (§6.4.6).
 // When the planner finds no grasp the trial's status is no_grasp and its
 // reason is the pose constraint that removed the most candidates, or, when
@@ -27,7 +28,9 @@
 // many further drops from the same Rng, and `attempts` counts the drops.
 //
 // Everything except the wall-clock timings is a function of (object, scene,
-// seed, options): the same inputs give the same record bit for bit.
+// seed, options): the same inputs give the same record bit for bit, whatever
+// the process ran before or in between (tests/workcell/oracle_trial_test.cpp,
+// OracleTrial.RecordDoesNotDependOnProcessHistory).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -62,7 +65,10 @@ struct TrialOptions {
   TrialPlanner planner = TrialPlanner::kThesis;
   HullOptions hull;
   /// Planner options; max_grasps is raised to 1 + max_alternatives if lower.
+  /// Its min_point_height_m is the §6.4.5 hull-input filter.
   PlannerOptions planner_options;
+  /// The antipodal baseline's own options (planner = kAntipodal).
+  AntipodalOptions antipodal;
   OracleCloudOptions cloud;
   DropOptions drop;
   ExecutionOptions execution;
@@ -71,8 +77,8 @@ struct TrialOptions {
   /// Re-drops after a no-grasp pose (§6.4.6 tumbling); 0 = none (default).
   int max_tumbles = 0;
   /// Give the planner the support (SupportSurfaceOf: the table plane and, on
-  /// the playfield, the bumps) and cut the cloud min_point_height_m above the
-  /// local support (§6.4.5 measured from the playfield). Default true: the
+  /// the playfield, the bumps) and cut the cloud
+  /// planner_options.min_point_height_m above the local support (§6.4.5 measured from the playfield). Default true: the
   /// perfect model knows the playfield. false reproduces the thesis planner,
   /// which knows only the table plane z_w = 0 and keeps no clearance from it.
   bool planner_knows_support = true;
@@ -110,6 +116,9 @@ struct TrialRecord {
   DropResult drop;
   /// Drops made: 1 + tumbles.
   int attempts = 1;
+  /// Points of the observed cloud: cut above the support when the planner
+  /// knows it (what it plans on), uncut otherwise (the thesis's scan; the
+  /// planner then drops the points below min_point_height_m itself).
   std::size_t cloud_points = 0;
   std::size_t hull_facets = 0;
   TrialStatus status = TrialStatus::kNoGrasp;

@@ -1,6 +1,5 @@
 hull:
   off_plane_allowance_m: 0.002
-  min_point_height_m: 0.005
   backend: cgal
 gripper:
   max_separation_m: 0.07
@@ -16,5 +15,6 @@ weights:
   centre: 1
 planner:
   use_surface_centroid: true
+  min_point_height_m: 0.005
   min_facet_area_m2: 0.00025
   contact_band_m: 0.002
