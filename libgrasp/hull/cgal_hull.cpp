@@ -26,8 +26,10 @@
 // in which points are inserted — and on points that are exactly coplanar
 // (sampled faces of a box are, often, in the exact predicates) which hull
 // triangulation comes out and which points end as vertices. Addresses depend
-// on what the process allocated before, so the hull depended on process
-// history (in its last bits, after the facet merging sums over triangles).
+// on what the process allocated before, so the hull could depend on process
+// history (in its last bits, after the facet merging sums over triangles;
+// docs/results.md saw a 8.7e-19 m tip-centre difference). This map is the one
+// address-ordered container of CGAL 5.5.1's quickhull path.
 // The fix: the hull runs on our own point map type, so its vertex handles are
 // types of this program, and std::less for them orders by the input index the
 // vertex holds — unique per vertex, independent of addresses. The quickhull
