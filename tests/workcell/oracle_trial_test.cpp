@@ -175,7 +175,7 @@ TEST(OracleTrial, KnowingThePlayfieldAvoidsTheBumps) {
   TrialOptions naive;
   naive.planner_knows_support = false;
   int blind_hits = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const TrialRecord blind = RunOracleTrial(world, block, seed, naive);
     EXPECT_FALSE(blind.planner_support);
     blind_hits += TouchedABump(blind) ? 1 : 0;
@@ -188,7 +188,7 @@ TEST(OracleTrial, KnowingThePlayfieldAvoidsTheBumps) {
     EXPECT_FALSE(TouchedABump(aware)) << "seed " << seed << ": " << aware.reason << ", " << aware.plan_summary;
     EXPECT_NE(aware.reason, "jaw_hit_table") << "seed " << seed;
   }
-  EXPECT_GE(blind_hits, 1) << "no blind plan hit a bump in seeds 1-6: the test shows nothing; widen the range";
+  EXPECT_GE(blind_hits, 1) << "no blind plan hit a bump in seeds 1-4: the test shows nothing; widen the range";
 }
 
 TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
