@@ -41,10 +41,11 @@ OptionGroup DescribeGripperModel(GripperModel& g) {
        NumberField("jaw_width_m", g.jaw_width_m, 1e-3, 1.0, "m", "jaw extent across, §3.1 (102 mm)"),
        NumberField("grip_force_n", g.grip_force_n, 0.0, 1e4, "N", "closing force of each jaw, §3.1 (~26 N)"),
        NumberField("housing_height_m", g.housing_height_m, 0.0, 1.0, "m",
-                   "gripper body above the jaws (ours: 50 mm)")},
-      {{"max_separation_m", "max_opening_m"},
-       {"min_separation_m", "min_opening_m"},
-       {"finger_width_m", "jaw_thickness_m"}}};
+                   "gripper body above the jaws (ours: 50 mm)"),
+       // The planner's former names of the same facts (one vocabulary since issue 9).
+       MovedField("max_separation_m", "gripper.max_opening_m"),
+       MovedField("min_separation_m", "gripper.min_opening_m"),
+       MovedField("finger_width_m", "gripper.jaw_thickness_m")}};
 }
 
 void ValidateGripperModel(const GripperModel& gripper) {

@@ -81,7 +81,7 @@ TEST(WorkcellModel, BadValuesAndFormerKeysAreNamed) {
   EXPECT_THAT([] { (void)WorkcellModelFromYaml("gripper: {min_opening_m: 0.08}\n", "cell.yaml"); },
               ThrowsMessage<InvalidArgumentError>(HasSubstr("must be below gripper.max_opening_m")));
   EXPECT_THAT([] { (void)WorkcellModelFromYaml("gripper: {finger_width_m: 0.01}\n", "cell.yaml"); },
-              ThrowsMessage<InvalidArgumentError>(HasSubstr("renamed to gripper.jaw_thickness_m")));
+              ThrowsMessage<InvalidArgumentError>(HasSubstr("has moved to gripper.jaw_thickness_m")));
   EXPECT_THAT([] { (void)WorkcellModelFromYaml("table: {surface: sand}\n", "cell.yaml"); },
               ThrowsMessage<InvalidArgumentError>(HasSubstr("table.surface")));
   EXPECT_THAT([] { (void)WorkcellModelFromYaml("playfield: {bump_height_max_m: 0.05}\n", "cell.yaml"); },

@@ -47,7 +47,9 @@ double WidestPlannedGrasp(const PlannerOptions& options, PlannedGrasp* widest) {
   const PointCloud cloud = OracleCloud(block, BlockOnTable(), {}, rng);
   PlannerOptions all = options;
   all.max_grasps = 100;
-  const PlanResult plan = PlanGrasps(ComputeConvexHull(cloud.points, HullOptions{}), all);
+  // §6.4.5: the caller that knows the table cuts the cloud before the hull.
+  const Eigen::Matrix3Xd above = SelectPoints(cloud.points, PointsAboveSupport(cloud.points, all));
+  const PlanResult plan = PlanGrasps(ComputeConvexHull(above, HullOptions{}), all);
   double width = 0.0;
   for (const PlannedGrasp& grasp : plan.grasps) {
     if (grasp.candidate.width_m > width) {
@@ -130,7 +132,7 @@ TEST(OneCell, TheCellFileNamesItsBadField) {
   const std::string renamed = "cell:\n  gripper: {max_separation_m: 0.05}\nworkcell: {}\n";
   EXPECT_THAT([&] { (void)LoadWorkcellString(renamed, "cell.yaml", ".", BuiltinBackends()); },
               ::testing::ThrowsMessage<InvalidArgumentError>(
-                  ::testing::HasSubstr("max_separation_m: this key was renamed to gripper.max_opening_m")));
+                  ::testing::HasSubstr("max_separation_m: this key has moved to gripper.max_opening_m")));
 }
 
 }  // namespace
