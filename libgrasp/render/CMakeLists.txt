@@ -9,6 +9,8 @@ grasp_add_library(NAME render
   SRCS
     render_scene.cpp
     lights.cpp
+    render_geometry.cpp
+    render_shading.cpp
     renderer.cpp
   PUBLIC_LINK_LIBS grasp::camera grasp::hardware grasp::core Eigen3::Eigen
   PRIVATE_LINK_LIBS embree fmt::fmt)
