@@ -3,7 +3,7 @@
 set(GRASP_APP_SRCS main.cpp cli_common.cpp cmd_plan.cpp cmd_hull.cpp)
 set(GRASP_APP_LIBS grasp::core grasp::hull grasp::planner)
 if(GRASP_BUILD_CAMERA)
-  list(APPEND GRASP_APP_SRCS cmd_calibrate.cpp)
+  list(APPEND GRASP_APP_SRCS cmd_calibrate.cpp camera_json.cpp)
   list(APPEND GRASP_APP_LIBS grasp::camera)
 endif()
 if(GRASP_BUILD_SIM)

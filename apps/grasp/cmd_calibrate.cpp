@@ -4,7 +4,8 @@
 //                 [--options FILE.yaml]
 //                 [--output CAL.yaml] [--name VIEWPOINT]
 // Coplanar Tsai calibration (thesis §4.3.3): prints one JSON object with the
-// 11 parameters and Willson's error measures; writes the calibration YAML.
+// 11 parameters (camera_json.hpp: the calibration YAML's keys) and Willson's
+// error measures; writes the calibration YAML.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "camera_json.hpp"
 #include "cli_common.hpp"
 #include "grasp/camera/calibration.hpp"
 #include "grasp/camera/calibration_io.hpp"
@@ -127,15 +129,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   });
   const TsaiCamera& c = result.camera;
 
-  nlohmann::json out;
-  out["f_m"] = c.f_m;
-  out["kappa1_per_m2"] = c.kappa1_per_m2;
-  out["sx"] = c.sx;
-  out["Cx_px"] = c.cx_px;
-  out["Cy_px"] = c.cy_px;
-  out["T_m"] = ToJson(Eigen::Vector3d(c.T_CW));
-  out["R_rpy_rad"] = ToJson(c.RpyAngles());
-  out["R"] = ToJsonRowMajor(c.R_CW);
+  nlohmann::json out = CameraJson(c);  // the calibration YAML's keys (and X_WC)
   out["errors"] = {{"distorted_px", StatsJson(result.errors.distorted_px)},
                    {"undistorted_px", StatsJson(result.errors.undistorted_px)},
                    {"object_space_m", StatsJson(result.errors.object_space_m)}};

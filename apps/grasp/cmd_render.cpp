@@ -5,28 +5,29 @@
 // like Figure 5-4), or through the pose camera with the object held at the
 // pose position (Figure 7-2). `--target dot_grid` renders the §4.3.3 dot-grid
 // card instead, for calibrating the simulated cameras with `grasp calibrate`
-// (§4.4). Prints one JSON object: the view, the true camera (the simulator's
-// Tsai parameters, to compare a calibration with), the object's pose.
+// (§4.4). The scene is composed by grasp::RenderWorkcellView
+// (grasp/sim/workcell_view.hpp); this file fills its options from the command
+// line, runs the trial the pose image needs, writes the files and prints one
+// JSON object: the view, the true camera (the simulator's Tsai parameters, to
+// compare a calibration with, keys as in the calibration YAML), the object's pose.
 #include <fmt/format.h>
 
 #include <chrono>
-#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
-#include <vector>
+#include <tuple>
 
+#include "camera_json.hpp"
 #include "cli_common.hpp"
 #include "grasp/camera/calibration_io.hpp"
 #include "grasp/camera/dot_grid.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/file_io.hpp"
-#include "grasp/render/renderer.hpp"
-#include "grasp/sim/render_scene_builder.hpp"
 #include "grasp/sim/views.hpp"
+#include "grasp/sim/workcell_view.hpp"
 #include "grasp/workcell/trial.hpp"
 #include "sim_args.hpp"
 
@@ -82,15 +83,17 @@ cv::Mat ToBgr(const Image& image) {
   return bgr;
 }
 
-nlohmann::json CameraJson(const TsaiCamera& c) {
-  return {{"f_m", c.f_m},
-          {"kappa1_per_m2", c.kappa1_per_m2},
-          {"sx", c.sx},
-          {"Cx_px", c.cx_px},
-          {"Cy_px", c.cy_px},
-          {"R", ToJsonRowMajor(c.R_CW)},
-          {"T_m", ToJson(c.T_CW)},
-          {"X_WC", ToJson(c.X_WC())}};
+// The pose image needs a held object: a real (simulated) grasp of the seeded drop, planned on the oracle cloud
+// (grasp::workcell, which comes after grasp::sim: hence here, not in RenderWorkcellView).
+HeldObject HoldAfterOracleTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed) {
+  PhysicsWorld world(object, scene);
+  const TrialRecord record = RunOracleTrial(world, object, seed);
+  if (!record.held || !record.grasp || !record.execution) {
+    throw InvalidArgumentError(fmt::format("--view pose: seed {} ends {} ({}); the pose image needs a held object",
+                                           seed, record.held ? "held" : "not held",
+                                           record.reason.empty() ? TrialStatusName(record.status) : record.reason));
+  }
+  return {record.grasp->pose.X_WG, record.execution->X_GO, record.execution->jaw_opening_m};
 }
 
 int RunRender(const RenderArgs& args) {
@@ -116,144 +119,64 @@ int RunRender(const RenderArgs& args) {
   const std::string labels_path = outputs.Add(args.labels_out, "--labels-out").string();
   const std::string camera_path = outputs.Add(args.camera_out, "--camera-out").string();
 
-  SceneOptions scene = MakeScene(args.object);
+  WorkcellViewOptions options;
+  options.scene = MakeScene(args.object);
+  options.seed = args.seed;
+  options.nine_views = view.nine;
+  options.view = view.spec;
+  options.ring_targets = !args.no_targets;
+  options.render.samples_per_axis = args.samples;
+  options.render.pixel_noise_stddev = args.pixel_noise;
+  options.noise_seed = args.noise_seed;
+  options.labels = !args.labels_out.empty();
   nlohmann::json out = {{"view", args.view}, {"out", args.out}, {"target", args.target}};
-  RenderScene render_scene;
-  const DropOptions drop_region;  // (8-1, 8-2): the dot-grid card lies in its middle
-  Eigen::Vector2d centre_W(0.5 * (drop_region.x_min_m + drop_region.x_max_m),
-                           0.5 * (drop_region.y_min_m + drop_region.y_max_m));
-  const ViewOptions views;
   if (dot_grid) {
-    // §4.4: the pattern lies flat on the bare table (the pose camera's is held at the pose position).
-    const auto [cols, rows] = ParseGrid(args.grid);
-    DotGridOptions grid;
-    grid.cols = cols;
-    grid.rows = rows;
-    grid.spacing_m = args.spacing_m;
-    scene.surface = SimSurface::kFlatTable;
-    render_scene = MakeWorkcellRenderScene(scene);
-    DotGridCard card = DotGridCardOnTable(centre_W, grid);
-    if (view.spec.kind == ViewKind::kPose) {
-      // Facing the pose camera (z_T = −y_w), rows up, centred on the pose position.
-      card.X_WT.linear().col(0) = Eigen::Vector3d::UnitX();
-      card.X_WT.linear().col(1) = Eigen::Vector3d::UnitZ();
-      card.X_WT.linear().col(2) = -Eigen::Vector3d::UnitY();
-      const Eigen::Vector3d middle_T(grid.origin_x_m + 0.5 * (cols - 1) * grid.spacing_m,
-                                     grid.origin_y_m + 0.5 * (rows - 1) * grid.spacing_m, 0.0);
-      card.X_WT.translation() = views.pose_position_W - card.X_WT.linear() * middle_T;
-    }
-    out["X_WT"] = ToJson(card.X_WT);
-    out["grid"] = {{"cols", cols}, {"rows", rows}, {"spacing_m", grid.spacing_m}};
-    render_scene.cards.push_back(card);
+    options.target = WorkcellViewTarget::kDotGrid;
+    std::tie(options.grid.cols, options.grid.rows) = ParseGrid(args.grid);
+    options.grid.spacing_m = args.spacing_m;
+    out["grid"] = {{"cols", options.grid.cols}, {"rows", options.grid.rows}, {"spacing_m", options.grid.spacing_m}};
   } else {
-    const SimObject object = ResolveObject(args.object);
-    out["object"] = object.name;
+    options.object = ResolveObject(args.object);
+    out["object"] = options.object->name;
     out["seed"] = args.seed;
     out["surface"] = args.object.surface;
-    render_scene = MakeWorkcellRenderScene(scene);
-    if (view.spec.kind == ViewKind::kPose) {
-      // Figure 7-2: the object as the gripper holds it at the pose position after a real (simulated) grasp.
-      PhysicsWorld world(object, scene);
-      const TrialRecord record = RunOracleTrial(world, object, args.seed);
-      if (!record.held || !record.grasp || !record.execution) {
-        throw InvalidArgumentError(fmt::format("--view pose: seed {} ends {} ({}); the pose image needs a held object",
-                                               args.seed, record.held ? "held" : "not held",
-                                               record.reason.empty() ? TrialStatusName(record.status) : record.reason));
-      }
-      // At the pose position the wrist turns the hand about z_w so that the jaws are left and right of the
-      // object in the pose camera's image (its x axis is +x_w): the faces between them face the camera.
-      Eigen::Isometry3d X_WG = record.grasp->pose.X_WG;
-      const Eigen::Vector3d x_G = X_WG.linear().col(0);
-      const double yaw = std::atan2(x_G.y(), x_G.x());
-      X_WG.linear() = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * X_WG.linear();
-      X_WG.translation() = ExecutionOptions{}.pose_position_W;
-      const Eigen::Isometry3d X_WO = X_WG * record.execution->X_GO;
-      render_scene.meshes.push_back(ObjectRenderMesh(object, X_WO, !args.no_targets));
-      for (RenderMesh& jaw : GripperJawMeshes(X_WG, record.execution->jaw_opening_m, scene.gripper)) {
-        render_scene.meshes.push_back(std::move(jaw));
-      }
-      render_scene.table = false;  // the table is far below the pose camera's view
-      out["X_WO"] = ToJson(X_WO);
-      out["X_WG"] = ToJson(X_WG);
-    } else {
-      PhysicsWorld world(object, scene);
-      Rng rng(args.seed);
-      const DropResult drop = world.Drop(rng);
-      render_scene.meshes.push_back(ObjectRenderMesh(object, drop.X_WO, !args.no_targets));
-      centre_W = drop.X_WO.translation().head<2>();
-      out["X_WO"] = ToJson(drop.X_WO);
-      out["tilt_rad"] = drop.tilt_rad;
-      out["settled"] = drop.settled;
+    if (!view.nine && view.spec.kind == ViewKind::kPose) {
+      options.held = HoldAfterOracleTrial(*options.object, options.scene, args.seed);
     }
   }
 
-  const Renderer renderer(std::move(render_scene));
-  RenderOptions options;
-  options.samples_per_axis = args.samples;
-  options.pixel_noise_stddev = args.pixel_noise;
-  Rng noise(args.noise_seed);
-
-  auto render_one = [&](TsaiCamera camera, const LaserSheet* laser, const std::vector<PointLight>& lights) {
-    return renderer.Render(camera, lights, laser, options, &noise);
-  };
-  TsaiCamera camera = view.spec.kind == ViewKind::kPose ? SimPoseCamera() : SimEyeInHandCamera();
-  cv::Mat picture;
+  const WorkcellView result = RenderWorkcellView(options);
+  if (result.X_WT) out["X_WT"] = ToJson(*result.X_WT);
+  if (result.X_WO) out["X_WO"] = ToJson(*result.X_WO);
+  if (result.X_WG) out["X_WG"] = ToJson(*result.X_WG);
+  if (result.X_WL) out["X_WL"] = ToJson(*result.X_WL);
+  if (result.drop) {
+    out["tilt_rad"] = result.drop->tilt_rad;
+    out["settled"] = result.drop->settled;
+  }
   if (view.nine) {
-    // Figure 5-4: the overhead view and the eight slanted views, each at half size, in a 3 × 3 sheet.
-    std::vector<cv::Mat> tiles;
     nlohmann::json cameras = nlohmann::json::array();
-    for (int k = 0; k <= kSlantedViewCount; ++k) {
-      camera.SetPoseInWorld(k == 0 ? OverheadCameraPose(centre_W, views) : SlantedCameraPose(k, centre_W, views));
-      cameras.push_back(CameraJson(camera));
-      cv::Mat tile;
-      cv::resize(ToBgr(render_one(camera, nullptr, RingLight(camera))), tile, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-      tiles.push_back(tile);
-    }
-    std::vector<cv::Mat> rows;
-    for (int r = 0; r < 3; ++r) {
-      cv::Mat row;
-      cv::hconcat(std::vector<cv::Mat>{tiles[3 * r], tiles[3 * r + 1], tiles[3 * r + 2]}, row);
-      rows.push_back(row);
-    }
-    cv::vconcat(rows, picture);
+    for (const TsaiCamera& camera : result.cameras) cameras.push_back(CameraJson(camera));
     out["cameras"] = cameras;  // overhead, then slanted:1 … 8, in the sheet's reading order
   } else {
-    LaserSheet sheet;
-    const LaserSheet* laser = nullptr;
-    std::vector<PointLight> lights;
-    camera.SetPoseInWorld(ViewCameraPose(view.spec, centre_W, views));
-    if (view.spec.kind == ViewKind::kLaser) {
-      const LaserScanPose pose = LaserScanView(centre_W.x() + view.spec.laser_offset_m, centre_W.y(), views);
-      sheet.X_WL = pose.X_WL;
-      laser = &sheet;
-      out["X_WL"] = ToJson(pose.X_WL);
-    }
-    lights = view.spec.kind == ViewKind::kPose ? SimPoseCameraLights(camera) : RingLight(camera);
-    // The laser scan is taken with the ring light off (§5.3.2: the red stripe is thresholded in the red channel).
-    if (laser != nullptr) lights.clear();
-    picture = ToBgr(render_one(camera, laser, lights));
-    out["camera"] = CameraJson(camera);
+    out["camera"] = CameraJson(result.cameras.front());
     if (!args.labels_out.empty()) {
-      const std::vector<std::int32_t> labels = renderer.Labels(camera);
-      cv::Mat grey(camera.sensor.height_px, camera.sensor.width_px, CV_8UC1);
-      for (int i = 0; i < grey.rows * grey.cols; ++i) {
-        const std::int32_t l = labels[static_cast<std::size_t>(i)];
-        grey.data[i] = static_cast<std::uint8_t>(l == kLabelNone ? 0 : l == kLabelTable ? 40 : l == 1 ? 255 : 120);
-      }
+      const cv::Mat grey(result.labels.height, result.labels.width, CV_8UC1,
+                         const_cast<std::uint8_t*>(result.labels.data.data()));
       SaveImageFile(labels_path, grey);
       out["labels_out"] = args.labels_out;
     }
     if (!args.camera_out.empty()) {
       NamedCalibration truth;
       truth.name = args.view;
-      truth.camera = camera;
+      truth.camera = result.cameras.front();
       SaveCalibrationFile(camera_path, {truth});
       out["camera_out"] = args.camera_out;
     }
   }
-  SaveImageFile(out_path, picture);
+  SaveImageFile(out_path, ToBgr(result.image));
   outputs.Commit();
-  out["image"] = {{"width_px", picture.cols}, {"height_px", picture.rows}};
+  out["image"] = {{"width_px", result.image.width}, {"height_px", result.image.height}};
   out["timing_s"] = SecondsSince(start);
   WriteOutput("", out.dump(2) + "\n");
   return kExitOk;

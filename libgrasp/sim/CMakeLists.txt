@@ -1,6 +1,7 @@
 # grasp::sim — the simulated workcell: scene and playfield, objects, MuJoCo
 # physics, the simulated cameras' viewpoints, the render scene of the
-# workcell and the simulated camera and laser behind grasp::hardware.
+# workcell and one composed look at it (workcell_view: `grasp render`), the
+# simulated camera and laser behind grasp::hardware.
 find_package(mujoco 2.2.2 REQUIRED CONFIG)
 grasp_add_library(NAME sim
   SRCS
@@ -12,5 +13,6 @@ grasp_add_library(NAME sim
     sim_devices.cpp
     sim_object.cpp
     views.cpp
+    workcell_view.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware grasp::render
-  PRIVATE_LINK_LIBS mujoco::mujoco fmt::fmt)
+  PRIVATE_LINK_LIBS mujoco::mujoco fmt::fmt opencv_imgproc)

@@ -48,14 +48,25 @@ TEST(CalibrateCli, PointsFilePrintsTheDocumentedJson) {
   const auto r = RunCli({"calibrate", "--points", kPoints, "--units", "mm", "--sensor", kSensor});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key :
-       {"f_m", "kappa1_per_m2", "sx", "Cx_px", "Cy_px", "T_m", "R_rpy_rad", "R", "errors", "points"}) {
+  // The camera with the calibration YAML's keys (camera_json.hpp) and its pose X_WC, then the errors.
+  for (const char* key : {"sensor", "f_m", "kappa1_per_m2", "sx", "Cx_px", "Cy_px", "T_m", "R_rpy_rad", "R", "X_WC",
+                          "errors", "points"}) {
     EXPECT_TRUE(j.contains(key)) << key;
+  }
+  for (const char* key : {"Ncx", "Nfx", "dx_m", "dy_m", "width_px", "height_px"}) {
+    EXPECT_TRUE(j["sensor"].contains(key)) << key;
   }
   ASSERT_EQ(j["T_m"].size(), 3u);
   ASSERT_EQ(j["R_rpy_rad"].size(), 3u);
   ASSERT_EQ(j["R"].size(), 3u);
   for (const auto& row : j["R"]) EXPECT_EQ(row.size(), 3u);
+  // X_WC is the inverse of (R, T): its translation is −Rᵀ T.
+  ASSERT_EQ(j["X_WC"].size(), 4u);
+  for (int i = 0; i < 3; ++i) {
+    double p = 0.0;
+    for (int k = 0; k < 3; ++k) p -= j["R"][k][i].get<double>() * j["T_m"][k].get<double>();
+    EXPECT_NEAR(j["X_WC"][i][3].get<double>(), p, 1e-9) << i;
+  }
   ExpectStats(j["errors"]["distorted_px"]);
   ExpectStats(j["errors"]["undistorted_px"]);
   ExpectStats(j["errors"]["object_space_m"]);

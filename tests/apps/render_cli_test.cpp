@@ -95,6 +95,11 @@ TEST(RenderCli, CalibratingARenderedDotGridRecoversTheSimulatedCamera) {
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto est = nlohmann::json::parse(c.out);
   EXPECT_EQ(est["points"], 63);
+  // Both commands print a camera the same way (the calibration YAML's keys): every key of the true camera is in
+  // the estimate, and the sensor (Dragonfly2 pitch, the image's size) is the same.
+  for (const auto& [key, value] : truth.items()) EXPECT_TRUE(est.contains(key)) << key;
+  for (const char* key : {"sensor", "R_rpy_rad", "T_m", "R"}) EXPECT_TRUE(truth.contains(key)) << key;
+  EXPECT_EQ(est["sensor"], truth["sensor"]);
   // Tolerances: see docs/render.md "Calibration in the loop" (measured there; about 3× the errors seen).
   EXPECT_NEAR(est["f_m"].get<double>(), truth["f_m"].get<double>(), 0.01 * truth["f_m"].get<double>());
   EXPECT_NEAR(est["kappa1_per_m2"].get<double>(), truth["kappa1_per_m2"].get<double>(), 400.0);

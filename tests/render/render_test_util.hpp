@@ -4,11 +4,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
 
+#include "grasp/camera/dot_grid.hpp"
 #include "grasp/camera/sensor.hpp"
 #include "grasp/camera/tsai_camera.hpp"
 #include "grasp/core/mesh.hpp"
@@ -90,7 +90,7 @@ inline cv::Mat ToBgr(const Image& image) {
 inline void MaybeWriteImage(const Image& image, const std::string& name) {
   const char* dir = std::getenv("GRASP_RENDER_IMAGE_DIR");
   if (dir == nullptr || *dir == '\0') return;
-  cv::imwrite(std::string(dir) + "/" + name + ".png", ToBgr(image));
+  SaveImageFile(std::string(dir) + "/" + name + ".png", ToBgr(image));  // the library's one image writer
 }
 
 }  // namespace grasp::testing

@@ -11,4 +11,5 @@ grasp_add_test(NAME test_sim
     sim_conformance_test.cpp
     sim_devices_test.cpp
     views_test.cpp
+    workcell_view_test.cpp
   LIBS grasp::sim grasp::render grasp::camera grasp::hardware grasp::core opencv_core opencv_imgproc mujoco::mujoco)
