@@ -1,3 +1,9 @@
+// Coplanar Tsai calibration (§4.3): input checks, the linear stage (scaled
+// least squares, nearest rotation), the closed-form f and T_z, the
+// Levenberg–Marquardt refinement, the error statistics and the options.
+// ~880 lines on purpose: the stages share one set of private helpers and the
+// residual models of tsai_model.hpp, and reading them in order follows the
+// thesis's procedure.
 #include "grasp/camera/calibration.hpp"
 
 #include <fmt/format.h>

@@ -1,3 +1,9 @@
+// Calibration targets (§4.3.3) and image files: detecting the dot grid
+// (red blobs, lattice growth, homography fill), OpenCV's chessboard, drawing a
+// synthetic grid image, and the bounded image reader / atomic writer
+// (LoadImageFile, SaveImageFile). ~700 lines: the detection steps share the
+// blob and lattice helpers of the anonymous namespace; the image-file code
+// (~100 lines) could move to its own file when a second module needs it.
 #include "grasp/camera/dot_grid.hpp"
 
 #include <fcntl.h>

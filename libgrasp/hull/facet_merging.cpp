@@ -2,7 +2,8 @@
 // (thesis §6.2.3: "an allowance was made for a point to be up to 2mm off of a
 // facet plane and still be included in that plane"). docs/hull.md explains
 // the method, the choices and how it relates to Qhull's centrum merging
-// ("C-0.002").
+// ("C-0.002"). One file (~730 lines): the merge, its plane fits and the
+// polygon assembly are one algorithm whose steps share private state.
 //
 // A facet is a region of hull triangles with a plane: normal = the region's
 // vector area Σ A_t n_t normalised (the area-weighted mean normal), through

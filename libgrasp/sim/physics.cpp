@@ -1,3 +1,9 @@
+// The MuJoCo workcell (docs/sim.md): MJCF generation, drop and settle,
+// grasp execution, contact bookkeeping. One file (~910 lines) on purpose:
+// it is the only translation unit that includes <mujoco/mujoco.h>
+// (docs/architecture.md), so MuJoCo's C API and its error handlers stay in
+// one place; the pure helpers it could shed (mass properties, views, the
+// render scene) already live in their own files.
 #include "grasp/sim/physics.hpp"
 
 #include <mujoco/mujoco.h>
