@@ -76,7 +76,8 @@ OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, s
   observation.cloud_W = OracleCloud(object, observation.drop.X_WO, options.cloud, rng);
   if (options.planner_knows_support) {
     const PlannerOptions planner_options = PlannerOptionsFor(world.Scene().cell, options.planner_options, true);
-    observation.cloud_W = SelectCloud(observation.cloud_W, PointsAboveSupport(observation.cloud_W.points, planner_options));
+    observation.cloud_W =
+        SelectCloud(observation.cloud_W, PointsAboveSupport(observation.cloud_W.points, planner_options));
   }
   return observation;
 }
