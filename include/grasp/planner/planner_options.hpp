@@ -175,14 +175,15 @@ SupportSurface SupportSurfaceOf(const TableModel& table);
 /// support is left as given). The one way a workcell (simulated or real)
 /// turns its description into planner options.
 PlannerOptions PlannerOptionsFor(const WorkcellModel& cell, PlannerOptions options, bool knows_support);
+
 /// The hull-input filter of §6.4.5, applied once by whoever builds the hull
 /// for planning: indices (ascending) of the points whose height above the
 /// support's local upper surface — options.support, else the table plane
 /// z_w = 0 — is not below options.min_point_height_m (a point exactly at the
-/// threshold is kept; -inf keeps all). Select them with
-/// `points(Eigen::placeholders::all, indices)`; the hull's indices are then
-/// indices into that selection. Throws InvalidArgumentError for invalid
-/// options (ValidatePlannerOptions).
+/// threshold is kept; -inf keeps all). SelectPoints(points_W, indices) gives
+/// the points to build the hull on, and the hull's indices index that
+/// selection. Throws InvalidArgumentError for invalid options
+/// (ValidatePlannerOptions).
 std::vector<int> PointsAboveSupport(const Eigen::Matrix3Xd& points_W, const PlannerOptions& options);
 
 /// The selected points, as PointsAboveSupport's caller keeps them.
