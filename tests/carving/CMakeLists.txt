@@ -1,0 +1,4 @@
+grasp_add_test(NAME test_carving
+  SRCS
+    beam_model_test.cpp
+  LIBS grasp::carving grasp::camera grasp::core fmt::fmt opencv_imgproc)
