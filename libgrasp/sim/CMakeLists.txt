@@ -13,5 +13,5 @@ grasp_add_library(NAME sim
     sim_object.cpp
     views.cpp
     workcell_view.cpp
-  PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware grasp::render
+  PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::carving grasp::hardware grasp::render
   PRIVATE_LINK_LIBS mujoco::mujoco fmt::fmt opencv_imgproc)

@@ -73,7 +73,7 @@ TEST(Views, LaserPlaneIsVerticalParallelToYwAndSeenByTheCamera) {
   TsaiCamera camera = SimEyeInHandCamera();
   camera.SetPoseInWorld(pose.X_WC);
   // The camera is off the plane (triangulation), towards +x_w.
-  EXPECT_NEAR(camera.X_WC().translation().x() + 0.52, options.laser_baseline_m, kPoseTol);
+  EXPECT_NEAR(camera.X_WC().translation().x() + 0.52, kSimLaserBaselineM, kPoseTol);
   const auto px = camera.Project(Eigen::Vector3d(-0.52, 0.01, options.z_drop_m));
   ASSERT_TRUE(px.has_value());
   EXPECT_NEAR((*px - PrincipalPoint(camera)).norm(), 0.0, kPrincipalTolPx);
