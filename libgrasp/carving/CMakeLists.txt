@@ -7,6 +7,7 @@ grasp_add_library(NAME carving
   SRCS
     beam_model.cpp
     capture_io.cpp
+    capture_procedure.cpp
     viewpoints.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware Eigen3::Eigen opencv_core
   PRIVATE_LINK_LIBS fmt::fmt yaml-cpp opencv_imgproc opencv_imgcodecs)

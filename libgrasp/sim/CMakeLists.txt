@@ -11,6 +11,7 @@ grasp_add_library(NAME sim
     sim_backends.cpp
     sim_devices.cpp
     sim_object.cpp
+    sim_rig.cpp
     views.cpp
     workcell_view.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::carving grasp::hardware grasp::render

@@ -63,6 +63,11 @@ void SimCamera::SetPose(const Eigen::Isometry3d& X_WC) {
   options_.camera.SetPoseInWorld(X_WC);
 }
 
+void SimCamera::SetRenderer(std::shared_ptr<const Renderer> renderer) {
+  if (renderer == nullptr) throw InvalidArgumentError("SimCamera::SetRenderer: the renderer is null");
+  renderer_ = std::move(renderer);
+}
+
 CaptureResult SimCamera::DoCapture(double timeout_s) {
   const double period = options_.frame_period_s;
   const double now = clock_.NowS();
@@ -77,8 +82,9 @@ CaptureResult SimCamera::DoCapture(double timeout_s) {
             {}};
   }
   clock_.SleepUntil(stamp);
-  const std::vector<PointLight> lights = options_.lights.empty() ? RingLight(options_.camera) : options_.lights;
   const std::optional<LaserSheet> sheet = laser_ != nullptr ? laser_->NextFrameSheet() : std::nullopt;
+  std::vector<PointLight> lights = options_.lights.empty() ? RingLight(options_.camera) : options_.lights;
+  if (sheet && options_.lights_off_while_laser_on) lights.clear();
   CaptureResult result;
   result.image = renderer_->Render(options_.camera, lights, sheet ? &*sheet : nullptr, options_.render,
                                    options_.render.pixel_noise_stddev > 0.0 ? &noise_rng_ : nullptr);

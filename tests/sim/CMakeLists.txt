@@ -10,5 +10,6 @@ grasp_add_test(NAME test_sim
     sim_conformance_test.cpp
     sim_devices_test.cpp
     views_test.cpp
+    capture_procedure_test.cpp
     workcell_view_test.cpp
-  LIBS grasp::sim grasp::render grasp::camera grasp::hardware grasp::core opencv_core opencv_imgproc mujoco::mujoco)
+  LIBS grasp::carving grasp::sim grasp::render grasp::camera grasp::hardware grasp::core opencv_core opencv_imgproc mujoco::mujoco)

@@ -65,6 +65,9 @@ struct SimCameraOptions {
   CameraCalibration calibration;
   /// Seed of the pixel noise.
   std::uint64_t noise_seed = 1;
+  /// While the laser is on, render with no lights but the laser (the scan images of §5.3.2: the ring
+  /// light off, so the red stripe is all a red threshold sees).
+  bool lights_off_while_laser_on = true;
 };
 
 struct SimLaserOptions {
@@ -110,6 +113,9 @@ class SimCamera final : public Camera {
   SimCamera(std::shared_ptr<const Renderer> renderer, SimCameraOptions options, Clock& clock);
   /// Moves the camera (X_WC); the intrinsics stay.
   void SetPose(const Eigen::Isometry3d& X_WC);
+  /// What the camera sees from now on (another scene: the object, or the calibration card). Throws
+  /// InvalidArgumentError for a null renderer.
+  void SetRenderer(std::shared_ptr<const Renderer> renderer);
   /// The camera model the images are rendered through (the simulator's truth).
   [[nodiscard]] const TsaiCamera& Model() const { return options_.camera; }
   /// The laser whose stripe the images show while it is on; nullptr for none. Not owned: it must outlive the camera's

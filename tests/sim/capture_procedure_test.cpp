@@ -1,0 +1,206 @@
+// The capture procedure (grasp/carving/capture_procedure.hpp) driving the
+// simulated rig (grasp/sim/sim_rig.hpp): §4.4 calibration in the loop from
+// rendered dot-grid images, the nine views, the laser scan.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <memory>
+
+#include "common/expect_error.hpp"
+#include "grasp/carving/capture_io.hpp"
+#include "grasp/carving/capture_procedure.hpp"
+#include "grasp/render/renderer.hpp"
+#include "grasp/sim/render_scene_builder.hpp"
+#include "grasp/sim/sim_rig.hpp"
+
+namespace grasp {
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+DotGridOptions CardGrid() {
+  DotGridOptions grid;
+  grid.cols = 9;
+  grid.rows = 7;
+  grid.spacing_m = 0.015;
+  grid.dot_diameter_m = 0.003;
+  return grid;
+}
+
+/// The flat table with the card lying on it, its first dot on `mark`, turned by `yaw`.
+std::shared_ptr<const Renderer> CardOnTable(const Eigen::Vector2d& mark, double yaw) {
+  SceneOptions scene;
+  scene.cell.table.surface = TableSurface::kFlatTable;
+  RenderScene render = MakeWorkcellRenderScene(scene);
+  DotGridCard card;
+  card.grid = CardGrid();
+  card.X_WT.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  card.X_WT.translation() = Eigen::Vector3d(mark.x(), mark.y(), 0.0);
+  render.cards.push_back(card);
+  return std::make_shared<const Renderer>(std::move(render));
+}
+
+/// The laser-plane card: seen at 62° from its normal, strongly foreshortened, so fewer, larger, farther dots.
+DotGridOptions PlaneGrid() {
+  DotGridOptions grid;
+  grid.cols = 7;
+  grid.rows = 5;
+  grid.spacing_m = 0.020;
+  grid.dot_diameter_m = 0.004;
+  grid.lattice_tolerance = 0.4;
+  grid.min_red = 35;  // lit at a grazing angle by the ring light: the lowest rows are dim
+  grid.min_red_margin = 20;
+  return grid;
+}
+
+/// The card standing in the plane frame P (Figure 4-11).
+std::shared_ptr<const Renderer> CardInPlane(const Eigen::Isometry3d& X_WP) {
+  SceneOptions scene;
+  scene.cell.table.surface = TableSurface::kFlatTable;
+  RenderScene render = MakeWorkcellRenderScene(scene);
+  DotGridCard card;
+  card.grid = CardGrid();
+  card.grid = PlaneGrid();
+  card.X_WT = X_WP;
+  card.margin_m = 0.004;  // stands on the table: the lowest row 5 mm above it
+  render.cards.push_back(card);
+  return std::make_shared<const Renderer>(std::move(render));
+}
+
+SimRigOptions PerfectRig() {
+  SimRigOptions options;
+  options.repeatability.position_stddev_m = 0.0;
+  options.repeatability.rotation_stddev_rad = 0.0;
+  options.camera.render.samples_per_axis = 2;
+  return options;
+}
+
+ViewpointCalibrationOptions CalibrationOptionsFor(const SimRig& rig) {
+  ViewpointCalibrationOptions options;
+  options.nominal = SimEyeInHandCamera();  // sensor and C; f and κ1 are calibrated
+  options.nominal.f_m = 6.3e-3;
+  options.nominal.kappa1_per_m2 = 0.0;
+  (void)rig;
+  return options;
+}
+
+const Eigen::Vector2d kMark(-0.545 - 0.06, -0.045);  // the 9 × 7 card's middle near c0
+
+double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle();
+}
+
+TEST(CaptureProcedure, CalibratesEveryViewpointFromRenderedDotGrids) {
+  ManualClock clock;
+  SimRig rig(CardOnTable(kMark, 2.0 * kDegree), PerfectRig(), clock);
+  CalibrationCard card;
+  card.grid = CardGrid();
+  card.first_dot_W = kMark;
+  const ViewpointCalibrationOptions options = CalibrationOptionsFor(rig);
+  const ViewpointCalibration cal = CalibrateViewpoints(rig.Arm(), rig.Camera(), rig.X_WB(), rig.X_FC(), card, options);
+  ASSERT_EQ(cal.views.size(), 9u) << (cal.skipped.empty() ? "" : cal.skipped.front());
+  // Step 1 found the card's yaw (laid at 2°, meant at 0°).
+  const double yaw = std::atan2(cal.X_WT.linear()(1, 0), cal.X_WT.linear()(0, 0));
+  EXPECT_NEAR(yaw, 2.0 * kDegree, 0.1 * kDegree);
+  // Every viewpoint's calibration against the camera the simulator really placed there.
+  for (const CalibratedView& view : cal.views) {
+    const Eigen::Isometry3d X_WC =
+        view.name == "overhead" ? OverheadCameraPose(options.centre_W)
+                                : SlantedCameraPose(std::stoi(view.name.substr(8)), options.centre_W);
+    EXPECT_LT((view.camera.X_WC().translation() - X_WC.translation()).norm(), 0.004) << view.name;
+    EXPECT_LT(AngleBetween(view.camera.X_WC().linear(), X_WC.linear()), 0.4 * kDegree) << view.name;
+    EXPECT_NEAR(view.camera.f_m, 6.0e-3, 0.1e-3) << view.name;
+    EXPECT_LT(view.errors.distorted_px.mean, 0.1) << view.name;
+  }
+}
+
+TEST(CaptureProcedure, CalibratesTheLaserPlaneWithTheCardStandingInIt) {
+  ManualClock clock;
+  const Eigen::Vector2d c0(-0.545, 0.0);
+  const Eigen::Isometry3d X_WP = VerticalPlaneFrame(c0.x(), c0.y() - 0.06, 0.006);
+  SimRig rig(CardInPlane(X_WP), PerfectRig(), clock);
+  ViewpointCalibration cal;
+  cal.centre_W = c0;
+  if (const char* dump = std::getenv("GRASP_DUMP_LASER_CARD")) {
+    (void)rig.Arm().SetToolTransform(rig.Laser().PlanePose());
+    (void)rig.Arm().MoveTo(rig.X_WB().inverse() * LaserPlanePose(c0.x(), c0.y()), 0.25);
+    SaveImageFile(dump, ImageToMat(rig.Camera().Capture().image));
+  }
+  CalibrateScanLaser(rig.Arm(), rig.Camera(), rig.X_WB(), rig.Laser().PlanePose(), rig.X_FC(), X_WP, PlaneGrid(), cal,
+                     CalibrationOptionsFor(rig));
+  ASSERT_TRUE(cal.laser.has_value());
+  const TsaiCamera truth = rig.Camera().Model();
+  EXPECT_LT((cal.laser->CameraInWorld().X_WC().translation() - truth.X_WC().translation()).norm(), 0.004);
+  // A pixel's point in the plane: the true camera's ray met with x_w = c0.x, against the calibration's answer.
+  const Eigen::Vector3d p_W(c0.x(), 0.01, 0.03);
+  const auto pixel = truth.Project(p_W);
+  ASSERT_TRUE(pixel.has_value());
+  const auto back = cal.laser->PixelToWorld(*pixel);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_LT((*back - p_W).norm(), 0.5e-3);
+  EXPECT_TRUE(cal.X_WL_calibration.isApprox(LaserPlanePose(c0.x(), c0.y()), 1e-9));
+}
+
+TEST(CaptureProcedure, ViewsFollowTheObjectAndCarryTheirShiftedCalibrations) {
+  ManualClock clock;
+  SimRig rig(CardOnTable(kMark, 0.0), PerfectRig(), clock);
+  CalibrationCard card;
+  card.grid = CardGrid();
+  card.first_dot_W = kMark;
+  const ViewpointCalibration cal =
+      CalibrateViewpoints(rig.Arm(), rig.Camera(), rig.X_WB(), rig.X_FC(), card, CalibrationOptionsFor(rig));
+  const Eigen::Vector2d centre(-0.53, 0.04);
+  const Capture capture = CaptureViews(rig.Arm(), rig.Camera(), cal, rig.X_WB(), rig.X_FC(), centre);
+  ASSERT_EQ(capture.views.size(), 9u);
+  EXPECT_EQ(capture.views.front().name, "overhead");
+  EXPECT_TRUE(capture.centre_W.isApprox(centre));
+  for (const CaptureView& view : capture.views) {
+    const Eigen::Isometry3d X_WC = view.name == "overhead" ? OverheadCameraPose(centre)
+                                                           : SlantedCameraPose(std::stoi(view.name.substr(8)), centre);
+    EXPECT_LT((view.camera.X_WC().translation() - X_WC.translation()).norm(), 0.004) << view.name;
+    EXPECT_EQ(view.image.width, 648);
+  }
+}
+
+TEST(CaptureProcedure, AViewpointTheArmCannotReachIsSkippedAndReported) {
+  ManualClock clock;
+  SimRigOptions options = PerfectRig();
+  // A workspace that ends short of the view farthest from the robot: slanted_1 (θ = −1.92 rad) puts the
+  // camera at rb x = 0.545 − 0.1545 cos θ = 0.598 m.
+  options.arm.workspace_max_m.x() = 0.58;
+  SimRig rig(CardOnTable(kMark, 0.0), options, clock);
+  ViewpointCalibration cal;
+  cal.centre_W = {-0.545, 0.0};
+  for (int k = 0; k <= 8; ++k) cal.views.push_back({k == 0 ? "overhead" : "slanted_" + std::to_string(k), SimEyeInHandCamera(), {}, 0});
+  const Capture capture = CaptureViews(rig.Arm(), rig.Camera(), cal, rig.X_WB(), rig.X_FC(), cal.centre_W);
+  ASSERT_EQ(capture.views.size(), 8u);
+  ASSERT_EQ(capture.skipped.size(), 1u);
+  EXPECT_EQ(capture.skipped.front().rfind("slanted_1: out of reach", 0), 0u) << capture.skipped.front();
+}
+
+TEST(CaptureProcedure, TheLaserScanStepsByVOverFAndTurnsTheLaserOff) {
+  ManualClock clock;
+  SimRig rig(CardOnTable(kMark, 0.0), PerfectRig(), clock);
+  ViewpointCalibration cal;
+  cal.centre_W = {-0.545, 0.0};
+  cal.laser = LaserPlaneCalibration{};
+  cal.laser->camera_P = SimEyeInHandCamera();
+  cal.X_WL_calibration = LaserPlanePose(-0.545, 0.0);
+  CaptureOptions options;
+  EXPECT_DOUBLE_EQ(LaserFrameSpacing(options), 0.001);  // (5-7): 30 mm/s at 30 frames/s
+  const LaserScan scan = ScanLaser(rig.Arm(), rig.Camera(), rig.Laser(), cal, rig.X_WB(), -0.50, -0.52, 0.01, options);
+  ASSERT_EQ(scan.frames.size(), 21u);
+  for (std::size_t k = 0; k < scan.frames.size(); ++k) {
+    EXPECT_NEAR(scan.frames[k].displacement_W.x(), 0.045 - 0.001 * static_cast<double>(k), 1e-9);
+    EXPECT_NEAR(scan.frames[k].displacement_W.y(), 0.01, 1e-9);
+  }
+  EXPECT_FALSE(rig.Laser().IsOn());
+  // Step-and-shoot at v_laser: 20 steps of 1 mm at 30 mm/s take at least 0.667 s of the rig's clock.
+  EXPECT_GE(scan.frames.back().image.stamp_s - scan.frames.front().image.stamp_s, 20.0 / 30.0 - 1e-9);
+  EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>(
+      [&] { (void)ScanLaser(rig.Arm(), rig.Camera(), rig.Laser(), cal, rig.X_WB(), -0.52, -0.50, 0.0, options); },
+      "start > end"));
+}
+
+}  // namespace
+}  // namespace grasp
