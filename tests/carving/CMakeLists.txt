@@ -1,4 +1,5 @@
 grasp_add_test(NAME test_carving
   SRCS
     beam_model_test.cpp
-  LIBS grasp::carving grasp::camera grasp::core fmt::fmt opencv_imgproc)
+    capture_io_test.cpp
+  LIBS grasp::carving grasp::camera grasp::core fmt::fmt opencv_imgproc opencv_imgcodecs)
