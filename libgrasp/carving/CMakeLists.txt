@@ -8,6 +8,7 @@ grasp_add_library(NAME carving
     beam_model.cpp
     capture_io.cpp
     capture_procedure.cpp
+    model.cpp
     viewpoints.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware Eigen3::Eigen opencv_core
   PRIVATE_LINK_LIBS fmt::fmt yaml-cpp opencv_imgproc opencv_imgcodecs)

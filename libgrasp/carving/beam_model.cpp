@@ -1,5 +1,6 @@
 #include "grasp/carving/beam_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -42,6 +43,39 @@ PointCloud BeamModel::EndPoints() const {
       cloud.points.col(column++) = stack->End(i);
     }
   }
+  return cloud;
+}
+
+PointCloud BeamModel::SurfacePoints() const {
+  const BeamStack& s = along_x;
+  const double h = 0.5 * s.pitch_m;
+  std::vector<Eigen::Vector3d> points;
+  auto covers = [&s](int i_u, int i_z, double t) {
+    if (i_u < 0 || i_z < 0 || i_u >= s.count_u || i_z >= s.count_z) return false;
+    const Beam& b = s.beams[s.Index(i_u, i_z)];
+    return b.exists && t >= b.lo && t <= b.hi;
+  };
+  for (int i_z = 0; i_z < s.count_z; ++i_z) {
+    for (int i_u = 0; i_u < s.count_u; ++i_u) {
+      const std::size_t index = s.Index(i_u, i_z);
+      const Beam& beam = s.beams[index];
+      if (!beam.exists) continue;
+      points.push_back(s.Start(index));
+      points.push_back(s.End(index));
+      const int steps = std::max(1, static_cast<int>(std::ceil(beam.Length() / s.pitch_m)));
+      for (int k = 0; k <= steps; ++k) {
+        const double t = beam.lo + (beam.hi - beam.lo) * k / steps;
+        const Eigen::Vector3d c = s.PointAt(index, t);
+        if (!covers(i_u, i_z + 1, t)) points.push_back(c + Eigen::Vector3d(0.0, 0.0, h));
+        if (!covers(i_u, i_z - 1, t)) points.push_back(c - Eigen::Vector3d(0.0, 0.0, h));
+        if (!covers(i_u + 1, i_z, t)) points.push_back(c + Eigen::Vector3d(0.0, h, 0.0));
+        if (!covers(i_u - 1, i_z, t)) points.push_back(c - Eigen::Vector3d(0.0, h, 0.0));
+      }
+    }
+  }
+  PointCloud cloud;
+  cloud.points.resize(3, static_cast<Eigen::Index>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) cloud.points.col(static_cast<Eigen::Index>(i)) = points[i];
   return cloud;
 }
 

@@ -6,8 +6,11 @@
 #include <span>
 
 #include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
 
 #include "grasp/carving/capture_io.hpp"
+#include "grasp/carving/model.hpp"
+#include "grasp/carving/silhouette.hpp"
 #include "grasp/core/error.hpp"
 
 namespace grasp {
@@ -250,6 +253,70 @@ LaserScan ScanLaser(Arm& arm, Camera& camera, Laser& laser, const ViewpointCalib
   }
   if (const Status off = laser.SetOn(false); !off.IsOk()) throw CaptureError(fmt::format("laser scan: laser off: {}", off.ToString()));
   return scan;
+}
+
+std::optional<ObjectLocation> LocateObject(const Image& image, const TsaiCamera& camera, double z_m,
+                                           const ModelOptions& model_options) {
+  const Silhouette silhouette = ComputeSilhouette(image, model_options.silhouette);
+  if (silhouette.mask.empty() || silhouette.area_px <= 0.0) return std::nullopt;
+  const cv::Moments m = cv::moments(silhouette.mask, true);
+  if (m.m00 <= 0.0) return std::nullopt;
+  const auto p_W = camera.IntersectPixelRayWithPlaneZ(Eigen::Vector2d(m.m10 / m.m00, m.m01 / m.m00), z_m);
+  if (!p_W) return std::nullopt;
+  ObjectLocation location;
+  location.centre_W = p_W->head<2>();
+  location.whole = silhouette.status != SilhouetteStatus::kTouchesBorder;
+  location.reason = fmt::format("{}: {}", SilhouetteStatusName(silhouette.status), silhouette.reason);
+  return location;
+}
+
+Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibration& calibration,
+                   const Eigen::Isometry3d& X_WB, const Eigen::Isometry3d& X_FC, const CaptureOptions& options,
+                   const ModelOptions& model_options, CaptureReport* report, int max_search) {
+  ValidateCaptureOptions(options);
+  const CalibratedView* overhead = calibration.Find("overhead");
+  if (overhead == nullptr) throw CaptureError("capture: the overhead viewpoint is not calibrated");
+  CaptureReport local;
+  CaptureReport& out = report != nullptr ? *report : local;
+  out = {};
+
+  // Find the object: overhead images, moving over what was seen until the object is whole in view.
+  Eigen::Vector2d centre = calibration.centre_W;
+  for (int search = 0;; ++search) {
+    out.search_W.push_back(centre);
+    const Status moved = MoveToolTo(arm, X_WB, X_FC, OverheadCameraPose(centre, options.views), options.move_speed_mps,
+                                    options.move_timeout_s);
+    if (!moved.IsOk()) throw CaptureError(fmt::format("capture: cannot reach the overhead view over ({:.3f}, {:.3f}) m: {}",
+                                                      centre.x(), centre.y(), moved.ToString()));
+    const Image image = CaptureOrThrow(camera, options.capture_timeout_s, "capture, finding the object");
+    const TsaiCamera camera_here =
+        ShiftedCamera(overhead->camera, Eigen::Vector3d(centre.x() - calibration.centre_W.x(),
+                                                        centre.y() - calibration.centre_W.y(), 0.0));
+    const std::optional<ObjectLocation> found = LocateObject(image, camera_here, options.views.z_drop_m, model_options);
+    if (!found) throw CaptureError("capture: no object in the overhead image");
+    const bool centred = (found->centre_W - centre).norm() < 0.005;
+    centre = found->centre_W;
+    if ((found->whole && centred) || search + 1 >= max_search) break;
+  }
+
+  Capture capture = CaptureViews(arm, camera, calibration, X_WB, X_FC, centre, options);
+  if (laser == nullptr || !calibration.laser) return capture;
+
+  // §5.3.2 step 1: the silhouette model's X_w boundary.
+  ModelOptions silhouette_only = model_options;
+  silhouette_only.use_laser = false;
+  silhouette_only.keep_diagnostics = false;
+  const ModelResult model = BuildModel(capture, silhouette_only);
+  if (!model.ok()) {
+    capture.skipped.push_back(fmt::format("laser scan: no silhouette model to scan ({})", model.failure));
+    return capture;
+  }
+  const Eigen::Matrix3Xd& p = model.cloud_W.points;
+  out.model_x_min_m = p.row(0).minCoeff();
+  out.model_x_max_m = p.row(0).maxCoeff();
+  capture.laser = ScanLaser(arm, camera, *laser, calibration, X_WB, out.model_x_max_m + options.scan_margin_m,
+                            out.model_x_min_m - options.scan_margin_m, centre.y(), options);
+  return capture;
 }
 
 }  // namespace grasp

@@ -1,5 +1,6 @@
 grasp_add_library(NAME workcell
   SRCS
+    model_accuracy.cpp
     oracle_cloud.cpp
     trial.cpp
   PUBLIC_LINK_LIBS grasp::sim grasp::planner grasp::hull grasp::core

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "common/expect_error.hpp"
 
 namespace grasp {
@@ -30,6 +33,29 @@ TEST(BeamModel, RemovedBeamsLeaveTheCloudAndTheVolume) {
   EXPECT_NEAR(model.Volume(), full - 0.004e-6 - 0.002e-6, 1e-15);
   EXPECT_EQ(model.ExistingBeams(), 16u + 16u - 1u);
   EXPECT_EQ(model.EndPoints().size(), 2u * (16u + 16u - 1u));
+}
+
+TEST(BeamModel, SurfacePointsLieOnTheSolidsFaces) {
+  const Eigen::AlignedBox3d block(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.010, 0.006, 0.004));
+  BeamModel model = MakeBeamModel(block, 0.001);
+  const PointCloud surface = model.SurfacePoints();
+  for (Eigen::Index i = 0; i < surface.points.cols(); ++i) {
+    const Eigen::Vector3d p = surface.points.col(i);
+    const double to_face = std::min({p.x(), 0.010 - p.x(), p.y(), 0.006 - p.y(), p.z(), 0.004 - p.z()});
+    EXPECT_NEAR(to_face, 0.0, 1e-12) << p.transpose();
+  }
+  // The top face (10 × 6 mm) is covered every pitch: 6 beams × 11 samples.
+  int top = 0;
+  for (Eigen::Index i = 0; i < surface.points.cols(); ++i) top += std::abs(surface.points(2, i) - 0.004) < 1e-12 ? 1 : 0;
+  EXPECT_GE(top, 6 * 11);
+  // Remove the top middle beams: the face under them becomes surface.
+  model.along_x.beams[model.along_x.Index(2, 3)].Remove();
+  const PointCloud notched = model.SurfacePoints();
+  int at_notch_floor = 0;
+  for (Eigen::Index i = 0; i < notched.points.cols(); ++i) {
+    at_notch_floor += (std::abs(notched.points(2, i) - 0.003) < 1e-12 && std::abs(notched.points(1, i) - 0.0025) < 1e-12) ? 1 : 0;
+  }
+  EXPECT_EQ(at_notch_floor, 11);
 }
 
 TEST(BeamModel, RejectsBadBlocksAndPitches) {

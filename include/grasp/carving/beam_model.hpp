@@ -80,6 +80,12 @@ struct BeamModel {
   /// zero length gives its one point twice). [m]
   [[nodiscard]] PointCloud EndPoints() const;
   [[nodiscard]] std::size_t ExistingBeams() const { return along_x.ExistingCount() + along_y.ExistingCount(); }
+  /// Points on the surface of the X stack's solid, about one per pitch² of
+  /// surface: each beam's two end caps, and its side faces wherever the
+  /// neighbouring beam (±u, ±z) does not cover it, sampled every pitch along
+  /// the beam. For measuring the model (the end points leave the top and
+  /// bottom faces empty), not for planning. [m]
+  [[nodiscard]] PointCloud SurfacePoints() const;
   /// Volume of the X stack (the two stacks model the same solid; the X stack is the one reported). [m³]
   [[nodiscard]] double Volume() const { return along_x.Volume(); }
 };

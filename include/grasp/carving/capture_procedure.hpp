@@ -179,4 +179,37 @@ LaserScan ScanLaser(Arm& arm, Camera& camera, Laser& laser, const ViewpointCalib
                     const Eigen::Isometry3d& X_WB, double x_start_m, double x_end_m, double y_centre_m,
                     const CaptureOptions& options = {});
 
+struct ModelOptions;  // model.hpp
+
+/// Where the object is, from one image: the centroid of its silhouette
+/// (silhouette.hpp) met with the plane z_w = z_m through `camera`'s
+/// calibration, and the silhouette's status (touches_border: the object may
+/// be cut off, look again from the centre found). nullopt when no object.
+struct ObjectLocation {
+  Eigen::Vector2d centre_W = Eigen::Vector2d::Zero();
+  bool whole = false;  ///< the silhouette did not touch the image border
+  std::string reason;  ///< the silhouette's status line
+};
+std::optional<ObjectLocation> LocateObject(const Image& image, const TsaiCamera& camera, double z_m,
+                                           const ModelOptions& model_options);
+
+/// What RunCapture did besides the capture itself.
+struct CaptureReport {
+  /// The centres the overhead image was taken at while finding the object (c0 first). [m]
+  std::vector<Eigen::Vector2d> search_W;
+  /// The silhouette model's X_w range the scan was planned from. [m]
+  double model_x_min_m = 0.0;
+  double model_x_max_m = 0.0;
+};
+
+/// §3.2 step 1 whole: the overhead image at c0 finds the object (moving over
+/// it and looking again, at most `max_search` times, while the object touches
+/// the image border), then CaptureViews centred on it; with a laser, the
+/// silhouette model (BuildModel without laser) gives the scan's X_w range
+/// and ScanLaser scans it (stripe centred on the object's y). Throws
+/// CaptureError when the object is not found or a device fails.
+Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibration& calibration,
+                   const Eigen::Isometry3d& X_WB, const Eigen::Isometry3d& X_FC, const CaptureOptions& options,
+                   const ModelOptions& model_options, CaptureReport* report = nullptr, int max_search = 3);
+
 }  // namespace grasp
