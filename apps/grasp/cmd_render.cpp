@@ -87,7 +87,7 @@ cv::Mat ToBgr(const Image& image) {
 // (grasp::workcell, which comes after grasp::sim: hence here, not in RenderWorkcellView).
 HeldObject HoldAfterOracleTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed) {
   PhysicsWorld world(object, scene);
-  const TrialRecord record = RunOracleTrial(world, object, seed);
+  const TrialRecord record = RunTrial(world, object, seed);
   if (!record.held || !record.grasp || !record.execution) {
     throw InvalidArgumentError(fmt::format("--view pose: seed {} ends {} ({}); the pose image needs a held object",
                                            seed, record.held ? "held" : "not held",

@@ -62,6 +62,23 @@ nlohmann::json ExecutionJson(const ExecutionResult& run) {
           {"contacts", contacts}};
 }
 
+nlohmann::json VisionJson(const TrialRecord& r) {
+  if (!r.vision) return nullptr;
+  return {{"views_used", r.vision->views_used},
+          {"views_skipped", r.vision->views_skipped},
+          {"laser_frames", r.vision->laser_frames},
+          {"model_points", r.vision->model_points},
+          {"failure", r.vision->failure.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.vision->failure)}};
+}
+
+nlohmann::json ModelAccuracyJson(const TrialRecord& r) {
+  if (!r.model_accuracy) return nullptr;
+  auto stats = [](const DistanceStats& d) { return nlohmann::json{{"mean", d.mean_m}, {"p95", d.p95_m}, {"max", d.max_m}}; };
+  return {{"volume_ratio", r.model_accuracy->volume_ratio},
+          {"model_to_surface_m", stats(r.model_accuracy->model_to_surface)},
+          {"surface_to_model_m", stats(r.model_accuracy->surface_to_model)}};
+}
+
 nlohmann::json TrialJson(const TrialRecord& r) {
   const bool thesis = r.planner == TrialPlanner::kThesis;
   nlohmann::json rejected = nlohmann::json::object();
@@ -80,7 +97,9 @@ nlohmann::json TrialJson(const TrialRecord& r) {
       {"seed", r.seed},
       {"object", r.object},
       {"surface", TableSurfaceName(r.surface)},
-      {"model", "oracle"},
+      {"model", TrialModelName(r.model)},
+      {"vision", VisionJson(r)},
+      {"model_accuracy", ModelAccuracyJson(r)},
       {"planner", TrialPlannerName(r.planner)},
       {"planner_support", r.planner_support},
       {"repeatability",
@@ -104,6 +123,7 @@ nlohmann::json TrialJson(const TrialRecord& r) {
       {"execution", execution},
       {"timing_s",
        {{"drop", r.timing.drop_s},
+        {"capture", r.timing.capture_s},
         {"cloud", r.timing.cloud_s},
         {"hull", r.timing.hull_s},
         {"plan", r.timing.plan_s},
@@ -311,6 +331,7 @@ int RunTrials(const TrialArgs& args) {
   ApplyBumpArgs(args.bumps, scene);
   TrialOptions options;
   options.planner = TrialPlannerFromName(args.planner);
+  options.model = TrialModelFromName(args.model);
   options.hull = config.hull;
   options.planner_options = config.planner;
   options.antipodal = config.antipodal;
@@ -318,13 +339,19 @@ int RunTrials(const TrialArgs& args) {
   options.planner_knows_support = args.planner_support == "on";
   options.repeatability = {args.position_stddev_m, args.rotation_stddev_rad};
   if (args.repeatability == "off") options.repeatability = {0.0, 0.0};
+  // The same robot carries the camera: its per-move error is the grasp's repeatability.
+  options.vision.rig.repeatability = options.repeatability;
   PhysicsWorld world(object, scene);
+  if (options.model == TrialModel::kVision) {
+    // §4.4 once for the cell, as on the robot: every trial's capture uses these calibrations.
+    options.calibration = std::make_shared<const ViewpointCalibration>(CalibrateSimCell(scene, options.vision));
+  }
 
   std::ostream& jsonl = file ? file->stream() : std::cout;
   const std::uint64_t count = last - first + 1;
   TrialSummary summary;
   for (std::uint64_t seed = first;; ++seed) {
-    TrialRecord record = RunOracleTrial(world, object, seed, options);
+    TrialRecord record = RunTrial(world, object, seed, options);
     record.surface = scene.cell.table.surface;
     summary.Add(record);
     jsonl << TrialJson(record).dump() << '\n' << std::flush;
@@ -405,7 +432,10 @@ Command SimCommand() {
                 "trial", "oracle-model trials (§8.5.3): drop, oracle cloud, plan, execute; JSONL + summary line");
             AddObjectOptions(*trial, trial_args->object);
             trial->add_option("--seeds", trial_args->seeds, "seeds A..B (inclusive) or one seed N")->required();
-            trial->add_option("--model", trial_args->model, "object model")->capture_default_str()->check(CLI::IsMember({"oracle"}));
+            trial->add_option("--model", trial_args->model,
+                             "object model: oracle (the true surface) or vision (capture + ch. 5 model)")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"oracle", "vision"}));
             trial->add_option("--planner", trial_args->planner, "thesis (§6.4) or antipodal (baseline)")->capture_default_str()
                 ->check(CLI::IsMember({"thesis", "antipodal"}));
             trial->add_option("--config", trial_args->config, "YAML planning options (as for `grasp plan`)");

@@ -14,10 +14,12 @@ Command PlanCommand();
 Command HullCommand();
 #ifdef GRASP_HAVE_CAMERA
 Command CalibrateCommand();
+Command ModelCommand();
 #endif
 #ifdef GRASP_HAVE_SIM
 Command SimCommand();
 Command RenderCommand();
+Command CaptureCommand();
 #endif
 }  // namespace grasp::cli
 
@@ -29,10 +31,12 @@ int main(int argc, char** argv) {
       HullCommand(),
 #ifdef GRASP_HAVE_CAMERA
       CalibrateCommand(),
+      ModelCommand(),
 #endif
 #ifdef GRASP_HAVE_SIM
       SimCommand(),
       RenderCommand(),
+      CaptureCommand(),
 #endif
   };
 

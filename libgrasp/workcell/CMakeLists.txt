@@ -3,5 +3,6 @@ grasp_add_library(NAME workcell
     model_accuracy.cpp
     oracle_cloud.cpp
     trial.cpp
-  PUBLIC_LINK_LIBS grasp::sim grasp::planner grasp::hull grasp::core
+    vision.cpp
+  PUBLIC_LINK_LIBS grasp::sim grasp::carving grasp::planner grasp::hull grasp::core
   PRIVATE_LINK_LIBS fmt::fmt)

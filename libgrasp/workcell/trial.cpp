@@ -66,6 +66,14 @@ TrialPlanner TrialPlannerFromName(const std::string& name) {
   throw InvalidArgumentError(fmt::format("planner '{}' is unknown; expected thesis or antipodal", name));
 }
 
+const char* TrialModelName(TrialModel model) { return model == TrialModel::kOracle ? "oracle" : "vision"; }
+
+TrialModel TrialModelFromName(const std::string& name) {
+  if (name == "oracle") return TrialModel::kOracle;
+  if (name == "vision") return TrialModel::kVision;
+  throw InvalidArgumentError(fmt::format("model '{}' is unknown; expected oracle or vision", name));
+}
+
 const char* TrialStatusName(TrialStatus status) { return status == TrialStatus::kOk ? "ok" : "no_grasp"; }
 
 OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
@@ -82,7 +90,7 @@ OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, s
   return observation;
 }
 
-TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
+TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                            const TrialOptions& options) {
   ValidateTrialOptions(options);
   const auto start = Clock::now();
@@ -99,6 +107,18 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
   record.repeatability = options.repeatability;
   record.attempts = 0;
   record.planner_support = planner_options.support.has_value();
+  record.model = options.model;
+
+  std::shared_ptr<const ViewpointCalibration> calibration = options.calibration;
+  if (options.model == TrialModel::kVision) {
+    ValidateModelOptions(options.vision.model);
+    ValidateCaptureOptions(options.vision.capture);
+    if (calibration == nullptr) {
+      const auto t = Clock::now();
+      calibration = std::make_shared<const ViewpointCalibration>(CalibrateSimCell(world.Scene(), options.vision));
+      record.timing.capture_s += SecondsSince(t);
+    }
+  }
 
   Rng rng(seed);
   PlanResult plan;
@@ -109,12 +129,45 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
     record.timing.drop_s += SecondsSince(t);
 
     t = Clock::now();
-    const PointCloud observed_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
+    PointCloud observed_W;
+    BeamModel vision_beams;
+    if (options.model == TrialModel::kOracle) {
+      observed_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
+    } else {
+      const VisionObservation seen = ObserveWithVision(object, record.drop.X_WO, world.Scene(), options.vision,
+                                                       *calibration, CaptureSeed(seed + static_cast<std::uint64_t>(attempt)));
+      record.timing.capture_s += seen.capture_s;
+      TrialRecord::VisionSummary summary;
+      for (const ModelViewReport& view : seen.model.views) {
+        if (view.used) {
+          summary.views_used.push_back(view.name);
+        } else {
+          summary.views_skipped.push_back(fmt::format("{}: {}", view.name, SilhouetteStatusName(view.status)));
+        }
+      }
+      for (const std::string& skipped : seen.capture.skipped) summary.views_skipped.push_back(skipped);
+      summary.laser_frames = seen.capture.laser ? seen.capture.laser->frames.size() : 0;
+      summary.model_points = seen.model.cloud_W.size();
+      summary.failure = seen.model.failure;
+      record.vision = std::move(summary);
+      observed_W = seen.model.cloud_W;
+      vision_beams = seen.model.beams;
+    }
     // §6.4.5, the one height filter: the points min_point_height_m above the
     // support the planner knows (the table plane z_w = 0 without one). The
     // hull is built on exactly these, so its indices index cloud_W and its normals.
     const PointCloud cloud_W = SelectCloud(observed_W, PointsAboveSupport(observed_W.points, planner_options));
     record.timing.cloud_s += SecondsSince(t);
+    if (options.model == TrialModel::kVision) {
+      record.model_accuracy.reset();
+      if (!cloud_W.empty()) {
+        ModelAccuracyOptions accuracy;
+        accuracy.min_height_m = planner_options.min_point_height_m;
+        accuracy.seed = seed;
+        record.model_accuracy = MeasureModelAccuracy(cloud_W, vision_beams.SurfacePoints(), object.visual_mesh_O,
+                                                     record.drop.X_WO, accuracy);
+      }
+    }
     record.cloud_points = planner_options.support ? cloud_W.size() : observed_W.size();
 
     t = Clock::now();
@@ -147,7 +200,9 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
   record.feasible = plan.feasible;
   if (plan.status != PlanStatus::kOk || plan.grasps.empty()) {
     record.status = TrialStatus::kNoGrasp;
-    record.reason = record.hull_facets == 0 ? "degenerate_model" : DominantConstraint(plan);
+    record.reason = record.vision && !record.vision->failure.empty() ? "no_model"
+                    : record.hull_facets == 0                         ? "degenerate_model"
+                                                                      : DominantConstraint(plan);
     record.timing.total_s = SecondsSince(start);
     return record;
   }
@@ -169,10 +224,10 @@ TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::ui
   return record;
 }
 
-TrialRecord RunOracleTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed,
+TrialRecord RunTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed,
                            const TrialOptions& options) {
   PhysicsWorld world(object, scene);
-  TrialRecord record = RunOracleTrial(world, object, seed, options);
+  TrialRecord record = RunTrial(world, object, seed, options);
   record.surface = scene.cell.table.surface;
   return record;
 }

@@ -56,7 +56,7 @@ void BM_OracleTrial(benchmark::State& state) {
   std::uint64_t seed = 1;
   int held = 0;
   for (auto _ : state) {
-    const TrialRecord record = RunOracleTrial(world, object, seed++);
+    const TrialRecord record = RunTrial(world, object, seed++);
     held += record.held ? 1 : 0;
     benchmark::DoNotOptimize(record.held);
   }

@@ -96,7 +96,7 @@ TEST(OneCell, ATrialPlansForTheWorldsJawsNotAStaleCopy) {
   TrialOptions options;
   options.planner_options.gripper.max_opening_m = 0.030;  // stale: nothing of the block fits 30 mm
   PhysicsWorld world(block, FlatCell(kWideOpening));
-  const TrialRecord record = RunOracleTrial(world, block, 1, options);
+  const TrialRecord record = RunTrial(world, block, 1, options);
   ASSERT_EQ(record.status, TrialStatus::kOk) << record.reason;
   ASSERT_TRUE(record.grasp.has_value());
   EXPECT_LE(record.grasp->candidate.width_m, kWideOpening);

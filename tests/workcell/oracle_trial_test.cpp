@@ -79,7 +79,7 @@ TEST(OracleCloud, RejectsBadDensity) {
 
 TEST(OracleTrial, BlockOnTheFlatTableIsHeld) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
-  const TrialRecord record = RunOracleTrial(block, FlatScene(), 1);
+  const TrialRecord record = RunTrial(block, FlatScene(), 1);
   EXPECT_EQ(record.seed, 1u);
   EXPECT_EQ(record.object, "block");
   EXPECT_EQ(record.surface, TableSurface::kFlatTable);
@@ -97,9 +97,9 @@ TEST(OracleTrial, BlockOnTheFlatTableIsHeld) {
 TEST(OracleTrial, SameSeedSameRecordBitForBit) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   PhysicsWorld world(block, {});
-  const TrialRecord a = RunOracleTrial(world, block, 11);
-  const TrialRecord b = RunOracleTrial(world, block, 11);
-  const TrialRecord other = RunOracleTrial(world, block, 12);
+  const TrialRecord a = RunTrial(world, block, 11);
+  const TrialRecord b = RunTrial(world, block, 11);
+  const TrialRecord other = RunTrial(world, block, 12);
   EXPECT_TRUE(ExactlyEqual(a.drop.X_WO.matrix(), b.drop.X_WO.matrix()));
   EXPECT_FALSE(ExactlyEqual(a.drop.X_WO.matrix(), other.drop.X_WO.matrix()));
   EXPECT_EQ(a.status, b.status);
@@ -120,7 +120,7 @@ TEST(OracleTrial, DropAndObserveIsTheTrialsFirstAttempt) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   PhysicsWorld world(block, {});
   const OracleObservation observation = DropAndObserve(world, block, 4);
-  const TrialRecord record = RunOracleTrial(world, block, 4);
+  const TrialRecord record = RunTrial(world, block, 4);
   EXPECT_TRUE(ExactlyEqual(observation.drop.X_WO.matrix(), record.drop.X_WO.matrix()));
   EXPECT_EQ(observation.cloud_W.size(), record.cloud_points);
 }
@@ -128,7 +128,7 @@ TEST(OracleTrial, DropAndObserveIsTheTrialsFirstAttempt) {
 TEST(OracleTrial, HundredMillimetreCubeIsTooWide) {
   const SimObject cube = MakeSimObject("cube100", testing::BoxMesh({0.1, 0.1, 0.1}),
                                        {testing::BoxMesh({0.1, 0.1, 0.1})}, 0.5);
-  const TrialRecord record = RunOracleTrial(cube, FlatScene(), 2);
+  const TrialRecord record = RunTrial(cube, FlatScene(), 2);
   EXPECT_EQ(record.status, TrialStatus::kNoGrasp);
   EXPECT_EQ(record.reason, "too_wide") << record.plan_summary;
   EXPECT_FALSE(record.held);
@@ -142,7 +142,7 @@ TEST(OracleTrial, TumblingRedropsAndCountsAttempts) {
                                        {testing::BoxMesh({0.1, 0.1, 0.1})}, 0.5);
   TrialOptions options;
   options.max_tumbles = 2;
-  const TrialRecord record = RunOracleTrial(cube, FlatScene(), 2, options);
+  const TrialRecord record = RunTrial(cube, FlatScene(), 2, options);
   EXPECT_EQ(record.status, TrialStatus::kNoGrasp);  // no pose of it fits the 70 mm jaws
   EXPECT_EQ(record.attempts, 3);
 }
@@ -151,7 +151,7 @@ TEST(OracleTrial, BadOptionsNameTheField) {
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   TrialOptions options;
   options.max_alternatives = -1;
-  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { RunOracleTrial(block, FlatScene(), 1, options); },
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { RunTrial(block, FlatScene(), 1, options); },
                                                       "max_alternatives"));
   EXPECT_THROW(TrialPlannerFromName("random"), InvalidArgumentError);
   EXPECT_THROW(TableSurfaceFromName("sand"), InvalidArgumentError);
@@ -179,11 +179,11 @@ TEST(OracleTrial, KnowingThePlayfieldAvoidsTheBumps) {
   naive.planner_knows_support = false;
   int blind_hits = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const TrialRecord blind = RunOracleTrial(world, block, seed, naive);
+    const TrialRecord blind = RunTrial(world, block, seed, naive);
     EXPECT_FALSE(blind.planner_support);
     blind_hits += TouchedABump(blind) ? 1 : 0;
 
-    const TrialRecord aware = RunOracleTrial(world, block, seed);  // default: the planner knows the playfield
+    const TrialRecord aware = RunTrial(world, block, seed);  // default: the planner knows the playfield
     EXPECT_TRUE(aware.planner_support);
     EXPECT_EQ(aware.surface, TableSurface::kPlayfield);
     // The same drop: only the planner's knowledge differs.
@@ -199,8 +199,8 @@ TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
   PhysicsWorld world(block, FlatScene());
   TrialOptions options;
   options.execution.hold_time_s = 0.0;  // the command is what matters here
-  const TrialRecord a = RunOracleTrial(world, block, 3, options);
-  const TrialRecord b = RunOracleTrial(world, block, 3, options);
+  const TrialRecord a = RunTrial(world, block, 3, options);
+  const TrialRecord b = RunTrial(world, block, 3, options);
   ASSERT_TRUE(a.grasp && a.X_WG_executed && b.X_WG_executed);
   EXPECT_TRUE(a.planner_support);  // the table plane, with the support collision's clearance
   // The same draws give the same error δ = X_WG⁻¹ X_WG_executed, bit for bit.
@@ -212,11 +212,11 @@ TEST(OracleTrial, RepeatabilityNoiseIsSeededAndOffByChoice) {
   EXPECT_LT(Eigen::AngleAxisd(delta.linear()).angle(),
             6.0 * std::sqrt(3.0) * options.repeatability.rotation_stddev_rad);
   options.repeatability = {0.0, 0.0};
-  const TrialRecord exact = RunOracleTrial(world, block, 3, options);
+  const TrialRecord exact = RunTrial(world, block, 3, options);
   ASSERT_TRUE(exact.X_WG_executed.has_value());
   EXPECT_TRUE(ExactlyEqual(*exact.X_WG_executed, exact.grasp->pose.X_WG));
   options.repeatability.rotation_stddev_rad = -1.0;
-  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { RunOracleTrial(world, block, 3, options); },
+  EXPECT_TRUE(ThrowsWithMessage<InvalidArgumentError>([&] { RunTrial(world, block, 3, options); },
                                                       "repeatability.rotation_stddev_rad"));
 }
 
@@ -290,17 +290,17 @@ TEST(OracleTrial, RecordDoesNotDependOnProcessHistory) {
   TrialOptions antipodal;
   antipodal.planner = TrialPlanner::kAntipodal;
   antipodal.antipodal.samples = 300;  // enough to find a grasp on the block; keeps the test quick
-  const TrialRecord flat_first = RunOracleTrial(block, FlatScene(), 3);
-  const TrialRecord playfield_first = RunOracleTrial(block, SceneOptions{}, 5);
-  const TrialRecord antipodal_first = RunOracleTrial(block, FlatScene(), 7, antipodal);
+  const TrialRecord flat_first = RunTrial(block, FlatScene(), 3);
+  const TrialRecord playfield_first = RunTrial(block, SceneOptions{}, 5);
+  const TrialRecord antipodal_first = RunTrial(block, FlatScene(), 7, antipodal);
 
   // Other work: other objects, scenes and seeds, other hulls, and a heap with
   // holes of many sizes (allocation addresses differ from the first runs).
   std::vector<std::vector<double>> churn;
   for (int i = 0; i < 200; ++i) churn.emplace_back(static_cast<std::size_t>(17 * i % 977 + 1), 1.0);
   for (std::size_t i = 0; i < churn.size(); i += 2) churn[i] = std::vector<double>();
-  (void)RunOracleTrial(cube, SceneOptions{}, 9);
-  (void)RunOracleTrial(cube, FlatScene(), 10, antipodal);
+  (void)RunTrial(cube, SceneOptions{}, 9);
+  (void)RunTrial(cube, FlatScene(), 10, antipodal);
   Rng rng(99);
   const TriangleMesh cube_mesh = testing::BoxMesh({0.03, 0.05, 0.07});
   for (int i = 0; i < 3; ++i) {
@@ -308,9 +308,9 @@ TEST(OracleTrial, RecordDoesNotDependOnProcessHistory) {
   }
 
   // Again, in the other order, each in a new world.
-  const TrialRecord antipodal_again = RunOracleTrial(block, FlatScene(), 7, antipodal);
-  const TrialRecord playfield_again = RunOracleTrial(block, SceneOptions{}, 5);
-  const TrialRecord flat_again = RunOracleTrial(block, FlatScene(), 3);
+  const TrialRecord antipodal_again = RunTrial(block, FlatScene(), 7, antipodal);
+  const TrialRecord playfield_again = RunTrial(block, SceneOptions{}, 5);
+  const TrialRecord flat_again = RunTrial(block, FlatScene(), 3);
   ExpectSameRecord(flat_first, flat_again, "flat table, seed 3");
   ExpectSameRecord(playfield_first, playfield_again, "playfield, seed 5");
   ExpectSameRecord(antipodal_first, antipodal_again, "antipodal planner, seed 7");

@@ -12,7 +12,7 @@
 // calibrating the simulated cameras (§4.4).
 //
 // The pose image needs the grasp a trial executed (HeldObject): planning it
-// is grasp::workcell's job (RunOracleTrial), which comes after grasp::sim, so
+// is grasp::workcell's job (RunTrial), which comes after grasp::sim, so
 // the caller runs the trial and passes what it held. At the pose position the
 // wrist turns the hand about z_w so that the jaws are left and right of the
 // object in the pose camera's image (its x axis is +x_w).

@@ -1,13 +1,18 @@
 #pragma once
 // One trial of the thesis's testing procedure (§8.5.3) in the simulated
-// workcell, with the oracle object model (grasp/workcell/oracle_cloud.hpp).
+// workcell, with the oracle object model (grasp/workcell/oracle_cloud.hpp)
+// or the vision model of ch. 5 (grasp/workcell/vision.hpp).
 //
 // §8.5.3: the object is dropped onto the playfield from a random pose
 // (8-1 … 8-4), modelled, a grasp is planned and executed, and the trial is
 // judged by whether the object is still held at the pose position. Here:
 //  1. drop: PhysicsWorld::Drop with Rng(seed) (grasp/sim/physics.hpp);
 //  2. model: OracleCloud of the settled object, drawn from the same Rng
-//     right after the drop (so one seed fixes the whole trial);
+//     right after the drop (so one seed fixes the whole trial); or, with
+//     TrialModel::kVision, the capture of the object by the simulated rig
+//     and BuildModel on it (seeded by CaptureSeed(seed + attempt), not from
+//     the trial's Rng), then model_accuracy against the true surface, after
+//     the fact;
 //  3. hull with 2 mm facet merging (§6.2), then the thesis planner (§6.4,
 //     §6.5) or the antipodal baseline;
 //  4. execute the best grasp only (the thesis never retries a second class)
@@ -49,7 +54,9 @@
 // Then the rest.
 #include "grasp/core/point_cloud.hpp"
 #include "grasp/hull/convex_hull.hpp"
+#include "grasp/workcell/model_accuracy.hpp"
 #include "grasp/workcell/oracle_cloud.hpp"
+#include "grasp/workcell/vision.hpp"
 
 namespace grasp {
 
@@ -61,8 +68,23 @@ const char* TrialPlannerName(TrialPlanner planner);
 /// Throws InvalidArgumentError naming the value unless "thesis" or "antipodal".
 TrialPlanner TrialPlannerFromName(const std::string& name);
 
+/// What the planner plans on.
+enum class TrialModel {
+  kOracle,  ///< "oracle": the object's true surface (OracleCloud)
+  kVision,  ///< "vision": the model from the capture (ch. 5; vision.hpp)
+};
+const char* TrialModelName(TrialModel model);
+/// Throws InvalidArgumentError naming the value unless "oracle" or "vision".
+TrialModel TrialModelFromName(const std::string& name);
+
 struct TrialOptions {
   TrialPlanner planner = TrialPlanner::kThesis;
+  TrialModel model = TrialModel::kOracle;
+  /// The vision model's rig, capture and modelling (model = kVision).
+  VisionOptions vision;
+  /// The cell's §4.4 calibration (model = kVision); null: CalibrateSimCell(scene, vision) at every trial —
+  /// give one made once to run many trials.
+  std::shared_ptr<const ViewpointCalibration> calibration;
   HullOptions hull;
   /// Planner options; max_grasps is raised to 1 + max_alternatives if lower.
   /// Its min_point_height_m is the §6.4.5 hull-input filter. The gripper
@@ -99,7 +121,8 @@ const char* TrialStatusName(TrialStatus status);
 /// Wall-clock time of each stage (not deterministic). [s]
 struct TrialTiming {
   double drop_s = 0.0;     ///< all drops, including tumbles
-  double cloud_s = 0.0;    ///< oracle cloud(s)
+  double cloud_s = 0.0;    ///< oracle cloud(s), or the vision model(s) from their captures
+  double capture_s = 0.0;  ///< vision: the capture(s), rendering included
   double hull_s = 0.0;     ///< convex hull(s)
   double plan_s = 0.0;     ///< planner run(s)
   double execute_s = 0.0;  ///< grasp execution
@@ -111,6 +134,19 @@ struct TrialRecord {
   std::string object;
   TableSurface surface = TableSurface::kPlayfield;
   TrialPlanner planner = TrialPlanner::kThesis;
+  TrialModel model = TrialModel::kOracle;
+  /// Vision: how the last model was made (views used and skipped, laser frames) and, after the fact, how far
+  /// it is from the true surface (never given to the planner).
+  struct VisionSummary {
+    std::vector<std::string> views_used;
+    std::vector<std::string> views_skipped;  ///< "name: reason"
+    std::size_t laser_frames = 0;
+    std::size_t model_points = 0;
+    /// Empty when a model was made.
+    std::string failure;
+  };
+  std::optional<VisionSummary> vision;
+  std::optional<ModelAccuracy> model_accuracy;
   /// Whether the planner was given the support (planner_knows_support).
   bool planner_support = false;
   /// The repeatability noise the execution used.
@@ -127,8 +163,9 @@ struct TrialRecord {
   TrialStatus status = TrialStatus::kNoGrasp;
   bool held = false;
   /// Empty when held; ExecutionOutcomeName of a failed execution; for
-  /// no_grasp the ConstraintName that decided it (see the overview), or
-  /// "degenerate_model" when the cloud had no hull.
+  /// no_grasp the ConstraintName that decided it (see the overview),
+  /// "degenerate_model" when the cloud had no hull, or "no_model" when the
+  /// vision model could not be made (vision->failure says why).
   std::string reason;
   /// PlanResult::Summary() of the last plan.
   std::string plan_summary;
@@ -149,7 +186,7 @@ struct TrialRecord {
 
 /// Drop (Rng(seed)) and oracle cloud (the same Rng, next) of one trial —
 /// cut above the playfield's support when planner_knows_support — i.e. what
-/// RunOracleTrial plans on at its first attempt.
+/// RunTrial plans on at its first attempt.
 struct OracleObservation {
   DropResult drop;
   PointCloud cloud_W;
@@ -157,14 +194,14 @@ struct OracleObservation {
 OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                                  const TrialOptions& options = {});
 
-/// One trial (see the overview) in `world`, which must have been built from
+/// One trial (see the overview), planned on options.model's cloud (oracle or vision), in `world`, which must have been built from
 /// `object` (reuse one world for many seeds: each Drop starts from a reset
 /// state). record.surface is the world's. Throws InvalidArgumentError for
 /// bad options (naming the field).
-TrialRecord RunOracleTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
+TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                            const TrialOptions& options = {});
 /// The same, building the world from `scene` (and setting record.surface).
-TrialRecord RunOracleTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed,
+TrialRecord RunTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed,
                            const TrialOptions& options = {});
 
 /// Tally of a set of trials: "block playfield: 96/100 held, 2 no_grasp,
