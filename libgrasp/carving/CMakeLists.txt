@@ -6,5 +6,8 @@
 grasp_add_library(NAME carving
   SRCS
     beam_model.cpp
+    boundary.cpp
+    silhouette.cpp
+    visual_hull.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware Eigen3::Eigen opencv_core
   PRIVATE_LINK_LIBS fmt::fmt yaml-cpp opencv_imgproc opencv_imgcodecs)
