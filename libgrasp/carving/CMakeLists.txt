@@ -6,9 +6,12 @@
 grasp_add_library(NAME carving
   SRCS
     beam_model.cpp
+    boundary.cpp
     capture_io.cpp
     capture_procedure.cpp
     model.cpp
+    silhouette.cpp
     viewpoints.cpp
+    visual_hull.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware Eigen3::Eigen opencv_core
   PRIVATE_LINK_LIBS fmt::fmt yaml-cpp opencv_imgproc opencv_imgcodecs)
