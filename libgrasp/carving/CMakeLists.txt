@@ -6,5 +6,7 @@
 grasp_add_library(NAME carving
   SRCS
     beam_model.cpp
+    laser_refinement.cpp
+    laser_stripe.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware Eigen3::Eigen opencv_core
   PRIVATE_LINK_LIBS fmt::fmt yaml-cpp opencv_imgproc opencv_imgcodecs)

@@ -1,4 +1,13 @@
 grasp_add_test(NAME test_carving
   SRCS
     beam_model_test.cpp
+    laser_refinement_test.cpp
   LIBS grasp::carving grasp::camera grasp::core fmt::fmt opencv_imgproc)
+# Carving on rendered images: needs the simulator, so a separate executable (test_carving stays simulator-free).
+if(GRASP_BUILD_SIM)
+  grasp_add_test(NAME test_carving_laser_sim
+    SRCS
+      laser_refinement_sim_test.cpp
+    LIBS grasp::carving grasp::sim grasp::render grasp::camera grasp::hardware grasp::core fmt::fmt opencv_core
+         opencv_imgcodecs opencv_imgproc)
+endif()

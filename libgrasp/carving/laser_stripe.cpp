@@ -1,0 +1,225 @@
+// The laser stripe and its points (thesis §5.3.2 steps 3–6, §5.3.3); the
+// cookie cutter and the options are in laser_refinement.cpp.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <fmt/format.h>
+
+#include "grasp/carving/laser_refinement.hpp"
+#include "grasp/core/error.hpp"
+
+namespace grasp {
+
+namespace {
+
+/// An excess this high is treated as a clipped (flat-topped) profile.
+constexpr int kSaturatedExcess = 250;
+
+void CheckRgbImage(const Image& image, const char* what) {
+  if (image.channels != 3 || image.width <= 0 || image.height <= 0 ||
+      image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3U) {
+    throw InvalidArgumentError(fmt::format("{}: a {} × {} image with {} channels and {} samples; expected R, G, B "
+                                           "with width × height × 3 samples",
+                                           what, image.width, image.height, image.channels, image.data.size()));
+  }
+}
+
+}  // namespace
+
+const char* LaserPointKindName(LaserPointKind kind) {
+  switch (kind) {
+    case LaserPointKind::kObject:
+      return "object";
+    case LaserPointKind::kTable:
+      return "table";
+    case LaserPointKind::kUpperBound:
+      return "upper_bound";
+  }
+  return "unknown";
+}
+
+std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& options) {
+  CheckRgbImage(image, "ExtractStripe");
+  LaserRefinementOptions check;
+  check.stripe = options;
+  ValidateLaserRefinementOptions(check);
+
+  const auto width = static_cast<std::size_t>(image.width);
+  const auto height = static_cast<std::size_t>(image.height);
+  // One row-major pass: the red excess e = R − max(G, B) (0 where negative) of every pixel, and each column's
+  // strongest excess and its first row. The column work afterwards touches a few rows per column only.
+  std::vector<std::uint8_t> excess(width * height);
+  std::vector<std::uint8_t> best(width, 0);
+  std::vector<std::int32_t> best_row(width, -1);
+  const std::uint8_t* data = image.data.data();
+  for (std::size_t y = 0; y < height; ++y) {
+    const std::uint8_t* p = data + 3 * width * y;
+    std::uint8_t* e = excess.data() + width * y;
+    for (std::size_t x = 0; x < width; ++x) {
+      const int r = p[3 * x];
+      const int gb = std::max(p[3 * x + 1], p[3 * x + 2]);
+      e[x] = static_cast<std::uint8_t>(r > gb ? r - gb : 0);
+    }
+    for (std::size_t x = 0; x < width; ++x) {
+      if (e[x] > best[x]) {
+        best[x] = e[x];
+        best_row[x] = static_cast<std::int32_t>(y);
+      }
+    }
+  }
+
+  std::vector<StripePeak> peaks;
+  peaks.reserve(width);
+  for (std::size_t x = 0; x < width; ++x) {
+    const int peak = best[x];
+    if (peak < options.min_peak_excess || best_row[x] < 0) continue;
+    // The run: contiguous rows around the strongest pixel with excess ≥ fraction · peak.
+    const double level = options.run_fraction * peak;
+    auto at = [&](std::int64_t row) { return static_cast<double>(excess[width * static_cast<std::size_t>(row) + x]); };
+    const auto rows = static_cast<std::int64_t>(height);
+    const std::int64_t centre = best_row[x];
+    std::int64_t top = centre;
+    std::int64_t bottom = centre;
+    while (top > 0 && at(top - 1) >= level) --top;
+    while (bottom + 1 < rows && at(bottom + 1) >= level) ++bottom;
+    const int run = static_cast<int>(bottom - top + 1);
+    if (run > options.max_run_px) continue;
+    double row_px = static_cast<double>(centre);
+    const bool plateau = peak >= kSaturatedExcess || (centre > 0 && at(centre - 1) >= peak) ||
+                         (centre + 1 < rows && at(centre + 1) >= peak);
+    if (!plateau && centre > 0 && centre + 1 < rows && at(centre - 1) > 0.0 && at(centre + 1) > 0.0) {
+      // A Gaussian through the peak and its two neighbours (exact for a Gaussian profile).
+      const double a = std::log(at(centre - 1));
+      const double b = std::log(at(centre));
+      const double c = std::log(at(centre + 1));
+      const double curvature = a - 2.0 * b + c;
+      if (curvature < 0.0) row_px += std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5);
+    } else {
+      // A flat (saturated) top: the midpoint of the two crossings of `level`, each interpolated linearly.
+      const double upper = top > 0 ? top - (at(top) - level) / std::max(1e-9, at(top) - at(top - 1)) : top - 0.5;
+      const double lower =
+          bottom + 1 < rows ? bottom + (at(bottom) - level) / std::max(1e-9, at(bottom) - at(bottom + 1)) : bottom + 0.5;
+      row_px = 0.5 * (upper + lower);
+    }
+    peaks.push_back(StripePeak{static_cast<double>(x), row_px, peak, run});
+  }
+  return peaks;
+}
+
+std::vector<LaserPoint> TriangulateStripe(std::span<const StripePeak> peaks, const LaserPlaneCalibration& calibration,
+                                          const Eigen::Vector3d& displacement_W, int frame) {
+  if (!displacement_W.allFinite()) {
+    throw InvalidArgumentError(fmt::format("TriangulateStripe: frame {}'s displacement is not finite", frame));
+  }
+  std::vector<LaserPoint> points;
+  points.reserve(peaks.size());
+  for (const StripePeak& peak : peaks) {
+    const auto p_W = calibration.PixelToWorld(Eigen::Vector2d(peak.column_px, peak.row_px), displacement_W);
+    if (!p_W || !p_W->allFinite()) continue;
+    points.push_back(LaserPoint{*p_W, LaserPointKind::kObject, frame, peak.column_px});
+  }
+  return points;
+}
+
+bool InsideBeamModel(const BeamModel& model, const Eigen::Vector3d& p_W, double margin_m) {
+  const BeamStack& stack = model.along_x;
+  if (stack.beams.empty() || !p_W.allFinite()) return false;
+  const double pitch = stack.pitch_m;
+  const double u = p_W.y();
+  const double z = p_W.z();
+  // Cells whose square section, grown by the margin, contains (u, z).
+  const auto first = [&](double value, double origin) {
+    return static_cast<int>(std::ceil((value - margin_m - origin) / pitch - 0.5));
+  };
+  const auto last = [&](double value, double origin) {
+    return static_cast<int>(std::floor((value + margin_m - origin) / pitch + 0.5));
+  };
+  const int u_lo = std::max(0, first(u, stack.origin.x()));
+  const int u_hi = std::min(stack.count_u - 1, last(u, stack.origin.x()));
+  const int z_lo = std::max(0, first(z, stack.origin.y()));
+  const int z_hi = std::min(stack.count_z - 1, last(z, stack.origin.y()));
+  for (int i_z = z_lo; i_z <= z_hi; ++i_z) {
+    for (int i_u = u_lo; i_u <= u_hi; ++i_u) {
+      const Beam& beam = stack.beams[stack.Index(i_u, i_z)];
+      if (beam.exists && p_W.x() >= beam.lo - margin_m && p_W.x() <= beam.hi + margin_m) return true;
+    }
+  }
+  return false;
+}
+
+void SelectObjectPoints(std::vector<LaserPoint>& frame_points, const BeamModel* silhouette,
+                        const ObjectSelectionOptions& options) {
+  LaserRefinementOptions check;
+  check.selection = options;
+  ValidateLaserRefinementOptions(check);
+  for (LaserPoint& point : frame_points) {
+    const bool above = point.p_W.z() > options.table_z_m + options.min_height_m;
+    const bool inside = silhouette == nullptr || InsideBeamModel(*silhouette, point.p_W, options.footprint_margin_m);
+    point.kind = above && inside ? LaserPointKind::kObject : LaserPointKind::kTable;
+  }
+  // §5.3.3: between two object points of the frame, every column without an object point gets an upper bound.
+  std::vector<LaserPoint> filled;
+  const LaserPoint* previous = nullptr;
+  for (const LaserPoint& point : frame_points) {
+    if (point.kind != LaserPointKind::kObject) continue;
+    if (previous != nullptr) {
+      const double columns = point.column_px - previous->column_px;
+      const double span = std::abs(point.p_W.y() - previous->p_W.y());
+      if (columns > 1.5 && span <= options.max_gap_m) {
+        for (double column = std::floor(previous->column_px) + 1.0; column < point.column_px - 0.5; column += 1.0) {
+          const double t = (column - previous->column_px) / columns;
+          filled.push_back(LaserPoint{(1.0 - t) * previous->p_W + t * point.p_W, LaserPointKind::kUpperBound,
+                                      point.frame, column});
+        }
+      }
+    }
+    previous = &point;
+  }
+  frame_points.insert(frame_points.end(), filled.begin(), filled.end());
+  std::stable_sort(frame_points.begin(), frame_points.end(),
+                   [](const LaserPoint& a, const LaserPoint& b) { return a.column_px < b.column_px; });
+}
+
+LaserMeasurement MeasureLaserScan(const LaserScan& scan, const BeamModel* silhouette,
+                                  const LaserRefinementOptions& options) {
+  ValidateLaserRefinementOptions(options);
+  LaserMeasurement out;
+  out.stripe_points_per_frame.reserve(scan.frames.size());
+  for (std::size_t k = 0; k < scan.frames.size(); ++k) {
+    const LaserFrame& frame = scan.frames[k];
+    const std::vector<StripePeak> peaks = ExtractStripe(frame.image, options.stripe);
+    out.stripe_points_per_frame.push_back(peaks.size());
+    std::vector<LaserPoint> points =
+        TriangulateStripe(peaks, scan.calibration, frame.displacement_W, static_cast<int>(k));
+    SelectObjectPoints(points, silhouette, options.selection);
+    out.points.insert(out.points.end(), points.begin(), points.end());
+  }
+  for (const LaserPoint& point : out.points) {
+    switch (point.kind) {
+      case LaserPointKind::kObject:
+        ++out.object_points;
+        break;
+      case LaserPointKind::kTable:
+        ++out.table_points;
+        break;
+      case LaserPointKind::kUpperBound:
+        ++out.upper_bound_points;
+        break;
+    }
+  }
+  return out;
+}
+
+PointCloud LaserModelCloud(std::span<const LaserPoint> points) {
+  std::vector<Eigen::Vector3d> kept;
+  for (const LaserPoint& point : points) {
+    if (point.kind != LaserPointKind::kTable) kept.push_back(point.p_W);
+  }
+  PointCloud cloud;
+  cloud.points.resize(3, static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t i = 0; i < kept.size(); ++i) cloud.points.col(static_cast<Eigen::Index>(i)) = kept[i];
+  return cloud;
+}
+
+}  // namespace grasp
