@@ -9,6 +9,8 @@ grasp_add_library(NAME carving
     boundary.cpp
     capture_io.cpp
     capture_procedure.cpp
+    laser_refinement.cpp
+    laser_stripe.cpp
     model.cpp
     silhouette.cpp
     viewpoints.cpp
