@@ -13,3 +13,9 @@ find_package(grasp CONFIG REQUIRED)
 
 add_executable(plan_grasp plan_grasp.cpp)
 target_link_libraries(plan_grasp PRIVATE grasp::planner grasp::core)
+
+# The vision model (grasp::carving) when the package was built with the camera modules.
+if(TARGET grasp::carving)
+  add_executable(model_and_plan model_and_plan.cpp)
+  target_link_libraries(model_and_plan PRIVATE grasp::carving grasp::planner grasp::core)
+endif()

@@ -7,6 +7,8 @@
 // (docs/formats.md) that `grasp model` reads. A JSON summary on stdout.
 #include <memory>
 
+#include <fmt/format.h>
+
 #include "cli_common.hpp"
 #include "grasp/carving/capture_io.hpp"
 #include "grasp/core/error.hpp"

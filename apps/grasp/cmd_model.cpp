@@ -8,6 +8,8 @@
 
 #include <filesystem>
 
+#include <fmt/format.h>
+
 #include <opencv2/imgproc.hpp>
 
 #include "cli_common.hpp"
@@ -117,12 +119,12 @@ int RunModel(const ModelArgs& args) {
 
   const Capture capture = LoadCapture(args.capture);
   const double load_s = SecondsSince(start);
-  const ModelResult model = BuildModel(capture, options);
-  if (!model.ok()) throw InvalidArgumentError(fmt::format("{}: no model: {}", args.capture, model.failure));
   if (options.use_laser && !capture.laser) {
     throw InvalidArgumentError(fmt::format("{}: the capture has no laser scan (give --no-laser for the silhouette model)",
                                            args.capture));
   }
+  const ModelResult model = BuildModel(capture, options);
+  if (!model.ok()) throw InvalidArgumentError(fmt::format("{}: no model: {}", args.capture, model.failure));
   if (model.laser && model.laser->measurement.object_points == 0) {
     throw InvalidArgumentError(fmt::format("{}: no laser stripe on the object in any of the {} frames (give --no-laser "
                                            "for the silhouette model)",

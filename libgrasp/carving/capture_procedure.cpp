@@ -37,6 +37,11 @@ std::vector<std::pair<std::string, Eigen::Isometry3d>> ViewPoses(const Eigen::Ve
   return poses;
 }
 
+/// The optical axis within 5° of −z_w: the target is parallel to the image plane (the case under (4-38)).
+bool LooksStraightDown(const Eigen::Isometry3d& X_WC) {
+  return std::abs(X_WC.linear().col(2).z()) > std::cos(5.0 * std::numbers::pi / 180.0);
+}
+
 TsaiCamera PredictedCamera(const TsaiCamera& nominal, const Eigen::Isometry3d& X_WC) {
   TsaiCamera camera = nominal;
   camera.SetPoseInWorld(X_WC);
@@ -134,19 +139,55 @@ ViewpointCalibration CalibrateViewpoints(Arm& arm, Camera& camera, const Eigen::
   const double f_step1 = world.world.camera.f_m;
 
   // Step 2: every viewpoint on its own, the dots in w.
+  std::vector<std::vector<Correspondence>> points_W;
   for (const Shot& shot : shots) {
     const LabelResolution labels =
         ResolveGridLabels(shot.detection, card.grid, result.X_WT, PredictedCamera(options.nominal, shot.X_WC_nominal));
     CalibrationOptions calibration = options.calibration;
     // Straight down at the table: (4-38) cannot separate f from T_z; the lens's f from step 1.
-    const Eigen::Vector3d axis_W = shot.X_WC_nominal.linear().col(2);
-    if (std::abs(axis_W.z()) > std::cos(5.0 * std::numbers::pi / 180.0)) calibration.known_f_m = f_step1;
+    if (LooksStraightDown(shot.X_WC_nominal)) calibration.known_f_m = f_step1;
     try {
       const CalibrationResult cal =
           CalibrateCoplanarTsai(labels.correspondences, PredictedCamera(options.nominal, shot.X_WC_nominal), calibration);
       result.views.push_back({shot.name, cal.camera, cal.errors, static_cast<int>(labels.correspondences.size())});
+      points_W.push_back(labels.correspondences);
     } catch (const Error& e) {
       result.skipped.push_back(fmt::format("{}: calibration failed: {}", shot.name, e.what()));
+    }
+  }
+
+  // One lens: the slanted views' intrinsics together, then the straight-down views with them.
+  if (options.joint_intrinsics) {
+    std::vector<std::size_t> slanted;
+    for (std::size_t i = 0; i < result.views.size(); ++i) {
+      if (!LooksStraightDown(result.views[i].camera.X_WC())) slanted.push_back(i);
+    }
+    if (slanted.size() >= 2) {
+      std::vector<std::vector<Correspondence>> joint_points;
+      for (const std::size_t i : slanted) joint_points.push_back(points_W[i]);
+      const MultiViewCalibrationResult joint =
+          CalibrateMultiViewTsai(joint_points, result.views[slanted.front()].camera, options.calibration);
+      for (std::size_t k = 0; k < slanted.size(); ++k) {
+        result.views[slanted[k]].camera = joint.cameras[k];
+        result.views[slanted[k]].errors = joint.errors[k];
+      }
+      const TsaiCamera& lens = joint.cameras.front();
+      for (std::size_t i = 0; i < result.views.size(); ++i) {
+        if (std::find(slanted.begin(), slanted.end(), i) != slanted.end()) continue;
+        TsaiCamera start = result.views[i].camera;
+        start.cx_px = lens.cx_px;
+        start.cy_px = lens.cy_px;
+        start.sx = lens.sx;
+        CalibrationOptions straight_down = options.calibration;
+        straight_down.known_f_m = lens.f_m;
+        try {
+          const CalibrationResult cal = CalibrateCoplanarTsai(points_W[i], start, straight_down);
+          result.views[i].camera = cal.camera;
+          result.views[i].errors = cal.errors;
+        } catch (const Error& e) {
+          result.skipped.push_back(fmt::format("{}: recalibration with the joint lens failed: {}", result.views[i].name, e.what()));
+        }
+      }
     }
   }
   return result;

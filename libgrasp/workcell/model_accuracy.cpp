@@ -84,9 +84,9 @@ Eigen::Matrix3Xd Above(const Eigen::Matrix3Xd& points, double min_height_m) {
 
 DistanceStats NearestDistances(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to) {
   if (to.cols() == 0) throw InvalidArgumentError("NearestDistances: no points to measure to");
-  const Eigen::Vector3d extent = to.rowwise().maxCoeff() - to.rowwise().minCoeff();
-  // About one point per cell on a surface: cell ≈ sqrt(area / n), area ~ extent², never below 0.1 mm.
-  const double cell = std::max(1e-4, extent.maxCoeff() / std::sqrt(static_cast<double>(to.cols())) * 2.0);
+  // 2 mm cells: a few surface samples each at the densities used here, and a query 1 cm from
+  // the surface searches 6 rings (13³ cells), not hundreds.
+  constexpr double cell = 0.002;
   const PointGridIndex index(to, cell);
   std::vector<double> d(static_cast<std::size_t>(from.cols()));
   for (Eigen::Index i = 0; i < from.cols(); ++i) d[static_cast<std::size_t>(i)] = index.Nearest(from.col(i));

@@ -11,10 +11,10 @@
 namespace grasp {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using WallClock = std::chrono::steady_clock;
 
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
+double SecondsSince(WallClock::time_point start) {
+  return std::chrono::duration<double>(WallClock::now() - start).count();
 }
 
 void ValidateTrialOptions(const TrialOptions& options) {
@@ -93,7 +93,7 @@ OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, s
 TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                            const TrialOptions& options) {
   ValidateTrialOptions(options);
-  const auto start = Clock::now();
+  const auto start = WallClock::now();
   // The planner plans for the simulated cell's own jaws (and support): one description for both.
   PlannerOptions planner_options =
       PlannerOptionsFor(world.Scene().cell, options.planner_options, options.planner_knows_support);
@@ -114,7 +114,7 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
     ValidateModelOptions(options.vision.model);
     ValidateCaptureOptions(options.vision.capture);
     if (calibration == nullptr) {
-      const auto t = Clock::now();
+      const auto t = WallClock::now();
       calibration = std::make_shared<const ViewpointCalibration>(CalibrateSimCell(world.Scene(), options.vision));
       record.timing.capture_s += SecondsSince(t);
     }
@@ -124,19 +124,21 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
   PlanResult plan;
   for (int attempt = 0; attempt <= options.max_tumbles; ++attempt) {
     ++record.attempts;
-    auto t = Clock::now();
+    auto t = WallClock::now();
     record.drop = world.Drop(rng, options.drop);
     record.timing.drop_s += SecondsSince(t);
 
-    t = Clock::now();
+    t = WallClock::now();
     PointCloud observed_W;
     BeamModel vision_beams;
+    double capture_s = 0.0;  // inside this stage's wall time, counted apart
     if (options.model == TrialModel::kOracle) {
       observed_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
     } else {
       const VisionObservation seen = ObserveWithVision(object, record.drop.X_WO, world.Scene(), options.vision,
                                                        *calibration, CaptureSeed(seed + static_cast<std::uint64_t>(attempt)));
-      record.timing.capture_s += seen.capture_s;
+      capture_s = seen.capture_s;
+      record.timing.capture_s += capture_s;
       TrialRecord::VisionSummary summary;
       for (const ModelViewReport& view : seen.model.views) {
         if (view.used) {
@@ -157,7 +159,7 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
     // support the planner knows (the table plane z_w = 0 without one). The
     // hull is built on exactly these, so its indices index cloud_W and its normals.
     const PointCloud cloud_W = SelectCloud(observed_W, PointsAboveSupport(observed_W.points, planner_options));
-    record.timing.cloud_s += SecondsSince(t);
+    record.timing.cloud_s += SecondsSince(t) - capture_s;
     if (options.model == TrialModel::kVision) {
       record.model_accuracy.reset();
       if (!cloud_W.empty()) {
@@ -170,7 +172,7 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
     }
     record.cloud_points = planner_options.support ? cloud_W.size() : observed_W.size();
 
-    t = Clock::now();
+    t = WallClock::now();
     ConvexHull hull;
     bool hull_ok = true;
     try {
@@ -186,7 +188,7 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
     }
     record.hull_facets = hull.facets.size();
 
-    t = Clock::now();
+    t = WallClock::now();
     plan = options.planner == TrialPlanner::kThesis
                ? PlanGrasps(hull, planner_options)
                : PlanAntipodalGrasps(hull, planner_options, options.antipodal, cloud_W.normals);
@@ -215,7 +217,7 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
   const GraspCommand command =
       PerturbGraspCommand({record.grasp->pose.X_WG, record.grasp->pose.approach_point}, options.repeatability, rng);
   record.X_WG_executed = command.X_WG;
-  const auto t = Clock::now();
+  const auto t = WallClock::now();
   record.execution = world.ExecuteGrasp(record.drop.X_WO, command, options.execution);
   record.timing.execute_s = SecondsSince(t);
   record.held = record.execution->held;

@@ -83,6 +83,18 @@ elseif(MODE STREQUAL "examples")
   if(NOT last_output MATCHES "\"status\": \"ok\"")
     message(FATAL_ERROR "installed grasp plan did not report status ok:\n${last_output}")
   endif()
+  if(BUILT_SIM)
+    # The vision model through the package: the installed CLI captures the block in the simulated cell
+    # (seed 3 rests it on the playfield), the example models the folder and plans on the model.
+    set(capture "${WORK_DIR}/capture_block_3")
+    file(REMOVE_RECURSE "${capture}")
+    run("${prefix}/bin/grasp" capture --object block --seed 3 --output "${capture}")
+    run("${dir}/model_and_plan" "${capture}")
+    message(STATUS "model_and_plan printed:\n${last_output}")
+    if(NOT last_output MATCHES "grasp: grip_val [0-9.]+  width 5[0-9]\\.[0-9] mm")
+      message(FATAL_ERROR "model_and_plan on the captured block should grasp across its 57 mm faces; it printed:\n${last_output}")
+    endif()
+  endif()
 
 elseif(MODE STREQUAL "planner_only")
   # The view really hides them: without CMAKE_DISABLE_FIND_PACKAGE_*, CMAKE_IGNORE_PATH alone

@@ -3,6 +3,7 @@
 // rendered dot-grid images, the nine views, the laser scan.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 
@@ -90,28 +91,50 @@ double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();
 }
 
-TEST(CaptureProcedure, CalibratesEveryViewpointFromRenderedDotGrids) {
+struct PoseTolerance {
+  double position_m;
+  double rotation_rad;
+  double f_relative;
+};
+
+/// §4.4 steps 1–2 on the rendered card (laid at 2°, meant at 0°); every view against the camera the
+/// simulator really placed there.
+void CheckViewpointCalibration(bool joint_intrinsics, const PoseTolerance& tolerance) {
   ManualClock clock;
   SimRig rig(CardOnTable(kMark, 2.0 * kDegree), PerfectRig(), clock);
   CalibrationCard card;
   card.grid = CardGrid();
   card.first_dot_W = kMark;
-  const ViewpointCalibrationOptions options = CalibrationOptionsFor(rig);
+  ViewpointCalibrationOptions options = CalibrationOptionsFor(rig);
+  options.joint_intrinsics = joint_intrinsics;
   const ViewpointCalibration cal = CalibrateViewpoints(rig.Arm(), rig.Camera(), rig.X_WB(), rig.X_FC(), card, options);
   ASSERT_EQ(cal.views.size(), 9u) << (cal.skipped.empty() ? "" : cal.skipped.front());
-  // Step 1 found the card's yaw (laid at 2°, meant at 0°).
   const double yaw = std::atan2(cal.X_WT.linear()(1, 0), cal.X_WT.linear()(0, 0));
   EXPECT_NEAR(yaw, 2.0 * kDegree, 0.1 * kDegree);
-  // Every viewpoint's calibration against the camera the simulator really placed there.
   for (const CalibratedView& view : cal.views) {
     const Eigen::Isometry3d X_WC =
         view.name == "overhead" ? OverheadCameraPose(options.centre_W)
                                 : SlantedCameraPose(std::stoi(view.name.substr(8)), options.centre_W);
-    EXPECT_LT((view.camera.X_WC().translation() - X_WC.translation()).norm(), 0.004) << view.name;
-    EXPECT_LT(AngleBetween(view.camera.X_WC().linear(), X_WC.linear()), 0.4 * kDegree) << view.name;
-    EXPECT_NEAR(view.camera.f_m, 6.0e-3, 0.1e-3) << view.name;
+    const double position = (view.camera.X_WC().translation() - X_WC.translation()).norm();
+    const double rotation = AngleBetween(view.camera.X_WC().linear(), X_WC.linear());
+    EXPECT_LT(position, tolerance.position_m) << view.name;
+    EXPECT_LT(rotation, tolerance.rotation_rad) << view.name;
+    EXPECT_NEAR(view.camera.f_m / 6.0e-3, 1.0, tolerance.f_relative) << view.name;
     EXPECT_LT(view.errors.distorted_px.mean, 0.1) << view.name;
+    std::printf("%s %-10s position %.2f mm, rotation %.3f°, f %+.2f %%, C (%.2f, %.2f) px (true 326.3, 240.8)\n",
+                joint_intrinsics ? "joint" : "alone", view.name.c_str(), 1e3 * position, rotation / kDegree,
+                100.0 * (view.camera.f_m / 6e-3 - 1.0), view.camera.cx_px, view.camera.cy_px);
   }
+}
+
+// Measured (joint): every view within 0.43 mm and 0.024°, f +0.04 %, C within 0.3 px on the slanted views.
+TEST(CaptureProcedure, CalibratesEveryViewpointWithOneLensFromRenderedDotGrids) {
+  CheckViewpointCalibration(true, {1.0e-3, 0.1 * kDegree, 0.005});
+}
+
+// The thesis's form, each view on its own: the image centre trades against R and T (docs/sim-cameras.md).
+TEST(CaptureProcedure, CalibratesEveryViewpointOnItsOwnAsTheThesisDoes) {
+  CheckViewpointCalibration(false, {4.0e-3, 0.4 * kDegree, 0.02});
 }
 
 TEST(CaptureProcedure, CalibratesTheLaserPlaneWithTheCardStandingInIt) {

@@ -114,6 +114,14 @@ struct ViewpointCalibrationOptions {
     o.full_optimisation = true;
     return o;
   }();
+  /// One lens for every viewpoint (ours, beyond the thesis: the lens is not
+  /// touched between views): after the per-view calibrations, f, κ1, C_x, C_y
+  /// are refined jointly over the slanted views (CalibrateMultiViewTsai) and
+  /// the overhead view is recalibrated with the joint f (starting from the
+  /// joint C). A single view pins the image centre
+  /// down to a few pixels only (docs/sim-cameras.md), which at the object's
+  /// height above the card is a millimetre or more. false: each view on its own, as §4.4.
+  bool joint_intrinsics = true;
   double move_speed_mps = 0.25;
   double move_timeout_s = 60.0;
   double capture_timeout_s = 1.0;
