@@ -70,11 +70,9 @@ DistanceStats Stats(std::vector<double> d) {
   return s;
 }
 
-Eigen::Matrix3Xd Above(const Eigen::Matrix3Xd& points, double min_height_m) {
-  std::vector<Eigen::Index> kept;
-  for (Eigen::Index i = 0; i < points.cols(); ++i) {
-    if (points(2, i) >= min_height_m) kept.push_back(i);
-  }
+Eigen::Matrix3Xd Kept(const Eigen::Matrix3Xd& points, const ModelAccuracyOptions& options) {
+  if (!options.keep) return points;
+  const std::vector<int> kept = options.keep(points);
   Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(kept.size()));
   for (std::size_t k = 0; k < kept.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = points.col(kept[k]);
   return out;
@@ -108,10 +106,13 @@ ModelAccuracy MeasureModelAccuracy(const PointCloud& model_W, const PointCloud& 
   const ConvexHull model_hull = ComputeConvexHull(model_W.points);
   const ConvexHull true_hull = ComputeConvexHull(mesh_W.vertices);
   accuracy.volume_ratio = true_hull.volume > 0.0 ? model_hull.volume / true_hull.volume : 0.0;
-  const Eigen::Matrix3Xd model_above = Above(model_W.points, options.min_height_m);
-  const Eigen::Matrix3Xd truth_above = Above(truth_W.points, options.min_height_m);
+  const Eigen::Matrix3Xd model_above = Kept(model_W.points, options);
+  const Eigen::Matrix3Xd truth_above = Kept(truth_W.points, options);
   if (model_above.cols() > 0 && truth_W.points.cols() > 0) accuracy.model_to_surface = NearestDistances(model_above, truth_W.points);
-  if (truth_above.cols() > 0) accuracy.surface_to_model = NearestDistances(truth_above, model_surface_W.points);
+  const Eigen::Matrix3Xd surface_above = Kept(model_surface_W.points, options);
+  if (truth_above.cols() > 0 && surface_above.cols() > 0) {
+    accuracy.surface_to_model = NearestDistances(truth_above, surface_above);
+  }
   return accuracy;
 }
 

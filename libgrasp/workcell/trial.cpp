@@ -164,9 +164,11 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
       record.model_accuracy.reset();
       if (!cloud_W.empty()) {
         ModelAccuracyOptions accuracy;
-        accuracy.min_height_m = planner_options.min_point_height_m;
+        accuracy.keep = [&planner_options](const Eigen::Matrix3Xd& points) {
+          return PointsAboveSupport(points, planner_options);
+        };
         accuracy.seed = seed;
-        record.model_accuracy = MeasureModelAccuracy(cloud_W, vision_beams.SurfacePoints(), object.visual_mesh_O,
+        record.model_accuracy = MeasureModelAccuracy(observed_W, vision_beams.SurfacePoints(), object.visual_mesh_O,
                                                      record.drop.X_WO, accuracy);
       }
     }

@@ -5,16 +5,22 @@
 // the main cause of failed grasps).
 //
 //  - volume_ratio: volume of the model's convex hull / volume of the true
-//    object's convex hull (the planner sees hulls; > 1: the model is fat);
+//    object's convex hull (the planner sees hulls; > 1: the model is fat),
+//    over the whole model (the part under the object that the cameras cannot
+//    see counts as the model's error);
 //  - model_to_surface: for every model point, its distance to the true
 //    surface (sampled every ≈ 0.5 mm);
 //  - surface_to_model: for every true surface sample, its distance to the
 //    model's surface (BeamModel::SurfacePoints, or the model cloud itself).
-// Both directions only count points above `min_height_m` (the §6.4.5 cut the
-// planner applies: what lies lower is never planned on), each as mean, 95th
+// The distances count only the points `keep` keeps (the trial's: the §6.4.5
+// cut the planner applies, min_point_height_m above the local support, to
+// the model and the true surface alike — what lies lower is never planned
+// on, and the cameras never see under the object), each as mean, 95th
 // percentile and maximum. Deterministic: the surface samples come from the
 // given seed.
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -37,8 +43,8 @@ struct ModelAccuracy {
 };
 
 struct ModelAccuracyOptions {
-  /// Points lower than this (z_w) are not counted, either way. [m]
-  double min_height_m = 0.0;
+  /// The points counted, either way (indices of the columns kept); empty: all.
+  std::function<std::vector<int>(const Eigen::Matrix3Xd&)> keep;
   /// Areal density of the true-surface samples (4·10⁶ /m²: one per 0.25 mm²). [1/m²]
   double surface_density_per_m2 = 4.0e6;
   /// Seed of the true-surface samples.
