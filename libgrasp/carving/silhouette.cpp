@@ -18,8 +18,11 @@ OptionGroup DescribeSilhouetteOptions(SilhouetteOptions& o) {
        NumberField("edge_fraction", o.edge_fraction, 0.0, 1.0, "",
                    "edge threshold as a fraction of the strongest Sobel edge (ours)"),
        NumberField("min_edge", o.min_edge, 0.0, 2040.0, "", "floor of the edge threshold, grey levels (ours)"),
+       IntegerField("close_px", o.close_px, 0, 10,
+                    "iterations of a 3x3 closing of the thresholded edges, bridging dim parts of the rim (ours)"),
        IntegerField("min_boundary_px", o.min_boundary_px, 1, 1'000'000,
                     "blobs with fewer boundary pixels are noise (ours)"),
+       IntegerField("min_area_px", o.min_area_px, 0, 100'000'000, "blobs with a smaller fill are noise (ours)"),
        NumberField("several_blobs_ratio", o.several_blobs_ratio, 0.0, 1.0, "",
                    "second blob / largest blob area that makes a view several_blobs (ours)"),
        IntegerField("shrink_px", o.shrink_px, 0, 10, "pixels removed from the fill's rim (ours)")}};
@@ -72,21 +75,26 @@ Silhouette ComputeSilhouetteFromGrey(const cv::Mat& grey, const SilhouetteOption
     std::uint8_t* t = s.thresholded.ptr<std::uint8_t>(y);
     for (int x = 0; x < grey.cols; ++x) t[x] = e[x] >= s.edge_threshold ? 255 : 0;
   }
+  if (options.close_px > 0) {
+    cv::morphologyEx(s.thresholded, s.thresholded, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)), cv::Point(-1, -1), options.close_px);
+  }
   // Step 4.
   std::vector<Boundary> boundaries = TraceOuterBoundaries(s.thresholded, options.min_boundary_px);
-  s.blobs = static_cast<int>(boundaries.size());
-  if (boundaries.empty()) {
-    s.status = SilhouetteStatus::kNoObject;
-    s.reason = fmt::format("no edge blob with {} boundary pixels at edge threshold {:.0f} (strongest edge {})",
-                           options.min_boundary_px, s.edge_threshold, strongest);
-    return s;
-  }
-  // Step 5: areas of the fills, largest first.
+  // Step 5: areas of the fills, noise dropped, largest first.
   std::vector<std::pair<double, std::size_t>> areas;
   std::vector<cv::Mat> fills;
   for (std::size_t i = 0; i < boundaries.size(); ++i) {
     fills.push_back(FillBoundary(boundaries[i], grey.size()));
-    areas.emplace_back(cv::countNonZero(fills.back()), i);
+    const double area = cv::countNonZero(fills.back());
+    if (area >= options.min_area_px) areas.emplace_back(area, i);
+  }
+  s.blobs = static_cast<int>(areas.size());
+  if (areas.empty()) {
+    s.status = SilhouetteStatus::kNoObject;
+    s.reason = fmt::format("no edge blob with {} boundary pixels and {} px at edge threshold {:.0f} (strongest edge {})",
+                           options.min_boundary_px, options.min_area_px, s.edge_threshold, strongest);
+    return s;
   }
   std::sort(areas.begin(), areas.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   const std::size_t best = areas[0].second;

@@ -9,16 +9,18 @@
 namespace grasp {
 namespace {
 
-// A 648 × 488 grey scene like the workcell's: black cloth (5 grey levels), playfield bumps slightly lighter (10, with a
-// darker rim), 2-grey-level noise, and the given light shapes (128).
+// A 648 × 488 grey scene like the rendered workcell's: black cloth (5 grey levels), the playfield's shaded bumps
+// slightly lighter (up to 10, smooth as a sphere under the ring light), 2-grey-level noise, and the given light
+// shapes (128).
 cv::Mat Scene(const std::vector<cv::Rect>& objects, double object_grey = 128.0, std::uint64_t seed = 7) {
-  cv::Mat grey(488, 648, CV_8UC1, cv::Scalar(5));
+  cv::Mat bumps = cv::Mat::zeros(488, 648, CV_32F);
   for (int y = 20; y < 488; y += 40) {
-    for (int x = 20; x < 648; x += 40) {
-      cv::circle(grey, cv::Point(x, y), 9, cv::Scalar(8), cv::FILLED);
-      cv::circle(grey, cv::Point(x, y), 6, cv::Scalar(11), cv::FILLED);
-    }
+    for (int x = 20; x < 648; x += 40) cv::circle(bumps, cv::Point(x, y), 12, cv::Scalar(5.0), cv::FILLED);
   }
+  cv::GaussianBlur(bumps, bumps, cv::Size(0, 0), 5.0);
+  cv::Mat grey;
+  bumps += 5.0;
+  bumps.convertTo(grey, CV_8UC1);
   for (const cv::Rect& r : objects) cv::rectangle(grey, r, cv::Scalar(object_grey), cv::FILLED);
   cv::Mat noise(grey.size(), CV_16S);
   cv::RNG rng(seed);
@@ -41,8 +43,12 @@ Image ToImage(const cv::Mat& grey) {
   return image;
 }
 
-// Tolerances: the fill is exact to the pixel on a step edge; ± 1 pixel ring of a 120 × 80 box is ≈ 1 % of its area.
-constexpr double kMinIou = 0.97;
+// Tolerances: on these hard, full-contrast steps the default threshold (5 % of the strongest edge) keeps a Sobel
+// band ≈ 3 px wide outside the edge, and shrink_px = 2 leaves the rim up to one pixel outside (on the rendered,
+// anti-aliased objects it is within 2 % of the true area: carving_sim_test.cpp). A one-pixel ring of a 120 × 80 box
+// is 4 % of its area.
+constexpr double kMinIou = 0.95;
+double RingArea(double w, double h) { return 2.0 * (w + h) + 4.0; }
 
 double Iou(const cv::Mat& a, const cv::Mat& b) {
   return static_cast<double>(cv::countNonZero(a & b)) / std::max(1, cv::countNonZero(a | b));
@@ -55,19 +61,19 @@ TEST(Silhouette, LightObjectOnThePlayfieldIsOneBlobWithoutTheBumps) {
   cv::Mat truth = cv::Mat::zeros(488, 648, CV_8UC1);
   cv::rectangle(truth, object, cv::Scalar(255), cv::FILLED);
   EXPECT_GE(Iou(s.mask, truth), kMinIou);
-  EXPECT_NEAR(s.area_px, 120.0 * 80.0, 0.02 * 120 * 80);
+  EXPECT_NEAR(s.area_px, 120.0 * 80.0, RingArea(120, 80));
   EXPECT_EQ(s.blobs, 1);  // no bump reached the edge threshold
   EXPECT_EQ(s.edges.type(), CV_16UC1);
-  EXPECT_GT(s.edge_threshold, 80.0);
+  EXPECT_GT(s.edge_threshold, SilhouetteOptions{}.min_edge);  // relative to the object's edge
   EXPECT_EQ(s.mask.at<std::uint8_t>(20, 20), 0);  // a bump
 }
 
 TEST(Silhouette, DimObjectIsStillFoundAndAnEmptySceneIsNot) {
   const Silhouette dim = ComputeSilhouetteFromGrey(Scene({cv::Rect(300, 200, 60, 60)}, 45.0));
   EXPECT_EQ(dim.status, SilhouetteStatus::kOk) << dim.reason;
-  EXPECT_NEAR(dim.area_px, 3600.0, 0.05 * 3600);
+  EXPECT_NEAR(dim.area_px, 3600.0, RingArea(60, 60));
   const Silhouette none = ComputeSilhouetteFromGrey(Scene({}));
-  EXPECT_EQ(none.status, SilhouetteStatus::kNoObject);
+  EXPECT_EQ(none.status, SilhouetteStatus::kNoObject) << none.reason << " thr " << none.edge_threshold;
   EXPECT_TRUE(none.mask.empty());
   EXPECT_NE(none.reason.find("no edge blob"), std::string::npos);
 }
@@ -78,9 +84,9 @@ TEST(Silhouette, ObjectAtTheBorderAndTwoObjectsAreFlagged) {
   const Silhouette two = ComputeSilhouetteFromGrey(Scene({cv::Rect(100, 100, 80, 60), cv::Rect(400, 250, 70, 60)}));
   EXPECT_EQ(two.status, SilhouetteStatus::kSeveralBlobs) << two.reason;
   EXPECT_EQ(two.blobs, 2);
-  EXPECT_NEAR(two.area_px, 80.0 * 60.0, 0.05 * 80 * 60);  // the mask is the largest
+  EXPECT_NEAR(two.area_px, 80.0 * 60.0, RingArea(80, 60));  // the mask is the largest
   // A small second object (below several_blobs_ratio) is ignored.
-  const Silhouette speck = ComputeSilhouetteFromGrey(Scene({cv::Rect(100, 100, 80, 60), cv::Rect(400, 250, 12, 12)}));
+  const Silhouette speck = ComputeSilhouetteFromGrey(Scene({cv::Rect(100, 100, 80, 60), cv::Rect(400, 250, 20, 20)}));
   EXPECT_EQ(speck.status, SilhouetteStatus::kOk) << speck.reason;
   EXPECT_EQ(speck.blobs, 2);
 }
@@ -91,7 +97,7 @@ TEST(Silhouette, HoleInTheObjectIsFilled) {
   const Silhouette s = ComputeSilhouetteFromGrey(grey);
   EXPECT_EQ(s.status, SilhouetteStatus::kOk);
   EXPECT_EQ(s.mask.at<std::uint8_t>(240, 310), 255);
-  EXPECT_NEAR(s.area_px, 120.0 * 120.0, 0.02 * 120 * 120);
+  EXPECT_NEAR(s.area_px, 120.0 * 120.0, RingArea(120, 120));
 }
 
 TEST(Silhouette, OptionsAreValidatedByName) {
@@ -106,7 +112,7 @@ TEST(Silhouette, OptionsAreValidatedByName) {
   wrong.data.assign(32, 0);
   EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { ComputeSilhouette(wrong); }, "channels"));
   SilhouetteOptions o;
-  EXPECT_EQ(DescribeSilhouetteOptions(o).fields.size(), 6u);
+  EXPECT_EQ(DescribeSilhouetteOptions(o).fields.size(), 8u);
   EXPECT_STREQ(SilhouetteStatusName(SilhouetteStatus::kSeveralBlobs), "several_blobs");
 }
 

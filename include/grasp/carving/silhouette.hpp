@@ -10,23 +10,25 @@
 //     on black cloth, 0.03, under a ring light at the camera), so the colour
 //     channels add no edge the grey image lacks, and a per-channel Sobel would
 //     triple the cost and add three channels' noise to the maximum.
-//  2. optional Gaussian blur (blur_sigma_px, ours), then the 3 × 3 Sobel
+//  2. a Gaussian blur (blur_sigma_px, ours: 1 px), then the 3 × 3 Sobel
 //     gradients; edge strength = |G_x| + |G_y|.
 //  3. threshold: T = max(min_edge, edge_fraction · the strongest edge) (ours:
 //     the thesis gives no value). Relative to the strongest edge — the object
 //     against the cloth — so that a dimmer light or a lower exposure does not
 //     lose the object; the floor keeps noise out of an empty scene. The
 //     playfield's black bumps (0.06 on 0.03) give edges far below T.
+//     A 3 × 3 closing (close_px, ours) bridges one-pixel gaps in the rim.
 //  4. the outer boundary of every 8-connected blob of edge pixels with at least
 //     min_boundary_px boundary pixels (TraceOuterBoundaries; holes skipped);
-//     each blob's fill is its area.
+//     each blob's fill is its area; blobs under min_area_px are dropped.
 //  5. the largest filled blob is the object. Several blobs: when the second
 //     largest fills ≥ several_blobs_ratio of the largest, the status is
 //     kSeveralBlobs (the mask is still the largest); smaller ones (specks, a
 //     bump's rim) are ignored.
-//  6. the fill is shrunk by shrink_px (ours, 1): the Sobel band straddles the
-//     edge, one pixel of cloth and one of object, so the outer boundary of the
-//     band lies one pixel outside the object.
+//  6. the fill is shrunk by shrink_px (ours, 2): the Sobel band straddles the
+//     edge, half on the cloth, so the outer boundary of the band lies outside
+//     the object — one pixel for the raw 3 × 3 Sobel, two after the 1 px blur
+//     (measured: the shrunk mask's area is within 2 % of the true one).
 //
 // The fill closes every hole: the hex nut's bore is inside its silhouette, as
 // the thesis's "filling the interior area of the detected boundary" has it.
@@ -43,18 +45,27 @@
 namespace grasp {
 
 struct SilhouetteOptions {
-  /// σ of a Gaussian blur before the Sobel filter, 0 = none (ours; the thesis filters the raw image). [px]
-  double blur_sigma_px = 0.0;
-  /// Edge threshold as a fraction of the strongest |G_x| + |G_y| in the image (ours). []
-  double edge_fraction = 0.2;
-  /// Floor of the edge threshold (ours): ≈ 12 × the Sobel response to 2-grey-level noise. [grey levels]
-  double min_edge = 80.0;
+  /// σ of a Gaussian blur before the Sobel filter, 0 = none (ours; the thesis filters the raw image): it cuts the
+  /// Sobel response to pixel noise ≈ 3.5 times, which lets the threshold come down to the dim faces. [px]
+  double blur_sigma_px = 1.0;
+  /// Edge threshold as a fraction of the strongest |G_x| + |G_y| in the image (ours; measured on the rendered
+  /// thesis objects, docs/carving-silhouette.md). []
+  double edge_fraction = 0.05;
+  /// Floor of the edge threshold (ours): ≈ 4 × the mean response to 2-grey-level noise after the 1 px blur, above the
+  /// playfield bumps' rims under the default ring light. [grey levels]
+  double min_edge = 12.0;
+  /// Iterations of a 3 × 3 morphological closing of the thresholded edges, bridging gaps in the rim where a face
+  /// seen at a grazing angle is dim against the cloth (ours; 0 = the thesis's plain threshold). [px]
+  int close_px = 1;
   /// Blobs with fewer boundary pixels are noise (ours). [px]
   int min_boundary_px = 20;
+  /// Blobs whose fill is smaller are noise (ours: a thesis object 0.3 m away fills ≥ 2000 px; noise specks joined by
+  /// the closing fill tens). [px]
+  int min_area_px = 200;
   /// A second blob at least this fraction of the largest's area makes the view kSeveralBlobs (ours). []
   double several_blobs_ratio = 0.2;
-  /// Pixels removed from the fill's rim (ours; see step 6 of the overview). [px]
-  int shrink_px = 1;
+  /// Pixels removed from the fill's rim (ours; see step 6 of the overview: 2 with the 1 px blur). [px]
+  int shrink_px = 2;
 };
 
 /// The YAML group "silhouette" of SilhouetteOptions.
@@ -64,7 +75,7 @@ void ValidateSilhouetteOptions(const SilhouetteOptions& options);
 
 enum class SilhouetteStatus {
   kOk,             ///< "ok": one object blob
-  kNoObject,       ///< "no_object": no blob with min_boundary_px boundary pixels
+  kNoObject,       ///< "no_object": no blob with min_boundary_px boundary pixels and min_area_px
   kTouchesBorder,  ///< "touches_border": the object's boundary reaches the image border (it may be cut off)
   kSeveralBlobs,   ///< "several_blobs": a second blob of ≥ several_blobs_ratio of the largest's area
 };
@@ -80,7 +91,7 @@ struct Silhouette {
   Boundary boundary;
   /// Pixels of `mask`. [px]
   double area_px = 0.0;
-  /// Blobs above min_boundary_px. []
+  /// Blobs above min_boundary_px and min_area_px. []
   int blobs = 0;
   /// Diagnostics: the edge strength |G_x| + |G_y| (CV_16UC1), the threshold used, and the thresholded edges (CV_8UC1, 255).
   cv::Mat edges;
