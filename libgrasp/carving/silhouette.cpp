@@ -50,10 +50,14 @@ Silhouette ComputeSilhouetteFromGrey(const cv::Mat& grey, const SilhouetteOption
     throw InvalidArgumentError("silhouette: the grey image must be a non-empty CV_8UC1 image");
   }
   Silhouette s;
+  // Scratch images reused by the thread's next call: fresh large buffers cost a page fault per 4 kB.
+  thread_local cv::Mat blurred, gx, gy;
   cv::Mat source = grey;
-  if (options.blur_sigma_px > 0.0) cv::GaussianBlur(grey, source, cv::Size(0, 0), options.blur_sigma_px);
+  if (options.blur_sigma_px > 0.0) {
+    cv::GaussianBlur(grey, blurred, cv::Size(0, 0), options.blur_sigma_px);
+    source = blurred;
+  }
   // Step 2: Sobel, |G_x| + |G_y| (at most 8 · 255 = 2040).
-  cv::Mat gx, gy;
   cv::Sobel(source, gx, CV_16S, 1, 0, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
   cv::Sobel(source, gy, CV_16S, 0, 1, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
   s.edges.create(grey.size(), CV_16UC1);
@@ -84,9 +88,11 @@ Silhouette ComputeSilhouetteFromGrey(const cv::Mat& grey, const SilhouetteOption
   // Step 5: areas of the fills, noise dropped, largest first.
   std::vector<std::pair<double, std::size_t>> areas;
   std::vector<cv::Mat> fills;
+  fills.resize(boundaries.size());
   for (std::size_t i = 0; i < boundaries.size(); ++i) {
-    fills.push_back(FillBoundary(boundaries[i], grey.size()));
-    const double area = cv::countNonZero(fills.back());
+    if (boundaries[i].box.area() < options.min_area_px) continue;  // the fill lies in the box
+    fills[i] = FillBoundary(boundaries[i], grey.size());
+    const double area = cv::countNonZero(fills[i]);
     if (area >= options.min_area_px) areas.emplace_back(area, i);
   }
   s.blobs = static_cast<int>(areas.size());

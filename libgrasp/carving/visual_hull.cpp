@@ -66,11 +66,9 @@ class ExactView {
     fx_ = cam.FocalLengthXPx();
     fy_ = cam.FocalLengthYPx();
     const cv::Mat& mask = view.mask;
-    std::vector<cv::Point> inside;
-    cv::findNonZero(mask, inside);
-    if (inside.empty()) return;
+    const cv::Rect box = cv::boundingRect(mask);  // of the nonzero pixels
+    if (box.empty()) return;
     empty_ = false;
-    const cv::Rect box = cv::boundingRect(inside);
     constexpr int kMargin = 3;
     roi_ = cv::Rect(box.x - kMargin, box.y - kMargin, box.width + 2 * kMargin, box.height + 2 * kMargin) &
            cv::Rect(0, 0, mask.cols, mask.rows);
@@ -180,7 +178,7 @@ double Walk(const ExactView& ev, const Eigen::Vector2d& a, const Eigen::Vector2d
             double& outside_s) {
   const double length_px = (b - a).norm();
   const double direction = s_to >= s_from ? 1.0 : -1.0;
-  constexpr double kMinStepPx = 0.25;
+  constexpr double kMinStepPx = 0.25;  // 0.5 px steps over one-pixel slivers of the L's notch (tested)
   double s = s_from;
   outside_s = s_from;
   for (;;) {
@@ -250,12 +248,10 @@ bool CarveBeamStepped(const SilhouetteView& view, const BeamStack& stack, std::s
 Eigen::AlignedBox3d StartingBlock(const SilhouetteView& overhead, const CarveOptions& options) {
   ValidateCarveOptions(options);
   CheckView(overhead, "StartingBlock");
-  std::vector<cv::Point> inside;
-  cv::findNonZero(overhead.mask, inside);
-  if (inside.empty()) {
+  const cv::Rect box = cv::boundingRect(overhead.mask);  // of the nonzero pixels
+  if (box.empty()) {
     throw InvalidArgumentError(fmt::format("StartingBlock: the overhead view '{}' has an empty silhouette", overhead.name));
   }
-  const cv::Rect box = cv::boundingRect(inside);
   Eigen::AlignedBox2d footprint;
   // The box's border, every pixel, at the pixels' outer edges, on z = 0 and z = max height.
   const double xa = box.x - 0.5, xb = box.x + box.width - 0.5, ya = box.y - 0.5, yb = box.y + box.height - 0.5;

@@ -8,3 +8,7 @@ if(GRASP_BUILD_SIM)
   grasp_add_benchmark(NAME bench_sim SRCS bench_sim.cpp LIBS grasp::workcell grasp::sim grasp::core)
   grasp_add_benchmark(NAME bench_render SRCS bench_render.cpp LIBS grasp::render grasp::camera grasp::core)
 endif()
+if(GRASP_BUILD_CAMERA)
+  grasp_add_benchmark(NAME bench_carving SRCS bench_carving.cpp LIBS grasp::carving grasp::camera grasp::core opencv_imgproc)
+  target_include_directories(bench_carving PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # carving/synthetic_views.hpp
+endif()

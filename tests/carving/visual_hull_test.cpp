@@ -119,6 +119,7 @@ TEST(VisualHull, BlockIsContainedAndBothModesAgree) {
   const std::vector<OrientedBox> boxes = Block();
   const std::vector<SilhouetteView> views = Views(boxes);
   CarveOptions options;
+  options.mode = CarveMode::kStepped;
   const CarveResult stepped = CarveVisualHull(views, options);
   options.mode = CarveMode::kExact;
   const CarveResult exact = CarveVisualHull(views, options);
@@ -143,6 +144,7 @@ TEST(VisualHull, LBlockIsContainedAndBothModesAgree) {
   const std::vector<SilhouetteView> views = Views(boxes);
   CarveOptions options;
   options.pitch_m = 0.0015;
+  options.mode = CarveMode::kStepped;
   const CarveResult stepped = CarveVisualHull(views, options);
   options.mode = CarveMode::kExact;
   const CarveResult exact = CarveVisualHull(views, options);

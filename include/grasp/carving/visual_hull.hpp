@@ -63,8 +63,9 @@ struct CarveOptions {
   double max_object_height_m = 0.15;
   /// Added to the overhead footprint's box on every horizontal side (ours). [m]
   double block_margin_m = 0.005;
-  /// The thesis's stepped mode, or the exact one (faster, same result within b_short).
-  CarveMode mode = CarveMode::kStepped;
+  /// The exact mode (ours: 15 × faster than the thesis's stepped mode, the same ends within b_short but for
+  /// beams grazing the silhouette's edge, docs/carving-silhouette.md), or the thesis's stepped one.
+  CarveMode mode = CarveMode::kExact;
 };
 
 /// The YAML group "carving" of CarveOptions.
