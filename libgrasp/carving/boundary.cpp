@@ -1,9 +1,11 @@
 #include "grasp/carving/boundary.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <array>
 #include <cstddef>
-
-#include <fmt/format.h>
+#include <cstdint>
 #include <opencv2/imgproc.hpp>
 
 #include "grasp/core/error.hpp"
@@ -12,9 +14,8 @@ namespace grasp {
 namespace {
 
 // Table 7-5: 0 left, then clockwise (rows grow downwards).
-const std::array<cv::Point, 8> kOffsets = {cv::Point(-1, 0), cv::Point(-1, -1), cv::Point(0, -1),
-                                               cv::Point(1, -1),  cv::Point(1, 0),   cv::Point(1, 1),
-                                               cv::Point(0, 1),   cv::Point(-1, 1)};
+const std::array<cv::Point, 8> kOffsets = {cv::Point(-1, 0), cv::Point(-1, -1), cv::Point(0, -1), cv::Point(1, -1),
+                                           cv::Point(1, 0),  cv::Point(1, 1),   cv::Point(0, 1),  cv::Point(-1, 1)};
 
 void CheckMask(const cv::Mat& mask, const char* what) {
   if (mask.empty() || mask.type() != CV_8UC1) {
@@ -56,10 +57,14 @@ void FillInto(const Boundary& boundary, cv::Mat& out) {
 
 const char* BoundaryStopName(BoundaryStop stop) {
   switch (stop) {
-    case BoundaryStop::kClosed: return "closed";
-    case BoundaryStop::kClosedGeneral: return "closed_general";
-    case BoundaryStop::kIsolatedPixel: return "isolated_pixel";
-    case BoundaryStop::kStepLimit: return "step_limit";
+    case BoundaryStop::kClosed:
+      return "closed";
+    case BoundaryStop::kClosedGeneral:
+      return "closed_general";
+    case BoundaryStop::kIsolatedPixel:
+      return "isolated_pixel";
+    case BoundaryStop::kStepLimit:
+      return "step_limit";
   }
   return "?";
 }
@@ -84,9 +89,10 @@ std::optional<cv::Point> FindBoundaryStart(const cv::Mat& mask, cv::Point from) 
 Boundary TraceBoundary(const cv::Mat& mask, cv::Point start) {
   CheckMask(mask, "TraceBoundary");
   if (!Foreground(mask, start) || Foreground(mask, start + kOffsets[0])) {
-    throw InvalidArgumentError(fmt::format("TraceBoundary: start ({}, {}) must be a foreground pixel of the {} × {} "
-                                           "mask whose left neighbour is background",
-                                           start.x, start.y, mask.cols, mask.rows));
+    throw InvalidArgumentError(
+        fmt::format("TraceBoundary: start ({}, {}) must be a foreground pixel of the {} × {} "
+                    "mask whose left neighbour is background",
+                    start.x, start.y, mask.cols, mask.rows));
   }
   Boundary b;
   b.pixels.push_back(start);

@@ -1,10 +1,10 @@
 #include "grasp/carving/silhouette.hpp"
 
-#include <algorithm>
-#include <span>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
+#include <span>
 
 #include "grasp/core/error.hpp"
 
@@ -36,10 +36,14 @@ void ValidateSilhouetteOptions(const SilhouetteOptions& options) {
 
 const char* SilhouetteStatusName(SilhouetteStatus status) {
   switch (status) {
-    case SilhouetteStatus::kOk: return "ok";
-    case SilhouetteStatus::kNoObject: return "no_object";
-    case SilhouetteStatus::kTouchesBorder: return "touches_border";
-    case SilhouetteStatus::kSeveralBlobs: return "several_blobs";
+    case SilhouetteStatus::kOk:
+      return "ok";
+    case SilhouetteStatus::kNoObject:
+      return "no_object";
+    case SilhouetteStatus::kTouchesBorder:
+      return "touches_border";
+    case SilhouetteStatus::kSeveralBlobs:
+      return "several_blobs";
   }
   return "?";
 }
@@ -98,8 +102,9 @@ Silhouette ComputeSilhouetteFromGrey(const cv::Mat& grey, const SilhouetteOption
   s.blobs = static_cast<int>(areas.size());
   if (areas.empty()) {
     s.status = SilhouetteStatus::kNoObject;
-    s.reason = fmt::format("no edge blob with {} boundary pixels and {} px at edge threshold {:.0f} (strongest edge {})",
-                           options.min_boundary_px, options.min_area_px, s.edge_threshold, strongest);
+    s.reason =
+        fmt::format("no edge blob with {} boundary pixels and {} px at edge threshold {:.0f} (strongest edge {})",
+                    options.min_boundary_px, options.min_area_px, s.edge_threshold, strongest);
     return s;
   }
   std::sort(areas.begin(), areas.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -115,8 +120,9 @@ Silhouette ComputeSilhouetteFromGrey(const cv::Mat& grey, const SilhouetteOption
   const double second = areas.size() > 1 ? areas[1].first : 0.0;
   if (second >= options.several_blobs_ratio * areas[0].first) {
     s.status = SilhouetteStatus::kSeveralBlobs;
-    s.reason = fmt::format("{} blobs: the second largest fills {:.0f} px, {:.2f} of the largest ({:.0f} px; limit {:.2f})",
-                           s.blobs, second, second / areas[0].first, areas[0].first, options.several_blobs_ratio);
+    s.reason =
+        fmt::format("{} blobs: the second largest fills {:.0f} px, {:.2f} of the largest ({:.0f} px; limit {:.2f})",
+                    s.blobs, second, second / areas[0].first, areas[0].first, options.several_blobs_ratio);
   } else if (s.boundary.touches_border) {
     s.status = SilhouetteStatus::kTouchesBorder;
     s.reason = fmt::format("the object's boundary (box {} × {} px at ({}, {})) reaches the image border",
@@ -132,9 +138,10 @@ Silhouette ComputeSilhouette(const Image& image, const SilhouetteOptions& option
   if (image.IsEmpty() || image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3) ||
       image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
                                static_cast<std::size_t>(image.channels)) {
-    throw InvalidArgumentError(fmt::format("silhouette: image {} × {} × {} with {} samples: expected 1 or 3 channels "
-                                           "and width · height · channels samples",
-                                           image.width, image.height, image.channels, image.data.size()));
+    throw InvalidArgumentError(
+        fmt::format("silhouette: image {} × {} × {} with {} samples: expected 1 or 3 channels "
+                    "and width · height · channels samples",
+                    image.width, image.height, image.channels, image.data.size()));
   }
   const cv::Mat view(image.height, image.width, CV_8UC(image.channels), const_cast<std::uint8_t*>(image.data.data()));
   if (image.channels == 1) return ComputeSilhouetteFromGrey(view, options);

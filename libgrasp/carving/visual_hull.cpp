@@ -1,12 +1,13 @@
 #include "grasp/carving/visual_hull.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "grasp/core/error.hpp"
 
@@ -15,14 +16,16 @@ namespace grasp {
 OptionGroup DescribeCarveOptions(CarveOptions& o) {
   return OptionGroup{
       "carving",
-      {NumberField("b_short_m", o.b_short_m, 1e-6, 0.01, "m", "b_short: the beam shortening distance (Table 5-1: 0.25 mm)"),
+      {NumberField("b_short_m", o.b_short_m, 1e-6, 0.01, "m",
+                   "b_short: the beam shortening distance (Table 5-1: 0.25 mm)"),
        NumberField("pitch_m", o.pitch_m, 1e-4, 0.05, "m", "side of a beam's square section (ours)"),
        NumberField("max_object_height_m", o.max_object_height_m, 1e-3, 1.0, "m",
                    "height of the starting block above the table (ours)"),
        NumberField("block_margin_m", o.block_margin_m, 0.0, 0.5, "m",
                    "added to the overhead footprint on every horizontal side (ours)"),
-       ChoiceField("mode", o.mode, {"stepped", "exact"},
-                   "stepped: Figure 5-7's b_short steps (the thesis); exact: the undistorted segment, same within b_short")}};
+       ChoiceField(
+           "mode", o.mode, {"stepped", "exact"},
+           "stepped: Figure 5-7's b_short steps (the thesis); exact: the undistorted segment, same within b_short")}};
 }
 
 void ValidateCarveOptions(const CarveOptions& options) {
@@ -39,10 +42,11 @@ void CheckView(const SilhouetteView& view, const char* what) {
   ValidateTsaiCamera(view.camera);
   if (view.mask.empty() || view.mask.type() != CV_8UC1 || view.mask.cols != view.camera.sensor.width_px ||
       view.mask.rows != view.camera.sensor.height_px) {
-    throw InvalidArgumentError(fmt::format("{}: view '{}': the mask must be CV_8UC1 of the camera's {} × {} image "
-                                           "({} × {}, type {} given)",
-                                           what, view.name, view.camera.sensor.width_px, view.camera.sensor.height_px,
-                                           view.mask.cols, view.mask.rows, view.mask.empty() ? -1 : view.mask.type()));
+    throw InvalidArgumentError(
+        fmt::format("{}: view '{}': the mask must be CV_8UC1 of the camera's {} × {} image "
+                    "({} × {}, type {} given)",
+                    what, view.name, view.camera.sensor.width_px, view.camera.sensor.height_px, view.mask.cols,
+                    view.mask.rows, view.mask.empty() ? -1 : view.mask.type()));
   }
 }
 
@@ -234,8 +238,8 @@ bool CarveBeamExact(const ExactView& ev, const SilhouetteView& view, const BeamS
 }
 
 // The stepped mode for one beam (Figure 5-7); returns false if the beam is to be removed.
-bool CarveBeamStepped(const SilhouetteView& view, const BeamStack& stack, std::size_t index, double b_short,
-                      double& lo, double& hi) {
+bool CarveBeamStepped(const SilhouetteView& view, const BeamStack& stack, std::size_t index, double b_short, double& lo,
+                      double& hi) {
   while (lo <= hi && !InsideStepped(view, stack.PointAt(index, lo))) lo += b_short;
   if (lo > hi) return false;
   while (hi > lo && !InsideStepped(view, stack.PointAt(index, hi))) hi -= b_short;
@@ -250,7 +254,8 @@ Eigen::AlignedBox3d StartingBlock(const SilhouetteView& overhead, const CarveOpt
   CheckView(overhead, "StartingBlock");
   const cv::Rect box = cv::boundingRect(overhead.mask);  // of the nonzero pixels
   if (box.empty()) {
-    throw InvalidArgumentError(fmt::format("StartingBlock: the overhead view '{}' has an empty silhouette", overhead.name));
+    throw InvalidArgumentError(
+        fmt::format("StartingBlock: the overhead view '{}' has an empty silhouette", overhead.name));
   }
   Eigen::AlignedBox2d footprint;
   // The box's border, every pixel, at the pixels' outer edges, on z = 0 and z = max height.
@@ -268,9 +273,10 @@ Eigen::AlignedBox3d StartingBlock(const SilhouetteView& overhead, const CarveOpt
     for (double z : {0.0, options.max_object_height_m}) {
       const std::optional<Eigen::Vector3d> p = overhead.camera.IntersectPixelRayWithPlaneZ(px, z);
       if (!p) {
-        throw InvalidArgumentError(fmt::format("StartingBlock: the ray of overhead pixel ({}, {}) misses the plane "
-                                               "z_w = {} m (is '{}' an overhead view?)",
-                                               px.x(), px.y(), z, overhead.name));
+        throw InvalidArgumentError(
+            fmt::format("StartingBlock: the ray of overhead pixel ({}, {}) misses the plane "
+                        "z_w = {} m (is '{}' an overhead view?)",
+                        px.x(), px.y(), z, overhead.name));
       }
       footprint.extend(p->head<2>());
     }

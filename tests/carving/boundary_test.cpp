@@ -21,7 +21,9 @@ cv::Mat MaskFrom(const std::vector<std::string>& rows) {
   return mask;
 }
 
-bool Contains(const Boundary& b, cv::Point p) { return std::find(b.pixels.begin(), b.pixels.end(), p) != b.pixels.end(); }
+bool Contains(const Boundary& b, cv::Point p) {
+  return std::find(b.pixels.begin(), b.pixels.end(), p) != b.pixels.end();
+}
 
 TEST(Boundary, RectangleIsTracedCounterClockwiseAndClosesByRuleOne) {
   const cv::Mat mask = MaskFrom({"......",  //
@@ -86,9 +88,9 @@ TEST(Boundary, IsolatedPixelStopsByRuleTwo) {
 TEST(Boundary, HolesAreIgnoredAndTheFillClosesThem) {
   cv::Mat mask = cv::Mat::zeros(40, 50, CV_8UC1);
   cv::rectangle(mask, cv::Rect(5, 5, 30, 25), cv::Scalar(255), cv::FILLED);
-  cv::rectangle(mask, cv::Rect(12, 12, 10, 8), cv::Scalar(0), cv::FILLED);     // a hole
-  cv::rectangle(mask, cv::Rect(15, 14, 3, 3), cv::Scalar(255), cv::FILLED);    // an island in the hole
-  cv::circle(mask, cv::Point(44, 34), 2, cv::Scalar(255), cv::FILLED);         // a second blob
+  cv::rectangle(mask, cv::Rect(12, 12, 10, 8), cv::Scalar(0), cv::FILLED);   // a hole
+  cv::rectangle(mask, cv::Rect(15, 14, 3, 3), cv::Scalar(255), cv::FILLED);  // an island in the hole
+  cv::circle(mask, cv::Point(44, 34), 2, cv::Scalar(255), cv::FILLED);       // a second blob
   const std::vector<Boundary> outer = TraceOuterBoundaries(mask);
   ASSERT_EQ(outer.size(), 2u);  // the island is inside the first blob's fill
   EXPECT_EQ(outer[0].box, cv::Rect(5, 5, 30, 25));
@@ -131,11 +133,14 @@ TEST(Boundary, DiskBoundaryMatchesOpenCvsOuterContour) {
 TEST(Boundary, RejectsBadMasksAndStarts) {
   const cv::Mat mask = MaskFrom({"...", ".##", "..."});
   EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { TraceBoundary(mask, cv::Point(2, 1)); },
-                                                                       "left neighbour"));
+                                                                      "left neighbour"));
   EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>(
       [&] { FindBoundaryStart(cv::Mat::zeros(3, 3, CV_32F)); }, "CV_8UC1"));
-  EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { FindBoundaryStart(mask, {5, 0}); },
-                                                                       "outside"));
+  EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>(
+      [&] {
+        FindBoundaryStart(mask, {5, 0});
+      },
+      "outside"));
   EXPECT_FALSE(FindBoundaryStart(cv::Mat::zeros(3, 3, CV_8UC1)).has_value());
   EXPECT_EQ(*FindBoundaryStart(mask, {2, 1}), cv::Point(2, 1));
 }

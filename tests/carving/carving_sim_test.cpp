@@ -31,7 +31,9 @@ namespace grasp {
 namespace {
 
 enum class Lighting { kDefault, kDim, kExtraLamp };
-const char* LightingName(Lighting l) { return l == Lighting::kDefault ? "default" : l == Lighting::kDim ? "dim" : "lamp"; }
+const char* LightingName(Lighting l) {
+  return l == Lighting::kDefault ? "default" : l == Lighting::kDim ? "dim" : "lamp";
+}
 
 struct RenderedView {
   std::string name;
@@ -56,7 +58,8 @@ RenderOptions NoisyRender() {
 
 // The nine views of one drop: the overhead one through RenderWorkcellView (its drop places the object), the eight
 // slanted ones through the same scene rendered here (one drop per object instead of nine), under `lighting`.
-std::vector<RenderedView> RenderNine(ThesisObject which, std::uint64_t seed, Lighting lighting, Eigen::Isometry3d* X_WO) {
+std::vector<RenderedView> RenderNine(ThesisObject which, std::uint64_t seed, Lighting lighting,
+                                     Eigen::Isometry3d* X_WO) {
   WorkcellViewOptions o;
   o.object = MakeSimThesisObject(which);
   o.seed = seed;
@@ -207,8 +210,8 @@ TEST(CarvingSimEndToEnd, ModelContainsEveryThesisObject) {
     for (const auto& t : mesh.triangles) {
       for (double a = 0.0; a <= 1.0; a += 0.25) {
         for (double b = 0.0; a + b <= 1.0; b += 0.25) {
-          const Eigen::Vector3d p_O = (1 - a - b) * mesh.vertices.col(t[0]) + a * mesh.vertices.col(t[1]) +
-                                      b * mesh.vertices.col(t[2]);
+          const Eigen::Vector3d p_O =
+              (1 - a - b) * mesh.vertices.col(t[0]) + a * mesh.vertices.col(t[1]) + b * mesh.vertices.col(t[2]);
           const Eigen::Vector3d p_W = X_WO * p_O;
           worst = std::max({worst, testing::DistanceOutsideStack(hull.model.along_x, p_W, 2 * tolerance),
                             testing::DistanceOutsideStack(hull.model.along_y, p_W, 2 * tolerance)});
@@ -224,7 +227,8 @@ TEST(CarvingSimEndToEnd, ModelContainsEveryThesisObject) {
                 }());
     EXPECT_LE(worst, tolerance) << ThesisObjectName(which);
     EXPECT_GT(ratio, 1.0) << ThesisObjectName(which);
-    // The top's cones (§5.2.4) and, for the nut, its bore (filled in every silhouette): measured 1.4 … 1.7, the nut 2.4.
+    // The top's cones (§5.2.4) and, for the nut, its bore (filled in every silhouette): measured 1.4 … 1.7, the
+    // nut 2.4.
     EXPECT_LT(ratio, which == ThesisObject::kHexNut ? 3.0 : 2.0) << ThesisObjectName(which);
   }
 }

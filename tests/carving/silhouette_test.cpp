@@ -65,7 +65,7 @@ TEST(Silhouette, LightObjectOnThePlayfieldIsOneBlobWithoutTheBumps) {
   EXPECT_EQ(s.blobs, 1);  // no bump reached the edge threshold
   EXPECT_EQ(s.edges.type(), CV_16UC1);
   EXPECT_GT(s.edge_threshold, SilhouetteOptions{}.min_edge);  // relative to the object's edge
-  EXPECT_EQ(s.mask.at<std::uint8_t>(20, 20), 0);  // a bump
+  EXPECT_EQ(s.mask.at<std::uint8_t>(20, 20), 0);              // a bump
 }
 
 TEST(Silhouette, DimObjectIsStillFoundAndAnEmptySceneIsNot) {
@@ -104,7 +104,7 @@ TEST(Silhouette, OptionsAreValidatedByName) {
   SilhouetteOptions bad;
   bad.edge_fraction = 1.5;
   EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { ValidateSilhouetteOptions(bad); },
-                                                                       "silhouette.edge_fraction"));
+                                                                      "silhouette.edge_fraction"));
   Image wrong;
   wrong.width = 4;
   wrong.height = 4;

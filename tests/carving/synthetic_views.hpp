@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -54,9 +55,9 @@ inline std::vector<TsaiCamera> ThesisViewCameras(const Eigen::Vector2d& centre_W
   camera.SetPoseInWorld(X_overhead);
   cameras.push_back(camera);
   for (int k = 1; k <= 8; ++k) {
-    const double theta = -1.92 + (k - 1) * M_PI / 6.0;
+    const double theta = -1.92 + (k - 1) * std::numbers::pi / 6.0;
     camera.SetPoseInWorld(TestRotationAbout(c, Eigen::Vector3d::UnitZ(), theta) *
-                          TestRotationAbout(c, Eigen::Vector3d::UnitY(), M_PI / 6.0) * X_overhead);
+                          TestRotationAbout(c, Eigen::Vector3d::UnitY(), std::numbers::pi / 6.0) * X_overhead);
     cameras.push_back(camera);
   }
   return cameras;

@@ -38,8 +38,8 @@ std::vector<SilhouetteView> Views(const std::vector<OrientedBox>& boxes) {
   std::vector<SilhouetteView> views;
   const std::vector<TsaiCamera> cameras = testing::ThesisViewCameras(kCentre);
   for (std::size_t k = 0; k < cameras.size(); ++k) {
-    views.push_back({k == 0 ? "overhead" : "slanted_" + std::to_string(k), testing::BoxesMask(cameras[k], boxes),
-                     cameras[k]});
+    views.push_back(
+        {k == 0 ? "overhead" : "slanted_" + std::to_string(k), testing::BoxesMask(cameras[k], boxes), cameras[k]});
   }
   return views;
 }
@@ -156,7 +156,8 @@ TEST(VisualHull, LBlockIsContainedAndBothModesAgree) {
   EXPECT_LT(ratio, 2.0);
 }
 
-// The exact mode reads the distortion from a map interpolated on a 4 px grid: its pixels are within 0.01 px of Project's.
+// The exact mode reads the distortion from a map interpolated on a 4 px grid: its pixels are within 0.01 px of
+// Project's.
 constexpr double kMapTolerancePx = 0.01;
 
 TEST(VisualHull, PointsOutsideTheImageAreOutsideTheSilhouette) {
@@ -167,9 +168,9 @@ TEST(VisualHull, PointsOutsideTheImageAreOutsideTheSilhouette) {
     CarveOptions options;
     options.mode = mode;
     options.pitch_m = 0.004;
-    BeamModel model = MakeBeamModel(
-        Eigen::AlignedBox3d(Eigen::Vector3d(kCentre.x() - 0.3, -0.3, 0.0), Eigen::Vector3d(kCentre.x() + 0.3, 0.3, 0.1)),
-        options.pitch_m);
+    BeamModel model = MakeBeamModel(Eigen::AlignedBox3d(Eigen::Vector3d(kCentre.x() - 0.3, -0.3, 0.0),
+                                                        Eigen::Vector3d(kCentre.x() + 0.3, 0.3, 0.1)),
+                                    options.pitch_m);
     const CarveViewDiagnostics d = CarveView(model, full, options);
     EXPECT_GT(d.beams_removed + d.beams_shortened, 0u) << CarveModeName(mode);
     const PointCloud cloud = model.EndPoints();
@@ -203,14 +204,14 @@ TEST(VisualHull, EmptySilhouetteRemovesEveryBeam) {
 TEST(VisualHull, RejectsBadOptionsAndViews) {
   CarveOptions bad;
   bad.b_short_m = 0.0;
-  EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { ValidateCarveOptions(bad); },
-                                                                       "carving.b_short_m"));
+  EXPECT_TRUE(
+      testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { ValidateCarveOptions(bad); }, "carving.b_short_m"));
   const std::vector<TsaiCamera> cameras = testing::ThesisViewCameras(kCentre);
   const SilhouetteView small{"overhead", cv::Mat::zeros(10, 10, CV_8UC1), cameras[0]};
   EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { StartingBlock(small); }, "'overhead'"));
   const SilhouetteView empty{"overhead", cv::Mat::zeros(488, 648, CV_8UC1), cameras[0]};
-  EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { StartingBlock(empty); },
-                                                                       "empty silhouette"));
+  EXPECT_TRUE(
+      testing::ThrowsWithOneLineMessage<InvalidArgumentError>([&] { StartingBlock(empty); }, "empty silhouette"));
   EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>(
       [&] { CarveVisualHull(std::span<const SilhouetteView>(), {}); }, "no views"));
   CarveOptions o;

@@ -57,7 +57,8 @@ struct Boundary {
   /// P0, P1, … in order (counter-clockwise on the screen); P0 is not repeated at
   /// the end, but a pixel passed twice (a one-pixel bridge or spike) is listed twice. [px]
   std::vector<cv::Point> pixels;
-  /// V_i: the direction from pixels[i] to pixels[i + 1] (the last one back to P0), Table 7-5; empty for an isolated pixel.
+  /// V_i: the direction from pixels[i] to pixels[i + 1] (the last one back to P0), Table 7-5; empty for an isolated
+  /// pixel.
   std::vector<int> directions;
   /// Whether a boundary pixel lies in the first or last row or column.
   bool touches_border = false;

@@ -93,7 +93,8 @@ struct Silhouette {
   double area_px = 0.0;
   /// Blobs above min_boundary_px and min_area_px. []
   int blobs = 0;
-  /// Diagnostics: the edge strength |G_x| + |G_y| (CV_16UC1), the threshold used, and the thresholded edges (CV_8UC1, 255).
+  /// Diagnostics: the edge strength |G_x| + |G_y| (CV_16UC1), the threshold used, and the thresholded edges (CV_8UC1,
+  /// 255).
   cv::Mat edges;
   double edge_threshold = 0.0;
   cv::Mat thresholded;
