@@ -12,7 +12,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(grasp CONFIG REQUIRED COMPONENTS planner)
 
 # Only the planner's components were loaded (the install test relies on this).
-foreach(other camera hardware render sim workcell)
+foreach(other camera carving hardware render sim workcell)
   if(TARGET grasp::${other})
     message(FATAL_ERROR "find_package(grasp COMPONENTS planner) also loaded grasp::${other}")
   endif()

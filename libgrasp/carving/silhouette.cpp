@@ -1,10 +1,10 @@
 #include "grasp/carving/silhouette.hpp"
 
-#include <algorithm>
-#include <span>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
+#include <span>
 
 #include "grasp/core/error.hpp"
 
@@ -18,8 +18,11 @@ OptionGroup DescribeSilhouetteOptions(SilhouetteOptions& o) {
        NumberField("edge_fraction", o.edge_fraction, 0.0, 1.0, "",
                    "edge threshold as a fraction of the strongest Sobel edge (ours)"),
        NumberField("min_edge", o.min_edge, 0.0, 2040.0, "", "floor of the edge threshold, grey levels (ours)"),
+       IntegerField("close_px", o.close_px, 0, 10,
+                    "iterations of a 3x3 closing of the thresholded edges, bridging dim parts of the rim (ours)"),
        IntegerField("min_boundary_px", o.min_boundary_px, 1, 1'000'000,
                     "blobs with fewer boundary pixels are noise (ours)"),
+       IntegerField("min_area_px", o.min_area_px, 0, 100'000'000, "blobs with a smaller fill are noise (ours)"),
        NumberField("several_blobs_ratio", o.several_blobs_ratio, 0.0, 1.0, "",
                    "second blob / largest blob area that makes a view several_blobs (ours)"),
        IntegerField("shrink_px", o.shrink_px, 0, 10, "pixels removed from the fill's rim (ours)")}};
@@ -33,10 +36,14 @@ void ValidateSilhouetteOptions(const SilhouetteOptions& options) {
 
 const char* SilhouetteStatusName(SilhouetteStatus status) {
   switch (status) {
-    case SilhouetteStatus::kOk: return "ok";
-    case SilhouetteStatus::kNoObject: return "no_object";
-    case SilhouetteStatus::kTouchesBorder: return "touches_border";
-    case SilhouetteStatus::kSeveralBlobs: return "several_blobs";
+    case SilhouetteStatus::kOk:
+      return "ok";
+    case SilhouetteStatus::kNoObject:
+      return "no_object";
+    case SilhouetteStatus::kTouchesBorder:
+      return "touches_border";
+    case SilhouetteStatus::kSeveralBlobs:
+      return "several_blobs";
   }
   return "?";
 }
@@ -47,10 +54,14 @@ Silhouette ComputeSilhouetteFromGrey(const cv::Mat& grey, const SilhouetteOption
     throw InvalidArgumentError("silhouette: the grey image must be a non-empty CV_8UC1 image");
   }
   Silhouette s;
+  // Scratch images reused by the thread's next call: fresh large buffers cost a page fault per 4 kB.
+  thread_local cv::Mat blurred, gx, gy;
   cv::Mat source = grey;
-  if (options.blur_sigma_px > 0.0) cv::GaussianBlur(grey, source, cv::Size(0, 0), options.blur_sigma_px);
+  if (options.blur_sigma_px > 0.0) {
+    cv::GaussianBlur(grey, blurred, cv::Size(0, 0), options.blur_sigma_px);
+    source = blurred;
+  }
   // Step 2: Sobel, |G_x| + |G_y| (at most 8 · 255 = 2040).
-  cv::Mat gx, gy;
   cv::Sobel(source, gx, CV_16S, 1, 0, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
   cv::Sobel(source, gy, CV_16S, 0, 1, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
   s.edges.create(grey.size(), CV_16UC1);
@@ -72,21 +83,29 @@ Silhouette ComputeSilhouetteFromGrey(const cv::Mat& grey, const SilhouetteOption
     std::uint8_t* t = s.thresholded.ptr<std::uint8_t>(y);
     for (int x = 0; x < grey.cols; ++x) t[x] = e[x] >= s.edge_threshold ? 255 : 0;
   }
+  if (options.close_px > 0) {
+    cv::morphologyEx(s.thresholded, s.thresholded, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)), cv::Point(-1, -1), options.close_px);
+  }
   // Step 4.
   std::vector<Boundary> boundaries = TraceOuterBoundaries(s.thresholded, options.min_boundary_px);
-  s.blobs = static_cast<int>(boundaries.size());
-  if (boundaries.empty()) {
-    s.status = SilhouetteStatus::kNoObject;
-    s.reason = fmt::format("no edge blob with {} boundary pixels at edge threshold {:.0f} (strongest edge {})",
-                           options.min_boundary_px, s.edge_threshold, strongest);
-    return s;
-  }
-  // Step 5: areas of the fills, largest first.
+  // Step 5: areas of the fills, noise dropped, largest first.
   std::vector<std::pair<double, std::size_t>> areas;
   std::vector<cv::Mat> fills;
+  fills.resize(boundaries.size());
   for (std::size_t i = 0; i < boundaries.size(); ++i) {
-    fills.push_back(FillBoundary(boundaries[i], grey.size()));
-    areas.emplace_back(cv::countNonZero(fills.back()), i);
+    if (boundaries[i].box.area() < options.min_area_px) continue;  // the fill lies in the box
+    fills[i] = FillBoundary(boundaries[i], grey.size());
+    const double area = cv::countNonZero(fills[i]);
+    if (area >= options.min_area_px) areas.emplace_back(area, i);
+  }
+  s.blobs = static_cast<int>(areas.size());
+  if (areas.empty()) {
+    s.status = SilhouetteStatus::kNoObject;
+    s.reason =
+        fmt::format("no edge blob with {} boundary pixels and {} px at edge threshold {:.0f} (strongest edge {})",
+                    options.min_boundary_px, options.min_area_px, s.edge_threshold, strongest);
+    return s;
   }
   std::sort(areas.begin(), areas.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   const std::size_t best = areas[0].second;
@@ -101,8 +120,9 @@ Silhouette ComputeSilhouetteFromGrey(const cv::Mat& grey, const SilhouetteOption
   const double second = areas.size() > 1 ? areas[1].first : 0.0;
   if (second >= options.several_blobs_ratio * areas[0].first) {
     s.status = SilhouetteStatus::kSeveralBlobs;
-    s.reason = fmt::format("{} blobs: the second largest fills {:.0f} px, {:.2f} of the largest ({:.0f} px; limit {:.2f})",
-                           s.blobs, second, second / areas[0].first, areas[0].first, options.several_blobs_ratio);
+    s.reason =
+        fmt::format("{} blobs: the second largest fills {:.0f} px, {:.2f} of the largest ({:.0f} px; limit {:.2f})",
+                    s.blobs, second, second / areas[0].first, areas[0].first, options.several_blobs_ratio);
   } else if (s.boundary.touches_border) {
     s.status = SilhouetteStatus::kTouchesBorder;
     s.reason = fmt::format("the object's boundary (box {} × {} px at ({}, {})) reaches the image border",
@@ -118,9 +138,10 @@ Silhouette ComputeSilhouette(const Image& image, const SilhouetteOptions& option
   if (image.IsEmpty() || image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3) ||
       image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
                                static_cast<std::size_t>(image.channels)) {
-    throw InvalidArgumentError(fmt::format("silhouette: image {} × {} × {} with {} samples: expected 1 or 3 channels "
-                                           "and width · height · channels samples",
-                                           image.width, image.height, image.channels, image.data.size()));
+    throw InvalidArgumentError(
+        fmt::format("silhouette: image {} × {} × {} with {} samples: expected 1 or 3 channels "
+                    "and width · height · channels samples",
+                    image.width, image.height, image.channels, image.data.size()));
   }
   const cv::Mat view(image.height, image.width, CV_8UC(image.channels), const_cast<std::uint8_t*>(image.data.data()));
   if (image.channels == 1) return ComputeSilhouetteFromGrey(view, options);

@@ -7,3 +7,11 @@ grasp_add_test(NAME test_carving
     silhouette_test.cpp
     visual_hull_test.cpp
   LIBS grasp::carving grasp::camera grasp::core fmt::fmt opencv_imgproc opencv_imgcodecs)
+# Carving on rendered images: needs the simulator, so a separate executable (test_carving stays simulator-free).
+if(GRASP_BUILD_SIM)
+  grasp_add_test(NAME test_carving_sim
+    SRCS
+      carving_sim_test.cpp
+    LIBS grasp::carving grasp::sim grasp::render grasp::camera grasp::hardware grasp::core fmt::fmt opencv_core
+         opencv_imgcodecs opencv_imgproc)
+endif()
