@@ -22,6 +22,8 @@ OptionGroup DescribeLaserRefinementOptions(LaserRefinementOptions& o) {
                    "the peak's run: pixels with excess >= this fraction of the peak (ours)"),
        IntegerField("stripe_max_run_px", o.stripe.max_run_px, 1, 10000,
                     "px: a taller run is not the stripe (ours)"),
+       IntegerField("stripe_min_run_px", o.stripe.min_run_px, 1, 10000,
+                    "px: a shorter run is an edge fragment, not used (ours)"),
        NumberField("selection_table_z_m", o.selection.table_z_m, -1.0, 1.0, "m", "height of the table top"),
        NumberField("selection_min_height_m", o.selection.min_height_m, 0.0, 0.1, "m",
                    "points at most this far above the table are the table's (5.3.2 step 3; ours)"),
@@ -29,6 +31,8 @@ OptionGroup DescribeLaserRefinementOptions(LaserRefinementOptions& o) {
                    "growth of the silhouette model for the object test (ours)"),
        NumberField("selection_max_gap_m", o.selection.max_gap_m, 0.0, 1.0, "m",
                    "widest break of the stripe filled by interpolation (5.3.3; ours)"),
+       FlagField("selection_fill_object_edges", o.selection.fill_object_edges,
+                 "also bridge the break between the object's edge and the table (its laser shadow; ours)"),
        ChoiceField("cutter_form", o.cutter.form, {"projections", "height_map"},
                    "cookie cutter: the thesis's two projections (5.3.4) or the height map (ours, default)"),
        NumberField("cutter_b_short_m", o.cutter.b_short_m, 1e-6, 0.01, "m",
@@ -46,6 +50,10 @@ void ValidateLaserRefinementOptions(const LaserRefinementOptions& options) {
   LaserRefinementOptions copy = options;
   const OptionGroup group = DescribeLaserRefinementOptions(copy);
   ValidateOptions(std::span<const OptionGroup>(&group, 1));
+  if (options.stripe.min_run_px > options.stripe.max_run_px) {
+    throw InvalidArgumentError(fmt::format("laser.stripe_min_run_px = {}: expected at most laser.stripe_max_run_px = {}",
+                                           options.stripe.min_run_px, options.stripe.max_run_px));
+  }
 }
 
 double LaserFrameSpacing(double speed_mps, double frame_rate_hz) {

@@ -13,8 +13,9 @@ namespace grasp {
 
 namespace {
 
-/// An excess this high is treated as a clipped (flat-topped) profile.
-constexpr int kSaturatedExcess = 250;
+/// A peak excess this high is taken as a clipped (flat-topped) profile: R saturates at 255 and G, B carry the
+/// background and its noise (a few grey levels), so a saturated stripe's excess is 240 … 255. [grey levels]
+constexpr int kClippedExcess = 235;
 
 void CheckRgbImage(const Image& image, const char* what) {
   if (image.channels != 3 || image.width <= 0 || image.height <= 0 ||
@@ -84,10 +85,11 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
     while (top > 0 && at(top - 1) >= level) --top;
     while (bottom + 1 < rows && at(bottom + 1) >= level) ++bottom;
     const int run = static_cast<int>(bottom - top + 1);
-    if (run > options.max_run_px) continue;
+    if (run > options.max_run_px || run < options.min_run_px) continue;
     double row_px = static_cast<double>(centre);
-    const bool plateau = peak >= kSaturatedExcess || (centre > 0 && at(centre - 1) >= peak) ||
-                         (centre + 1 < rows && at(centre + 1) >= peak);
+    const double near_peak = 0.98 * peak;
+    const bool plateau = peak >= kClippedExcess || (centre > 0 && at(centre - 1) >= near_peak) ||
+                         (centre + 1 < rows && at(centre + 1) >= near_peak);
     if (!plateau && centre > 0 && centre + 1 < rows && at(centre - 1) > 0.0 && at(centre + 1) > 0.0) {
       // A Gaussian through the peak and its two neighbours (exact for a Gaussian profile).
       const double a = std::log(at(centre - 1));
@@ -158,23 +160,33 @@ void SelectObjectPoints(std::vector<LaserPoint>& frame_points, const BeamModel* 
     const bool inside = silhouette == nullptr || InsideBeamModel(*silhouette, point.p_W, options.footprint_margin_m);
     point.kind = above && inside ? LaserPointKind::kObject : LaserPointKind::kTable;
   }
-  // §5.3.3: between two object points of the frame, every column without an object point gets an upper bound.
+  // §5.3.3: between two object points of the frame, every column without an object point gets an upper bound. With
+  // fill_object_edges, also between an object point and the nearest table point beyond a break next to it: the
+  // break is the object's laser shadow (or its occlusion of the stripe), and the line from the object's edge to the
+  // first lit table point is the shadow's ray, above which the surface would have been lit.
   std::vector<LaserPoint> filled;
-  const LaserPoint* previous = nullptr;
-  for (const LaserPoint& point : frame_points) {
-    if (point.kind != LaserPointKind::kObject) continue;
-    if (previous != nullptr) {
-      const double columns = point.column_px - previous->column_px;
-      const double span = std::abs(point.p_W.y() - previous->p_W.y());
-      if (columns > 1.5 && span <= options.max_gap_m) {
-        for (double column = std::floor(previous->column_px) + 1.0; column < point.column_px - 0.5; column += 1.0) {
-          const double t = (column - previous->column_px) / columns;
-          filled.push_back(LaserPoint{(1.0 - t) * previous->p_W + t * point.p_W, LaserPointKind::kUpperBound,
-                                      point.frame, column});
-        }
-      }
+  const auto fill = [&](const LaserPoint& a, const LaserPoint& b) {
+    const double columns = b.column_px - a.column_px;
+    if (!(columns > 1.5) || std::abs(b.p_W.y() - a.p_W.y()) > options.max_gap_m) return;
+    for (double column = std::floor(a.column_px) + 1.0; column < b.column_px - 0.5; column += 1.0) {
+      const double t = (column - a.column_px) / columns;
+      filled.push_back(LaserPoint{(1.0 - t) * a.p_W + t * b.p_W, LaserPointKind::kUpperBound, b.frame, column});
     }
-    previous = &point;
+  };
+  std::size_t first = frame_points.size();
+  std::size_t last = 0;
+  const LaserPoint* previous_object = nullptr;
+  for (std::size_t i = 0; i < frame_points.size(); ++i) {
+    const LaserPoint& point = frame_points[i];
+    if (point.kind != LaserPointKind::kObject) continue;
+    if (previous_object != nullptr) fill(*previous_object, point);
+    previous_object = &point;
+    first = std::min(first, i);
+    last = i;
+  }
+  if (options.fill_object_edges && first < frame_points.size()) {
+    if (first > 0) fill(frame_points[first - 1], frame_points[first]);  // the table point before the object
+    if (last + 1 < frame_points.size()) fill(frame_points[last], frame_points[last + 1]);
   }
   frame_points.insert(frame_points.end(), filled.begin(), filled.end());
   std::stable_sort(frame_points.begin(), frame_points.end(),

@@ -210,6 +210,31 @@ TEST(SelectObjectPoints, FillsABreakOfTheStripeWithUpperBounds) {
   for (const LaserPoint& point : wide) EXPECT_NE(point.kind, LaserPointKind::kUpperBound);
 }
 
+TEST(SelectObjectPoints, BridgesTheObjectsShadowToTheTableOnTheShadowRay) {
+  // A 20 mm top over |y| ≤ 10 mm; the stripe is missing (the laser shadow) for 10 < y < 13 mm, then the table.
+  std::vector<LaserPoint> points = FramePoints(0.0, -0.005, 0.0005, 41, [](double y) {
+    if (y <= 0.01) return 0.02;
+    return y < 0.013 ? std::nan("") : 0.0;
+  });
+  SelectObjectPoints(points, nullptr);
+  int bridged = 0;
+  for (const LaserPoint& point : points) {
+    if (point.kind != LaserPointKind::kUpperBound) continue;
+    ++bridged;
+    EXPECT_GT(point.p_W.y(), 0.01);
+    EXPECT_NEAR(point.p_W.z(), 0.02 * (0.013 - point.p_W.y()) / 0.003, 1e-9);  // on the line edge → first table point
+  }
+  EXPECT_EQ(bridged, 5);
+  ObjectSelectionOptions thesis;
+  thesis.fill_object_edges = false;
+  std::vector<LaserPoint> again = FramePoints(0.0, -0.005, 0.0005, 41, [](double y) {
+    if (y <= 0.01) return 0.02;
+    return y < 0.013 ? std::nan("") : 0.0;
+  });
+  SelectObjectPoints(again, nullptr, thesis);
+  for (const LaserPoint& point : again) EXPECT_NE(point.kind, LaserPointKind::kUpperBound);
+}
+
 /// A box model 40 × 30 mm, 40 mm tall, whose true object is the box up to 20 mm with a "hat" above it; laser points
 /// on the true top (z = top(x, y)) every `step` in x and y over the footprint.
 struct HatCase {
@@ -298,13 +323,14 @@ TEST(CutWithLaser, DoesNotCutWhereTheLaserHasNoData) {
   ASSERT_TRUE(high.exists);
   EXPECT_NEAR(high.hi, 0.02, 1e-12);  // the unscanned end is untouched
   EXPECT_GT(high.lo, -0.0015);        // the scanned end is cut back to about the scan's end (x = 0, filled + 1 cell)
-  // Table points do not cut unless asked to.
+  // Table points cut by default, and not in the thesis's exact procedure.
   HatCase table(top);
   for (LaserPoint& p : table.points) p.kind = LaserPointKind::kTable;
-  EXPECT_EQ(CutWithLaser(table.model, table.points).beams_removed, 0U);
-  CookieCutterOptions with_table;
-  with_table.cut_with_table_points = true;
-  EXPECT_GT(CutWithLaser(table.model, table.points, with_table).beams_removed, 0U);
+  HatCase table_copy = table;
+  CookieCutterOptions without_table;
+  without_table.cut_with_table_points = false;
+  EXPECT_EQ(CutWithLaser(table.model, table.points, without_table).beams_removed, 0U);
+  EXPECT_GT(CutWithLaser(table_copy.model, table_copy.points).beams_removed, 0U);
 }
 
 TEST(MeasureLaserScan, CountsEveryFramesPointsByKind) {

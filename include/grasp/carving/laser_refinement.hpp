@@ -30,7 +30,11 @@
 //           Figure 5-10) gets a point interpolated linearly between the two,
 //           flagged as an UPPER BOUND (the thesis: the unseen surface is lower
 //           than the known points on either side), if the gap is at most
-//           max_gap_m wide.
+//           max_gap_m wide. Ours (fill_object_edges): a break between the
+//           object's last point and the table's first is the object's laser
+//           shadow (the emitter is above the stripe's centre) or its
+//           occlusion of the stripe; the line joining the two points is the
+//           shadow's ray, so points on it are upper bounds too.
 //   step 6  the points, flagged, are the structured-light model.
 //
 // §5.3.4 CutWithLaser, two forms (CookieCutterForm):
@@ -48,6 +52,9 @@
 //     the thesis form leaves every excess above a lower part of the top (a
 //     tilted or stepped top, docs/carving-laser.md gives the numbers); the
 //     height map cuts each beam against the surface above it.
+//   By default the table's points cut too (CookieCutterOptions::
+//   cut_with_table_points): they are measurements of the surface, only not the
+//   object's; the thesis's exact procedure drops them.
 //   Both never cut where the laser has no data: a beam end over an empty cell
 //   (an envelope bin without points), i.e. outside the scanned x range or
 //   beyond the stripe's ends, stops the shortening of that end.
@@ -79,6 +86,9 @@ struct StripeOptions {
   double run_fraction = 0.5;
   /// A run taller than this is not a stripe (a red surface, a reflection): the column has no point. [px]
   int max_run_px = 30;
+  /// A shorter run is not used: a stripe a pixel wide is a fragment at an edge of the object, where the pixel mixes
+  /// the stripe on two surfaces (the stripe is ≈ 4 px wide in the thesis's geometry). [px]
+  int min_run_px = 2;
 };
 
 struct ObjectSelectionOptions {
@@ -91,6 +101,10 @@ struct ObjectSelectionOptions {
   double footprint_margin_m = 0.001;
   /// Widest gap in a frame filled by interpolation (§5.3.3); wider gaps stay empty. [m]
   double max_gap_m = 0.06;
+  /// Also fill a break between the object's last point and the table's first (the object's laser shadow or its
+  /// occlusion of the stripe at its edge) with upper bounds on the line joining them: the shadow's ray (ours; the
+  /// thesis fills between object points only). []
+  bool fill_object_edges = true;
 };
 
 enum class CookieCutterForm {
@@ -104,8 +118,10 @@ struct CookieCutterOptions {
   double b_short_m = 0.00025;
   /// A beam end may be this far above the laser surface without being cut (0: the thesis's "above"). [m]
   double tolerance_m = 0.0;
-  /// Also cut against the points flagged table (the laser saw the table there); the thesis removes them. []
-  bool cut_with_table_points = false;
+  /// Also cut against the points flagged table: the laser and the camera saw the table (or a bump) there, so nothing
+  /// stands above it — this trims the silhouette model's skirt around the object's base and its hat's rim, which no
+  /// object point lies under. The thesis removes them (false: its exact procedure). []
+  bool cut_with_table_points = true;
 };
 
 struct LaserRefinementOptions {
@@ -214,7 +230,7 @@ struct CookieCutterDiagnostics {
 };
 
 /// §5.3.4: shortens `model`'s beams against the laser points (object and upper-bound points; table points too with
-/// options.cut_with_table_points). Throws InvalidArgumentError for bad options.
+/// options.cut_with_table_points, the default). Throws InvalidArgumentError for bad options.
 CookieCutterDiagnostics CutWithLaser(BeamModel& model, std::span<const LaserPoint> points,
                                      const CookieCutterOptions& options = {});
 
