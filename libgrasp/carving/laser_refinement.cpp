@@ -22,6 +22,8 @@ OptionGroup DescribeLaserRefinementOptions(LaserRefinementOptions& o) {
                    "the peak's run: pixels with excess >= this fraction of the peak (ours)"),
        IntegerField("stripe_max_run_px", o.stripe.max_run_px, 1, 10000,
                     "px: a taller run is not the stripe (ours)"),
+       IntegerField("stripe_search_row_step", o.stripe.search_row_step, 1, 8,
+                    "px: rows between samples of the search for each column's peak (ours)"),
        IntegerField("stripe_min_run_px", o.stripe.min_run_px, 1, 10000,
                     "px: a shorter run is an edge fragment, not used (ours)"),
        NumberField("selection_table_z_m", o.selection.table_z_m, -1.0, 1.0, "m", "height of the table top"),

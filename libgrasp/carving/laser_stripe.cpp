@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include <fmt/format.h>
+#include <opencv2/core/hal/intrin.hpp>
 
 #include "grasp/carving/laser_refinement.hpp"
 #include "grasp/core/error.hpp"
@@ -18,6 +19,9 @@ namespace {
 constexpr int kClippedExcess = 235;
 
 void CheckRgbImage(const Image& image, const char* what) {
+  if (image.height > 65535) {
+    throw InvalidArgumentError(fmt::format("{}: an image {} rows tall; at most 65535", what, image.height));
+  }
   if (image.channels != 3 || image.width <= 0 || image.height <= 0 ||
       image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3U) {
     throw InvalidArgumentError(fmt::format("{}: a {} × {} image with {} channels and {} samples; expected R, G, B "
@@ -48,24 +52,48 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
 
   const auto width = static_cast<std::size_t>(image.width);
   const auto height = static_cast<std::size_t>(image.height);
-  // One row-major pass: the red excess e = R − max(G, B) (0 where negative) of every pixel, and each column's
-  // strongest excess and its first row. The column work afterwards touches a few rows per column only.
-  std::vector<std::uint8_t> excess(width * height);
-  std::vector<std::uint8_t> best(width, 0);
-  std::vector<std::int32_t> best_row(width, -1);
   const std::uint8_t* data = image.data.data();
-  for (std::size_t y = 0; y < height; ++y) {
+  const auto excess_at = [&](std::size_t x, std::size_t y) {
+    const std::uint8_t* p = data + 3 * (width * y + x);
+    const int gb = std::max(p[1], p[2]);
+    return p[0] > gb ? p[0] - gb : 0;
+  };
+  // The search: one row-major pass over every search_row_step-th row for each column's strongest red excess
+  // e = R − max(G, B) (0 where negative) and its first row, 16 columns at a time; then each column's maximum is
+  // refined over the rows around it. The pass is what costs (the whole image is read); the stripe is several
+  // rows tall, so a step of 2 still samples its upper half.
+  const auto step = static_cast<std::size_t>(options.search_row_step);
+  std::vector<std::uint8_t> best(width, 0);
+  std::vector<std::uint16_t> best_row(width, 0);
+  for (std::size_t y = 0; y < height; y += step) {
     const std::uint8_t* p = data + 3 * width * y;
-    std::uint8_t* e = excess.data() + width * y;
-    for (std::size_t x = 0; x < width; ++x) {
-      const int r = p[3 * x];
-      const int gb = std::max(p[3 * x + 1], p[3 * x + 2]);
-      e[x] = static_cast<std::uint8_t>(r > gb ? r - gb : 0);
+    std::size_t x = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 row_vector = cv::v_setall_u16(static_cast<std::uint16_t>(y));
+    const cv::v_uint16x8 zero = cv::v_setzero_u16();
+    for (; x + 16 <= width; x += 16) {
+      cv::v_uint8x16 r;
+      cv::v_uint8x16 g;
+      cv::v_uint8x16 b;
+      cv::v_load_deinterleave(p + 3 * x, r, g, b);
+      const cv::v_uint8x16 e = r - cv::v_max(g, b);  // saturating: 0 where G or B is larger
+      const cv::v_uint8x16 old = cv::v_load(best.data() + x);
+      const cv::v_uint8x16 greater = e > old;
+      cv::v_store(best.data() + x, cv::v_max(e, old));
+      cv::v_uint16x8 greater_lo;
+      cv::v_uint16x8 greater_hi;
+      cv::v_expand(greater, greater_lo, greater_hi);  // 0xFF → 0x00FF
+      const cv::v_uint16x8 rows_lo = cv::v_load(best_row.data() + x);
+      const cv::v_uint16x8 rows_hi = cv::v_load(best_row.data() + x + 8);
+      cv::v_store(best_row.data() + x, cv::v_select(greater_lo != zero, row_vector, rows_lo));
+      cv::v_store(best_row.data() + x + 8, cv::v_select(greater_hi != zero, row_vector, rows_hi));
     }
-    for (std::size_t x = 0; x < width; ++x) {
-      if (e[x] > best[x]) {
-        best[x] = e[x];
-        best_row[x] = static_cast<std::int32_t>(y);
+#endif
+    for (; x < width; ++x) {
+      const int e = excess_at(x, y);
+      if (e > best[x]) {
+        best[x] = static_cast<std::uint8_t>(e);
+        best_row[x] = static_cast<std::uint16_t>(y);
       }
     }
   }
@@ -73,13 +101,24 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
   std::vector<StripePeak> peaks;
   peaks.reserve(width);
   for (std::size_t x = 0; x < width; ++x) {
-    const int peak = best[x];
-    if (peak < options.min_peak_excess || best_row[x] < 0) continue;
+    if (best[x] == 0) continue;
+    // The true maximum within a search step of the sampled one.
+    std::int64_t centre = best_row[x];
+    int peak = best[x];
+    const auto refine_lo = static_cast<std::size_t>(std::max<std::int64_t>(0, centre - static_cast<std::int64_t>(step) + 1));
+    const std::size_t refine_hi = std::min(height - 1, static_cast<std::size_t>(centre) + step - 1);
+    for (std::size_t y = refine_lo; y <= refine_hi; ++y) {
+      const int e = excess_at(x, y);
+      if (e > peak) {
+        peak = e;
+        centre = static_cast<std::int64_t>(y);
+      }
+    }
+    if (peak < options.min_peak_excess) continue;
     // The run: contiguous rows around the strongest pixel with excess ≥ fraction · peak.
     const double level = options.run_fraction * peak;
-    auto at = [&](std::int64_t row) { return static_cast<double>(excess[width * static_cast<std::size_t>(row) + x]); };
+    auto at = [&](std::int64_t row) { return static_cast<double>(excess_at(x, static_cast<std::size_t>(row))); };
     const auto rows = static_cast<std::int64_t>(height);
-    const std::int64_t centre = best_row[x];
     std::int64_t top = centre;
     std::int64_t bottom = centre;
     while (top > 0 && at(top - 1) >= level) --top;
@@ -198,6 +237,11 @@ LaserMeasurement MeasureLaserScan(const LaserScan& scan, const BeamModel* silhou
   ValidateLaserRefinementOptions(options);
   LaserMeasurement out;
   out.stripe_points_per_frame.reserve(scan.frames.size());
+  // At most one measured point per column and frame, plus the upper bounds of the breaks: reserve once (growing a
+  // vector of ~10⁵ points costs more than the triangulation).
+  if (!scan.frames.empty()) {
+    out.points.reserve(scan.frames.size() * static_cast<std::size_t>(std::max(0, scan.frames.front().image.width)) * 5 / 4);
+  }
   for (std::size_t k = 0; k < scan.frames.size(); ++k) {
     const LaserFrame& frame = scan.frames[k];
     const std::vector<StripePeak> peaks = ExtractStripe(frame.image, options.stripe);

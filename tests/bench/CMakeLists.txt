@@ -3,6 +3,7 @@ grasp_add_benchmark(NAME bench_hull SRCS bench_hull.cpp LIBS grasp::hull grasp::
 grasp_add_benchmark(NAME bench_planner SRCS bench_planner.cpp LIBS grasp::planner grasp::hull grasp::core)
 if(GRASP_BUILD_CAMERA)
   grasp_add_benchmark(NAME bench_camera SRCS bench_camera.cpp LIBS grasp::camera grasp::core)
+  grasp_add_benchmark(NAME bench_laser SRCS bench_laser.cpp LIBS grasp::carving grasp::camera grasp::core)
 endif()
 if(GRASP_BUILD_SIM)
   grasp_add_benchmark(NAME bench_sim SRCS bench_sim.cpp LIBS grasp::workcell grasp::sim grasp::core)

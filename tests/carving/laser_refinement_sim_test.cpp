@@ -272,7 +272,9 @@ TEST(LaserSim, TheNutsStripeBreaksAtTheBoreAndIsFilledWithUpperBounds) {
     const Eigen::Vector3d r = point.p_W - centre_W;
     in_bore += (r - r.dot(axis_W) * axis_W).norm() < 0.015 ? 1 : 0;
     const std::optional<double> top = MeshTopAt(f.mesh_W, point.p_W.x(), point.p_W.y());
-    if (top) EXPECT_LE(*top, point.p_W.z() + 0.0003) << "not an upper bound: " << point.p_W.transpose();
+    if (top) {
+      EXPECT_LE(*top, point.p_W.z() + 0.0003) << "not an upper bound: " << point.p_W.transpose();
+    }
   }
   EXPECT_GT(in_bore, 30U);
   if (const char* dir = std::getenv("GRASP_LASER_FIGURE_DIR")) WriteFigure(f, std::string(dir) + "/laser_nut_stripe.png");
@@ -391,7 +393,9 @@ TEST(LaserSim, AFullScanOfTheNutCutsTheHatAndKeepsTheTrueSurfaceInside) {
     for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
       if (cloud.points(2, i) <= limit) continue;
       const Eigen::Vector3d p = cloud.points.col(i);
-      if (m == &model) EXPECT_FALSE(near_data(p)) << "the hat left over laser data at " << p.transpose();
+      if (m == &model) {
+        EXPECT_FALSE(near_data(p)) << "the hat left over laser data at " << p.transpose();
+      }
       ++high_without_data;
     }
     std::printf("%s: %zu of %zu end points above the top, all where the laser has no data\n",

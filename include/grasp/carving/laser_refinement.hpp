@@ -89,6 +89,9 @@ struct StripeOptions {
   /// A shorter run is not used: a stripe a pixel wide is a fragment at an edge of the object, where the pixel mixes
   /// the stripe on two surfaces (the stripe is ≈ 4 px wide in the thesis's geometry). [px]
   int min_run_px = 2;
+  /// The search for each column's maximum reads every this-many-th row, then refines around it: 2 halves the reads
+  /// and still samples a stripe two or more rows tall (1: every row). [px]
+  int search_row_step = 2;
 };
 
 struct ObjectSelectionOptions {

@@ -1,0 +1,128 @@
+// grasp::carving laser benchmarks (docs/performance.md): a whole laser scan of
+// thesis §5.3.2 — 100 frames of 648 × 488 R, G, B (1 mm apart, (5-7)) — through
+// stripe extraction, triangulation and the table/convex-assumption selection
+// (MeasureLaserScan), and the §5.3.4 cookie cutter on a 1 mm beam model.
+// The frames are synthetic (no simulator): a Gaussian stripe on a dark noisy
+// background, raised where it crosses a 28 mm "object" and broken over a bore.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "grasp/carving/laser_refinement.hpp"
+#include "grasp/core/random.hpp"
+
+namespace grasp {
+namespace {
+
+// The simulated laser view's geometry (sim/views.hpp LaserScanView): camera 0.15 m towards +x_w of the plane,
+// 0.30 m above the table, looking at the stripe's centre 15 mm up, image x along +y_w.
+LaserPlaneCalibration BenchCalibration() {
+  TsaiCamera camera = NominalCamera(SensorConstants{}, 6e-3);
+  camera.kappa1_per_m2 = 2000.0;
+  const Eigen::Vector3d eye(0.15, 0.0, 0.30);
+  const Eigen::Vector3d z = (Eigen::Vector3d(0.0, 0.0, 0.015) - eye).normalized();
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitY();
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear() << x, z.cross(x), z;
+  X_WC.translation() = eye;
+  LaserPlaneCalibration calibration;
+  calibration.X_WP = VerticalPlaneFrame(0.0);
+  calibration.camera_P = camera;
+  calibration.camera_P.SetPoseInWorld(calibration.X_WP.inverse() * X_WC);
+  return calibration;
+}
+
+LaserScan BenchScan(int frames) {
+  LaserScan scan;
+  scan.calibration = BenchCalibration();
+  const TsaiCamera camera = scan.calibration.CameraInWorld();
+  Rng rng(5);
+  for (int k = 0; k < frames; ++k) {
+    LaserFrame frame;
+    frame.displacement_W = Eigen::Vector3d(-0.001 * k, 0.0, 0.0);
+    Image& image = frame.image;
+    image.width = 648;
+    image.height = 488;
+    image.channels = 3;
+    image.data.resize(648U * 488U * 3U);
+    for (std::uint8_t& v : image.data) v = static_cast<std::uint8_t>(rng.NextU64() % 6);  // dark noisy cloth
+    for (int column = 0; column < 648; ++column) {
+      // The stripe's height on the plane: a 28 mm top over |y| < 30 mm, the bore |y| < 15 mm missing, in the
+      // middle 50 frames.
+      const double y = (column - 324) * 0.0004;
+      const bool on_object = k >= 25 && k < 75 && std::abs(y) < 0.03;
+      if (on_object && std::abs(y) < 0.015) continue;
+      const auto row = camera.Project(Eigen::Vector3d(-0.001 * k * 0.0, y, on_object ? 0.028 : 0.0));
+      if (!row) continue;
+      for (int r = std::max(0, static_cast<int>(row->y()) - 5); r < std::min(488, static_cast<int>(row->y()) + 6);
+           ++r) {
+        const double d = (r - row->y()) / 1.2;
+        const double red = 600.0 * std::exp(-0.5 * d * d);
+        std::uint8_t& R = image.data[(static_cast<std::size_t>(r) * 648U + static_cast<std::size_t>(column)) * 3U];
+        R = static_cast<std::uint8_t>(std::min(255.0, R + red));
+      }
+    }
+    scan.frames.push_back(std::move(frame));
+  }
+  return scan;
+}
+
+void BM_MeasureLaserScan100Frames(benchmark::State& state) {
+  const LaserScan scan = BenchScan(100);
+  const BeamModel silhouette = MakeBeamModel(
+      Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.035, 0.0), Eigen::Vector3d(0.0, 0.035, 0.045)), 0.001);
+  std::size_t points = 0;
+  for (auto _ : state) {
+    const LaserMeasurement m = MeasureLaserScan(scan, &silhouette);
+    points = m.points.size();
+    benchmark::DoNotOptimize(points);
+  }
+  state.counters["points"] = static_cast<double>(points);
+  state.counters["frames"] = 100;
+}
+BENCHMARK(BM_MeasureLaserScan100Frames)->Unit(benchmark::kMillisecond);
+
+void BM_ExtractAndTriangulate100Frames(benchmark::State& state) {
+  const LaserScan scan = BenchScan(100);
+  for (auto _ : state) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < scan.frames.size(); ++k) {
+      const std::vector<StripePeak> peaks = ExtractStripe(scan.frames[k].image);
+      if (state.range(0) == 1) {
+        n += TriangulateStripe(peaks, scan.calibration, scan.frames[k].displacement_W, static_cast<int>(k)).size();
+      } else {
+        n += peaks.size();
+      }
+    }
+    benchmark::DoNotOptimize(n);
+  }
+}
+BENCHMARK(BM_ExtractAndTriangulate100Frames)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_ExtractStripeOneFrame(benchmark::State& state) {
+  const LaserScan scan = BenchScan(1);
+  for (auto _ : state) benchmark::DoNotOptimize(ExtractStripe(scan.frames[0].image));
+}
+BENCHMARK(BM_ExtractStripeOneFrame)->Unit(benchmark::kMicrosecond);
+
+void BM_CutWithLaser(benchmark::State& state) {
+  const LaserScan scan = BenchScan(100);
+  const BeamModel start = MakeBeamModel(
+      Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.035, 0.0), Eigen::Vector3d(0.0, 0.035, 0.045)), 0.001);
+  const LaserMeasurement m = MeasureLaserScan(scan, &start);
+  CookieCutterOptions options;
+  options.form = static_cast<CookieCutterForm>(state.range(0));
+  for (auto _ : state) {
+    state.PauseTiming();
+    BeamModel model = start;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(CutWithLaser(model, m.points, options));
+  }
+}
+BENCHMARK(BM_CutWithLaser)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace grasp
