@@ -221,27 +221,31 @@ TEST(LaserSim, TheBlocksStripeLiesOnItsTrueSurface) {
 }
 
 void WriteFigure(const OneFrame& f, const std::string& path) {
-  // Crop around the object's stripe, enlarge ×2, mark the peaks (green: object, blue: table) and the upper bounds
-  // (yellow) at their sub-pixel rows.
+  // Like Figure 5-10 (c, d): above, the rendered frame around the nut (brightened, enlarged ×2); below, the same
+  // crop dimmed with the extracted points of every second column at their sub-pixel rows — green the nut's, blue the table's, magenta the
+  // upper bounds bridging the bore and the shadows.
   const cv::Mat rgb(f.view.image.height, f.view.image.width, CV_8UC3, const_cast<std::uint8_t*>(f.view.image.data.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  const cv::Rect crop(180, 140, 300, 150);
-  cv::Mat big;
-  cv::resize(bgr(crop), big, cv::Size(), 2.0, 2.0, cv::INTER_NEAREST);
-  big = big * 2.5;  // the unlit scene is near black: brighten it so the object shows
+  const cv::Rect crop(190, 150, 280, 125);
+  cv::Mat top;
+  cv::resize(bgr(crop), top, cv::Size(), 2.0, 2.0, cv::INTER_NEAREST);
+  top *= 2.5;  // the unlit scene is near black: brighten it so the nut shows
+  cv::Mat bottom = top * 0.35;
   const TsaiCamera& camera = f.view.cameras[0];
   for (const LaserPoint& point : f.points) {
     const auto px = camera.Project(point.p_W);
     if (!px) continue;
-    const cv::Point2d at(2.0 * (px->x() - crop.x) + 1.0, 2.0 * (px->y() - crop.y) + 1.0);
-    if (static_cast<int>(point.column_px) % 3 != 0) continue;  // every third column, so the stripe shows between
-    const cv::Scalar colour = point.kind == LaserPointKind::kObject ? cv::Scalar(80, 255, 80)
-                              : point.kind == LaserPointKind::kTable ? cv::Scalar(255, 160, 60)
-                                                                    : cv::Scalar(0, 230, 255);
-    cv::circle(big, at, 1, colour, cv::FILLED, cv::LINE_AA);
+    const cv::Point2d at(2.0 * (px->x() - crop.x) + 0.5, 2.0 * (px->y() - crop.y) + 0.5);
+    const cv::Scalar colour = point.kind == LaserPointKind::kObject ? cv::Scalar(0, 255, 0)
+                              : point.kind == LaserPointKind::kTable ? cv::Scalar(255, 170, 0)
+                                                                    : cv::Scalar(255, 0, 255);
+    if (static_cast<int>(point.column_px) % 2 == 0) cv::circle(bottom, at, 2, colour, cv::FILLED, cv::LINE_8);
   }
-  cv::imwrite(path, big, {cv::IMWRITE_PNG_COMPRESSION, 9});
+  cv::Mat figure;
+  cv::vconcat(top, bottom, figure);
+  cv::line(figure, cv::Point(0, top.rows), cv::Point(figure.cols, top.rows), cv::Scalar(90, 90, 90));
+  cv::imwrite(path, figure, {cv::IMWRITE_PNG_COMPRESSION, 9});
 }
 
 TEST(LaserSim, TheNutsStripeBreaksAtTheBoreAndIsFilledWithUpperBounds) {

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <random>
 
 #include "common/expect_error.hpp"
@@ -301,6 +303,9 @@ TEST(CutWithLaser, BothFormsOnADiagonallyTiltedTopTheHeightMapIsTighter) {
   const CookieCutterDiagnostics h = CutWithLaser(height_map.model, height_map.points);
   const CookieCutterDiagnostics p = CutWithLaser(projections.model, projections.points, thesis);
   const double true_volume = 0.04 * 0.03 * 0.02;
+  std::printf("diagonal top: true %.2f cm³, height map %.2f cm³ (excess ≤ %.2f mm), projections %.2f cm³ (≤ %.2f mm)\n",
+              1e6 * true_volume, 1e6 * h.volume_after_m3, 1e3 * MaxExcess(height_map.model, top),
+              1e6 * p.volume_after_m3, 1e3 * MaxExcess(projections.model, top));
   EXPECT_GT(h.beams_shortened, 0U);
   EXPECT_LT(h.volume_after_m3, p.volume_after_m3);
   EXPECT_LT(std::abs(h.volume_after_m3 - true_volume), 0.04 * true_volume);
