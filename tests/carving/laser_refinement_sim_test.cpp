@@ -351,6 +351,16 @@ TEST(LaserSim, AFullScanOfTheNutCutsTheHatAndKeepsTheTrueSurfaceInside) {
   const LaserRefinementDiagnostics d = RefineWithLaser(model, s.scan, options);
   options.cutter.form = CookieCutterForm::kProjections;
   const LaserRefinementDiagnostics t = RefineWithLaser(thesis_model, s.scan, options);
+  // The thesis's exact procedure: projections, the table's points dropped, no bridges to the table.
+  BeamModel exact_model = HatModel(s.mesh_W, pitch, 0.002, 0.015);
+  options.cutter.cut_with_table_points = false;
+  options.selection.fill_object_edges = false;
+  const LaserRefinementDiagnostics exact = RefineWithLaser(exact_model, s.scan, options);
+  // The height map without the bridges to the table.
+  BeamModel no_bridge_model = HatModel(s.mesh_W, pitch, 0.002, 0.015);
+  options.cutter = CookieCutterOptions{};
+  const LaserRefinementDiagnostics no_bridge = RefineWithLaser(no_bridge_model, s.scan, options);
+  options = LaserRefinementOptions{};
 
   // Accuracy on the points the renderer saw on the nut (the ray from the frame's camera to the point hits the nut).
   std::vector<LaserPoint> on_nut;
@@ -410,7 +420,12 @@ TEST(LaserSim, AFullScanOfTheNutCutsTheHatAndKeepsTheTrueSurfaceInside) {
   std::printf("nut: excess volume over the true one: hat %.1f cm³, height map %.1f cm³, projections %.1f cm³\n",
               1e6 * (d.cutter.volume_before_m3 - true_volume), 1e6 * (d.cutter.volume_after_m3 - true_volume),
               1e6 * (t.cutter.volume_after_m3 - true_volume));
+  std::printf("nut: thesis-exact (projections, no table points, no bridges) %.1f cm³ over; height map without the "
+              "bridges %.1f cm³ over\n",
+              1e6 * (exact.cutter.volume_after_m3 - true_volume), 1e6 * (no_bridge.cutter.volume_after_m3 - true_volume));
   EXPECT_LE(d.cutter.volume_after_m3, t.cutter.volume_after_m3);
+  EXPECT_LE(t.cutter.volume_after_m3, exact.cutter.volume_after_m3);
+  EXPECT_LT(d.cutter.volume_after_m3, no_bridge.cutter.volume_after_m3);
   // The true surface stays inside (within b_short + a pitch): every vertex and 5000 random surface points.
   Rng rng(3);
   const PointCloud surface = SampleSurface(s.mesh_W, {.num_points = 5000}, rng);
