@@ -2,12 +2,12 @@
 // options; the stripe and its points are in laser_stripe.cpp.
 #include "grasp/carving/laser_refinement.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "grasp/core/error.hpp"
 
@@ -20,8 +20,7 @@ OptionGroup DescribeLaserRefinementOptions(LaserRefinementOptions& o) {
                     "grey levels: a column's strongest red excess R - max(G, B) must reach this (ours)"),
        NumberField("stripe_run_fraction", o.stripe.run_fraction, 0.0, 0.99, "",
                    "the peak's run: pixels with excess >= this fraction of the peak (ours)"),
-       IntegerField("stripe_max_run_px", o.stripe.max_run_px, 1, 10000,
-                    "px: a taller run is not the stripe (ours)"),
+       IntegerField("stripe_max_run_px", o.stripe.max_run_px, 1, 10000, "px: a taller run is not the stripe (ours)"),
        IntegerField("stripe_search_row_step", o.stripe.search_row_step, 1, 8,
                     "px: rows between samples of the search for each column's peak (ours)"),
        IntegerField("stripe_min_run_px", o.stripe.min_run_px, 1, 10000,
@@ -43,7 +42,8 @@ OptionGroup DescribeLaserRefinementOptions(LaserRefinementOptions& o) {
                    "a beam end this far above the laser surface is not cut (thesis: 0)"),
        FlagField("cutter_cut_with_table_points", o.cutter.cut_with_table_points,
                  "also cut against the table's points (the thesis removes them)"),
-       NumberField("speed_mps", o.speed_mps, 1e-6, 10.0, "m/s", "v_laser: arm speed during the scan (Table 5-1: 30 mm/s)"),
+       NumberField("speed_mps", o.speed_mps, 1e-6, 10.0, "m/s",
+                   "v_laser: arm speed during the scan (Table 5-1: 30 mm/s)"),
        NumberField("frame_rate_hz", o.frame_rate_hz, 1e-3, 10000.0, "1/s",
                    "f_laser_cam: camera frame rate during the scan (Table 5-1: 30 fps)")}};
 }
@@ -53,16 +53,18 @@ void ValidateLaserRefinementOptions(const LaserRefinementOptions& options) {
   const OptionGroup group = DescribeLaserRefinementOptions(copy);
   ValidateOptions(std::span<const OptionGroup>(&group, 1));
   if (options.stripe.min_run_px > options.stripe.max_run_px) {
-    throw InvalidArgumentError(fmt::format("laser.stripe_min_run_px = {}: expected at most laser.stripe_max_run_px = {}",
-                                           options.stripe.min_run_px, options.stripe.max_run_px));
+    throw InvalidArgumentError(
+        fmt::format("laser.stripe_min_run_px = {}: expected at most laser.stripe_max_run_px = {}",
+                    options.stripe.min_run_px, options.stripe.max_run_px));
   }
 }
 
 double LaserFrameSpacing(double speed_mps, double frame_rate_hz) {
   if (!(std::isfinite(speed_mps) && speed_mps > 0.0 && std::isfinite(frame_rate_hz) && frame_rate_hz > 0.0)) {
-    throw InvalidArgumentError(fmt::format("laser scan: v_laser = {} m/s and f_laser_cam = {} 1/s must be finite "
-                                           "and > 0 (5-7)",
-                                           speed_mps, frame_rate_hz));
+    throw InvalidArgumentError(
+        fmt::format("laser scan: v_laser = {} m/s and f_laser_cam = {} 1/s must be finite "
+                    "and > 0 (5-7)",
+                    speed_mps, frame_rate_hz));
   }
   return speed_mps / frame_rate_hz;
 }
@@ -87,8 +89,8 @@ struct TopGrid {
   double cell = 0.001;
   int nx = 1;
   int ny = 1;
-  bool use_x = true;  ///< false: one cell over all x (the Y_w–Z_w envelope)
-  bool use_y = true;  ///< false: one cell over all y (the X_w–Z_w envelope)
+  bool use_x = true;        ///< false: one cell over all x (the Y_w–Z_w envelope)
+  bool use_y = true;        ///< false: one cell over all y (the X_w–Z_w envelope)
   std::vector<double> top;  ///< nx × ny, index ix + nx · iy; kNoData where empty
 
   /// The cell of (x, y), or −1 outside the grid.
@@ -113,7 +115,8 @@ struct TopGrid {
     const std::vector<double> original = top;
     for (int iy = 0; iy < ny; ++iy) {
       for (int ix = 0; ix < nx; ++ix) {
-        const std::size_t index = static_cast<std::size_t>(ix) + static_cast<std::size_t>(nx) * static_cast<std::size_t>(iy);
+        const std::size_t index =
+            static_cast<std::size_t>(ix) + static_cast<std::size_t>(nx) * static_cast<std::size_t>(iy);
         if (original[index] != kNoData) {
           ++known;
           continue;
@@ -124,8 +127,9 @@ struct TopGrid {
             const int jx = ix + dx;
             const int jy = iy + dy;
             if (jx < 0 || jy < 0 || jx >= nx || jy >= ny) continue;
-            best = std::max(best, original[static_cast<std::size_t>(jx) +
-                                           static_cast<std::size_t>(nx) * static_cast<std::size_t>(jy)]);
+            best = std::max(
+                best,
+                original[static_cast<std::size_t>(jx) + static_cast<std::size_t>(nx) * static_cast<std::size_t>(jy)]);
           }
         }
         top[index] = best;
@@ -159,9 +163,7 @@ void CutEnds(BeamStack& stack, const TopGrid& top, const CookieCutterOptions& op
     Beam& beam = stack.beams[i];
     if (!beam.exists) continue;
     const Eigen::Vector2d uz = stack.CellCentre(i);
-    const auto surface_at = [&](double t) {
-      return stack.axis == 0 ? top.At(t, uz.x()) : top.At(uz.x(), t);
-    };
+    const auto surface_at = [&](double t) { return stack.axis == 0 ? top.At(t, uz.x()) : top.At(uz.x(), t); };
     const double z = uz.y() - options.tolerance_m;
     for (int end = 0; end < 2 && beam.exists; ++end) {
       while (true) {

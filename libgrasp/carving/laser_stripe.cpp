@@ -1,10 +1,10 @@
 // The laser stripe and its points (thesis §5.3.2 steps 3–6, §5.3.3); the
 // cookie cutter and the options are in laser_refinement.cpp.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-
-#include <fmt/format.h>
 #include <opencv2/core/hal/intrin.hpp>
 
 #include "grasp/carving/laser_refinement.hpp"
@@ -24,9 +24,10 @@ void CheckRgbImage(const Image& image, const char* what) {
   }
   if (image.channels != 3 || image.width <= 0 || image.height <= 0 ||
       image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3U) {
-    throw InvalidArgumentError(fmt::format("{}: a {} × {} image with {} channels and {} samples; expected R, G, B "
-                                           "with width × height × 3 samples",
-                                           what, image.width, image.height, image.channels, image.data.size()));
+    throw InvalidArgumentError(
+        fmt::format("{}: a {} × {} image with {} channels and {} samples; expected R, G, B "
+                    "with width × height × 3 samples",
+                    what, image.width, image.height, image.channels, image.data.size()));
   }
 }
 
@@ -105,7 +106,8 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
     // The true maximum within a search step of the sampled one.
     std::int64_t centre = best_row[x];
     int peak = best[x];
-    const auto refine_lo = static_cast<std::size_t>(std::max<std::int64_t>(0, centre - static_cast<std::int64_t>(step) + 1));
+    const auto refine_lo =
+        static_cast<std::size_t>(std::max<std::int64_t>(0, centre - static_cast<std::int64_t>(step) + 1));
     const std::size_t refine_hi = std::min(height - 1, static_cast<std::size_t>(centre) + step - 1);
     for (std::size_t y = refine_lo; y <= refine_hi; ++y) {
       const int e = excess_at(x, y);
@@ -139,8 +141,9 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
     } else {
       // A flat (saturated) top: the midpoint of the two crossings of `level`, each interpolated linearly.
       const double upper = top > 0 ? top - (at(top) - level) / std::max(1e-9, at(top) - at(top - 1)) : top - 0.5;
-      const double lower =
-          bottom + 1 < rows ? bottom + (at(bottom) - level) / std::max(1e-9, at(bottom) - at(bottom + 1)) : bottom + 0.5;
+      const double lower = bottom + 1 < rows
+                               ? bottom + (at(bottom) - level) / std::max(1e-9, at(bottom) - at(bottom + 1))
+                               : bottom + 0.5;
       row_px = 0.5 * (upper + lower);
     }
     peaks.push_back(StripePeak{static_cast<double>(x), row_px, peak, run});
@@ -240,7 +243,8 @@ LaserMeasurement MeasureLaserScan(const LaserScan& scan, const BeamModel* silhou
   // At most one measured point per column and frame, plus the upper bounds of the breaks: reserve once (growing a
   // vector of ~10⁵ points costs more than the triangulation).
   if (!scan.frames.empty()) {
-    out.points.reserve(scan.frames.size() * static_cast<std::size_t>(std::max(0, scan.frames.front().image.width)) * 5 / 4);
+    out.points.reserve(scan.frames.size() * static_cast<std::size_t>(std::max(0, scan.frames.front().image.width)) * 5 /
+                       4);
   }
   for (std::size_t k = 0; k < scan.frames.size(); ++k) {
     const LaserFrame& frame = scan.frames[k];

@@ -72,8 +72,8 @@ LaserScan BenchScan(int frames) {
 
 void BM_MeasureLaserScan100Frames(benchmark::State& state) {
   const LaserScan scan = BenchScan(100);
-  const BeamModel silhouette = MakeBeamModel(
-      Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.035, 0.0), Eigen::Vector3d(0.0, 0.035, 0.045)), 0.001);
+  const BeamModel silhouette =
+      MakeBeamModel(Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.035, 0.0), Eigen::Vector3d(0.0, 0.035, 0.045)), 0.001);
   std::size_t points = 0;
   for (auto _ : state) {
     const LaserMeasurement m = MeasureLaserScan(scan, &silhouette);
@@ -110,8 +110,8 @@ BENCHMARK(BM_ExtractStripeOneFrame)->Unit(benchmark::kMicrosecond);
 
 void BM_CutWithLaser(benchmark::State& state) {
   const LaserScan scan = BenchScan(100);
-  const BeamModel start = MakeBeamModel(
-      Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.035, 0.0), Eigen::Vector3d(0.0, 0.035, 0.045)), 0.001);
+  const BeamModel start =
+      MakeBeamModel(Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.035, 0.0), Eigen::Vector3d(0.0, 0.035, 0.045)), 0.001);
   const LaserMeasurement m = MeasureLaserScan(scan, &start);
   CookieCutterOptions options;
   options.form = static_cast<CookieCutterForm>(state.range(0));

@@ -16,13 +16,12 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <optional>
-#include <utility>
-#include <string>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "grasp/carving/laser_refinement.hpp"
 #include "grasp/core/mesh.hpp"
@@ -203,8 +202,9 @@ TEST(LaserSim, TheBlocksStripeLiesOnItsTrueSurface) {
   const OneFrame f = RenderOneFrame(ThesisObject::kRectangularBlock, 0.005);
   EXPECT_GT(f.peaks.size(), 600U);  // the stripe crosses the whole image: table, block, table
   const Accuracy object = DistanceToSurface(f.mesh_W, f.points, LaserPointKind::kObject);
-  std::printf("block, laser:0.005: %zu peaks, %zu object points, distance to the true surface mean %.3f mm, max %.3f mm\n",
-              f.peaks.size(), object.count, object.mean_mm, object.max_mm);
+  std::printf(
+      "block, laser:0.005: %zu peaks, %zu object points, distance to the true surface mean %.3f mm, max %.3f mm\n",
+      f.peaks.size(), object.count, object.mean_mm, object.max_mm);
   EXPECT_GT(object.count, 100U);
   EXPECT_LT(object.mean_mm, 0.1);
   EXPECT_LT(object.max_mm, 1.0);  // the stripe across the block's edge
@@ -222,9 +222,10 @@ TEST(LaserSim, TheBlocksStripeLiesOnItsTrueSurface) {
 
 void WriteFigure(const OneFrame& f, const std::string& path) {
   // Like Figure 5-10 (c, d): above, the rendered frame around the nut (brightened, enlarged ×2); below, the same
-  // crop dimmed with the extracted points of every second column at their sub-pixel rows — green the nut's, blue the table's, magenta the
-  // upper bounds bridging the bore and the shadows.
-  const cv::Mat rgb(f.view.image.height, f.view.image.width, CV_8UC3, const_cast<std::uint8_t*>(f.view.image.data.data()));
+  // crop dimmed with the extracted points of every second column at their sub-pixel rows — green the nut's, blue the
+  // table's, magenta the upper bounds bridging the bore and the shadows.
+  const cv::Mat rgb(f.view.image.height, f.view.image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(f.view.image.data.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   const cv::Rect crop(190, 150, 280, 125);
@@ -237,9 +238,9 @@ void WriteFigure(const OneFrame& f, const std::string& path) {
     const auto px = camera.Project(point.p_W);
     if (!px) continue;
     const cv::Point2d at(2.0 * (px->x() - crop.x) + 0.5, 2.0 * (px->y() - crop.y) + 0.5);
-    const cv::Scalar colour = point.kind == LaserPointKind::kObject ? cv::Scalar(0, 255, 0)
+    const cv::Scalar colour = point.kind == LaserPointKind::kObject  ? cv::Scalar(0, 255, 0)
                               : point.kind == LaserPointKind::kTable ? cv::Scalar(255, 170, 0)
-                                                                    : cv::Scalar(255, 0, 255);
+                                                                     : cv::Scalar(255, 0, 255);
     if (static_cast<int>(point.column_px) % 2 == 0) cv::circle(bottom, at, 2, colour, cv::FILLED, cv::LINE_8);
   }
   cv::Mat figure;
@@ -256,9 +257,10 @@ TEST(LaserSim, TheNutsStripeBreaksAtTheBoreAndIsFilledWithUpperBounds) {
   }
   const Accuracy object = DistanceToSurface(f.mesh_W, on_nut, LaserPointKind::kObject);
   const Accuracy upper = DistanceToSurface(f.mesh_W, f.points, LaserPointKind::kUpperBound);
-  std::printf("hex nut, laser:0: %zu peaks, %zu object points (mean %.3f mm, max %.3f mm from the true surface), %zu "
-              "upper bounds across the bore\n",
-              f.peaks.size(), object.count, object.mean_mm, object.max_mm, upper.count);
+  std::printf(
+      "hex nut, laser:0: %zu peaks, %zu object points (mean %.3f mm, max %.3f mm from the true surface), %zu "
+      "upper bounds across the bore\n",
+      f.peaks.size(), object.count, object.mean_mm, object.max_mm, upper.count);
   EXPECT_GT(object.count, 50U);
   EXPECT_LT(object.mean_mm, 0.1);
   EXPECT_LT(object.max_mm, 1.0);
@@ -281,7 +283,8 @@ TEST(LaserSim, TheNutsStripeBreaksAtTheBoreAndIsFilledWithUpperBounds) {
     }
   }
   EXPECT_GT(in_bore, 30U);
-  if (const char* dir = std::getenv("GRASP_LASER_FIGURE_DIR")) WriteFigure(f, std::string(dir) + "/laser_nut_stripe.png");
+  if (const char* dir = std::getenv("GRASP_LASER_FIGURE_DIR"))
+    WriteFigure(f, std::string(dir) + "/laser_nut_stripe.png");
 }
 
 /// A scan of frames `spacing` apart along −X_w over the X_w range of the starting model (§5.3.2 step 1: the scan
@@ -378,14 +381,16 @@ TEST(LaserSim, AFullScanOfTheNutCutsTheHatAndKeepsTheTrueSurfaceInside) {
   const Accuracy object = DistanceToSurface(s.mesh_W, on_nut, LaserPointKind::kObject);
   std::printf("nut scan: %zu points on the nut, %zu flagged object off it\n", on_nut.size(), false_object);
   EXPECT_LT(false_object, d.measurement.object_points / 50);  // < 2 %: the skirt at the base
-  std::printf("nut scan: %zu frames, %zu object / %zu table / %zu upper-bound points; object points from the true "
-              "surface: mean %.3f mm, max %.3f mm\n",
-              s.scan.frames.size(), d.measurement.object_points, d.measurement.table_points,
-              d.measurement.upper_bound_points, object.mean_mm, object.max_mm);
-  std::printf("nut volume: true %.2f cm³, hat model %.2f cm³, height map %.2f cm³ (%zu removed, %zu shortened), "
-              "projections %.2f cm³\n",
-              1e6 * true_volume, 1e6 * d.cutter.volume_before_m3, 1e6 * d.cutter.volume_after_m3, d.cutter.beams_removed,
-              d.cutter.beams_shortened, 1e6 * t.cutter.volume_after_m3);
+  std::printf(
+      "nut scan: %zu frames, %zu object / %zu table / %zu upper-bound points; object points from the true "
+      "surface: mean %.3f mm, max %.3f mm\n",
+      s.scan.frames.size(), d.measurement.object_points, d.measurement.table_points, d.measurement.upper_bound_points,
+      object.mean_mm, object.max_mm);
+  std::printf(
+      "nut volume: true %.2f cm³, hat model %.2f cm³, height map %.2f cm³ (%zu removed, %zu shortened), "
+      "projections %.2f cm³\n",
+      1e6 * true_volume, 1e6 * d.cutter.volume_before_m3, 1e6 * d.cutter.volume_after_m3, d.cutter.beams_removed,
+      d.cutter.beams_shortened, 1e6 * t.cutter.volume_after_m3);
   EXPECT_EQ(d.measurement.stripe_points_per_frame.size(), s.scan.frames.size());
   EXPECT_GT(s.scan.frames.size(), 60U);  // the nut is 55 mm across flats
   EXPECT_LT(object.mean_mm, 0.1);
@@ -420,9 +425,10 @@ TEST(LaserSim, AFullScanOfTheNutCutsTheHatAndKeepsTheTrueSurfaceInside) {
   std::printf("nut: excess volume over the true one: hat %.1f cm³, height map %.1f cm³, projections %.1f cm³\n",
               1e6 * (d.cutter.volume_before_m3 - true_volume), 1e6 * (d.cutter.volume_after_m3 - true_volume),
               1e6 * (t.cutter.volume_after_m3 - true_volume));
-  std::printf("nut: thesis-exact (projections, no table points, no bridges) %.1f cm³ over; height map without the "
-              "bridges %.1f cm³ over\n",
-              1e6 * (exact.cutter.volume_after_m3 - true_volume), 1e6 * (no_bridge.cutter.volume_after_m3 - true_volume));
+  std::printf(
+      "nut: thesis-exact (projections, no table points, no bridges) %.1f cm³ over; height map without the "
+      "bridges %.1f cm³ over\n",
+      1e6 * (exact.cutter.volume_after_m3 - true_volume), 1e6 * (no_bridge.cutter.volume_after_m3 - true_volume));
   EXPECT_LE(d.cutter.volume_after_m3, t.cutter.volume_after_m3);
   EXPECT_LE(t.cutter.volume_after_m3, exact.cutter.volume_after_m3);
   EXPECT_LT(d.cutter.volume_after_m3, no_bridge.cutter.volume_after_m3);

@@ -90,15 +90,15 @@ TEST(ExtractStripe, RejectsABadImageAndBadOptions) {
   grey.height = 4;
   grey.channels = 1;
   grey.data.assign(16, 0);
-  EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([&] { (void)ExtractStripe(grey); }, "ExtractStripe",
-                                                                "R, G, B"));
+  EXPECT_TRUE(
+      testing::ThrowsWithMessage<InvalidArgumentError>([&] { (void)ExtractStripe(grey); }, "ExtractStripe", "R, G, B"));
   Image rgb = grey;
   rgb.channels = 3;
   rgb.data.assign(48, 0);
   StripeOptions bad;
   bad.run_fraction = 1.5;
   EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([&] { (void)ExtractStripe(rgb, bad); },
-                                                                "laser.stripe_run_fraction"));
+                                                               "laser.stripe_run_fraction"));
 }
 
 TEST(LaserFrameSpacing, IsSpeedOverFrameRate) {
@@ -106,8 +106,8 @@ TEST(LaserFrameSpacing, IsSpeedOverFrameRate) {
   const std::vector<Eigen::Vector3d> d = LaserScanDisplacements(3, 0.03, 30.0);
   ASSERT_EQ(d.size(), 3U);
   EXPECT_NEAR(d[2].x(), -0.002, 1e-15);
-  EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([] { (void)LaserFrameSpacing(0.03, 0.0); },
-                                                                "f_laser_cam = 0"));
+  EXPECT_TRUE(
+      testing::ThrowsWithMessage<InvalidArgumentError>([] { (void)LaserFrameSpacing(0.03, 0.0); }, "f_laser_cam = 0"));
 }
 
 TEST(LaserRefinementOptions, DefaultsAreTheThesisValuesAndValidateNamesTheField) {
@@ -121,7 +121,7 @@ TEST(LaserRefinementOptions, DefaultsAreTheThesisValuesAndValidateNamesTheField)
   for (const OptionField& field : group.fields) EXPECT_FALSE(field.doc.empty()) << field.name;
   options.cutter.b_short_m = -1.0;
   EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([&] { ValidateLaserRefinementOptions(options); },
-                                                                "laser.cutter_b_short_m"));
+                                                               "laser.cutter_b_short_m"));
 }
 
 TEST(TriangulateStripe, MapsPixelsThroughTheVerticalPlaneAndTheDisplacement) {
@@ -150,7 +150,8 @@ TEST(TriangulateStripe, MapsPixelsThroughTheVerticalPlaneAndTheDisplacement) {
 
 /// One frame's points along y at x, one per column (column = index), z from `height(y)`; NaN heights are missing
 /// columns (the stripe broke).
-std::vector<LaserPoint> FramePoints(double x, double y0, double dy, int count, const std::function<double(double)>& height) {
+std::vector<LaserPoint> FramePoints(double x, double y0, double dy, int count,
+                                    const std::function<double(double)>& height) {
   std::vector<LaserPoint> points;
   for (int i = 0; i < count; ++i) {
     const double y = y0 + i * dy;
@@ -163,8 +164,8 @@ std::vector<LaserPoint> FramePoints(double x, double y0, double dy, int count, c
 
 TEST(SelectObjectPoints, RemovesTheTableAndBumpsOutsideTheSilhouetteModel) {
   // The object: a 20 mm box |y| ≤ 10 mm, 12 mm tall; a 15 mm bump at y = 20 … 25 mm, outside the model.
-  const BeamModel model = MakeBeamModel(
-      Eigen::AlignedBox3d(Eigen::Vector3d(-0.01, -0.01, 0.0), Eigen::Vector3d(0.01, 0.01, 0.012)), 0.001);
+  const BeamModel model =
+      MakeBeamModel(Eigen::AlignedBox3d(Eigen::Vector3d(-0.01, -0.01, 0.0), Eigen::Vector3d(0.01, 0.01, 0.012)), 0.001);
   std::vector<LaserPoint> points = FramePoints(0.0, -0.03, 0.0005, 121, [](double y) {
     if (std::abs(y) <= 0.00951) return 0.012;
     if (y >= 0.02 && y <= 0.025) return 0.015;
@@ -189,7 +190,7 @@ TEST(SelectObjectPoints, FillsABreakOfTheStripeWithUpperBounds) {
   std::vector<LaserPoint> points = FramePoints(0.0, -0.025, 0.0005, 101, [](double y) {
     if (std::abs(y) > 0.0225) return 0.0;
     if (std::abs(y) < 0.0075) return y < 0.0 ? std::nan("") : 0.0;  // left half occluded, right half the table
-    return 0.028 + 0.1 * y;                                          // a slightly tilted top
+    return 0.028 + 0.1 * y;                                         // a slightly tilted top
   });
   SelectObjectPoints(points, nullptr);
   int upper = 0;
@@ -350,7 +351,8 @@ TEST(MeasureLaserScan, CountsEveryFramesPointsByKind) {
   scan.calibration.camera_P = camera;
   for (int k = 0; k < 2; ++k) {
     LaserFrame frame;
-    frame.image = GaussianLineImage(648, 488, 1.2, 200.0, 5, 1.0, [](int) { return 200.0; }, 3 + k);
+    frame.image = GaussianLineImage(
+        648, 488, 1.2, 200.0, 5, 1.0, [](int) { return 200.0; }, 3 + k);
     frame.displacement_W = Eigen::Vector3d(-0.001 * k, 0.0, 0.0);
     scan.frames.push_back(frame);
   }
