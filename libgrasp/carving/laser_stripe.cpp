@@ -1,10 +1,11 @@
 // The laser stripe and its points (thesis §5.3.2 steps 3–6, §5.3.3); the
 // cookie cutter and the options are in laser_refinement.cpp.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-
-#include <fmt/format.h>
+#include <opencv2/core/hal/intrin.hpp>
 
 #include "grasp/carving/laser_refinement.hpp"
 #include "grasp/core/error.hpp"
@@ -13,15 +14,20 @@ namespace grasp {
 
 namespace {
 
-/// An excess this high is treated as a clipped (flat-topped) profile.
-constexpr int kSaturatedExcess = 250;
+/// A peak excess this high is taken as a clipped (flat-topped) profile: R saturates at 255 and G, B carry the
+/// background and its noise (a few grey levels), so a saturated stripe's excess is 240 … 255. [grey levels]
+constexpr int kClippedExcess = 235;
 
 void CheckRgbImage(const Image& image, const char* what) {
+  if (image.height > 65535) {
+    throw InvalidArgumentError(fmt::format("{}: an image {} rows tall; at most 65535", what, image.height));
+  }
   if (image.channels != 3 || image.width <= 0 || image.height <= 0 ||
       image.data.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3U) {
-    throw InvalidArgumentError(fmt::format("{}: a {} × {} image with {} channels and {} samples; expected R, G, B "
-                                           "with width × height × 3 samples",
-                                           what, image.width, image.height, image.channels, image.data.size()));
+    throw InvalidArgumentError(
+        fmt::format("{}: a {} × {} image with {} channels and {} samples; expected R, G, B "
+                    "with width × height × 3 samples",
+                    what, image.width, image.height, image.channels, image.data.size()));
   }
 }
 
@@ -47,24 +53,48 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
 
   const auto width = static_cast<std::size_t>(image.width);
   const auto height = static_cast<std::size_t>(image.height);
-  // One row-major pass: the red excess e = R − max(G, B) (0 where negative) of every pixel, and each column's
-  // strongest excess and its first row. The column work afterwards touches a few rows per column only.
-  std::vector<std::uint8_t> excess(width * height);
-  std::vector<std::uint8_t> best(width, 0);
-  std::vector<std::int32_t> best_row(width, -1);
   const std::uint8_t* data = image.data.data();
-  for (std::size_t y = 0; y < height; ++y) {
+  const auto excess_at = [&](std::size_t x, std::size_t y) {
+    const std::uint8_t* p = data + 3 * (width * y + x);
+    const int gb = std::max(p[1], p[2]);
+    return p[0] > gb ? p[0] - gb : 0;
+  };
+  // The search: one row-major pass over every search_row_step-th row for each column's strongest red excess
+  // e = R − max(G, B) (0 where negative) and its first row, 16 columns at a time; then each column's maximum is
+  // refined over the rows around it. The pass is what costs (the whole image is read); the stripe is several
+  // rows tall, so a step of 2 still samples its upper half.
+  const auto step = static_cast<std::size_t>(options.search_row_step);
+  std::vector<std::uint8_t> best(width, 0);
+  std::vector<std::uint16_t> best_row(width, 0);
+  for (std::size_t y = 0; y < height; y += step) {
     const std::uint8_t* p = data + 3 * width * y;
-    std::uint8_t* e = excess.data() + width * y;
-    for (std::size_t x = 0; x < width; ++x) {
-      const int r = p[3 * x];
-      const int gb = std::max(p[3 * x + 1], p[3 * x + 2]);
-      e[x] = static_cast<std::uint8_t>(r > gb ? r - gb : 0);
+    std::size_t x = 0;
+#if CV_SIMD128
+    const cv::v_uint16x8 row_vector = cv::v_setall_u16(static_cast<std::uint16_t>(y));
+    const cv::v_uint16x8 zero = cv::v_setzero_u16();
+    for (; x + 16 <= width; x += 16) {
+      cv::v_uint8x16 r;
+      cv::v_uint8x16 g;
+      cv::v_uint8x16 b;
+      cv::v_load_deinterleave(p + 3 * x, r, g, b);
+      const cv::v_uint8x16 e = r - cv::v_max(g, b);  // saturating: 0 where G or B is larger
+      const cv::v_uint8x16 old = cv::v_load(best.data() + x);
+      const cv::v_uint8x16 greater = e > old;
+      cv::v_store(best.data() + x, cv::v_max(e, old));
+      cv::v_uint16x8 greater_lo;
+      cv::v_uint16x8 greater_hi;
+      cv::v_expand(greater, greater_lo, greater_hi);  // 0xFF → 0x00FF
+      const cv::v_uint16x8 rows_lo = cv::v_load(best_row.data() + x);
+      const cv::v_uint16x8 rows_hi = cv::v_load(best_row.data() + x + 8);
+      cv::v_store(best_row.data() + x, cv::v_select(greater_lo != zero, row_vector, rows_lo));
+      cv::v_store(best_row.data() + x + 8, cv::v_select(greater_hi != zero, row_vector, rows_hi));
     }
-    for (std::size_t x = 0; x < width; ++x) {
-      if (e[x] > best[x]) {
-        best[x] = e[x];
-        best_row[x] = static_cast<std::int32_t>(y);
+#endif
+    for (; x < width; ++x) {
+      const int e = excess_at(x, y);
+      if (e > best[x]) {
+        best[x] = static_cast<std::uint8_t>(e);
+        best_row[x] = static_cast<std::uint16_t>(y);
       }
     }
   }
@@ -72,22 +102,35 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
   std::vector<StripePeak> peaks;
   peaks.reserve(width);
   for (std::size_t x = 0; x < width; ++x) {
-    const int peak = best[x];
-    if (peak < options.min_peak_excess || best_row[x] < 0) continue;
+    if (best[x] == 0) continue;
+    // The true maximum within a search step of the sampled one.
+    std::int64_t centre = best_row[x];
+    int peak = best[x];
+    const auto refine_lo =
+        static_cast<std::size_t>(std::max<std::int64_t>(0, centre - static_cast<std::int64_t>(step) + 1));
+    const std::size_t refine_hi = std::min(height - 1, static_cast<std::size_t>(centre) + step - 1);
+    for (std::size_t y = refine_lo; y <= refine_hi; ++y) {
+      const int e = excess_at(x, y);
+      if (e > peak) {
+        peak = e;
+        centre = static_cast<std::int64_t>(y);
+      }
+    }
+    if (peak < options.min_peak_excess) continue;
     // The run: contiguous rows around the strongest pixel with excess ≥ fraction · peak.
     const double level = options.run_fraction * peak;
-    auto at = [&](std::int64_t row) { return static_cast<double>(excess[width * static_cast<std::size_t>(row) + x]); };
+    auto at = [&](std::int64_t row) { return static_cast<double>(excess_at(x, static_cast<std::size_t>(row))); };
     const auto rows = static_cast<std::int64_t>(height);
-    const std::int64_t centre = best_row[x];
     std::int64_t top = centre;
     std::int64_t bottom = centre;
     while (top > 0 && at(top - 1) >= level) --top;
     while (bottom + 1 < rows && at(bottom + 1) >= level) ++bottom;
     const int run = static_cast<int>(bottom - top + 1);
-    if (run > options.max_run_px) continue;
+    if (run > options.max_run_px || run < options.min_run_px) continue;
     double row_px = static_cast<double>(centre);
-    const bool plateau = peak >= kSaturatedExcess || (centre > 0 && at(centre - 1) >= peak) ||
-                         (centre + 1 < rows && at(centre + 1) >= peak);
+    const double near_peak = 0.98 * peak;
+    const bool plateau = peak >= kClippedExcess || (centre > 0 && at(centre - 1) >= near_peak) ||
+                         (centre + 1 < rows && at(centre + 1) >= near_peak);
     if (!plateau && centre > 0 && centre + 1 < rows && at(centre - 1) > 0.0 && at(centre + 1) > 0.0) {
       // A Gaussian through the peak and its two neighbours (exact for a Gaussian profile).
       const double a = std::log(at(centre - 1));
@@ -98,8 +141,9 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
     } else {
       // A flat (saturated) top: the midpoint of the two crossings of `level`, each interpolated linearly.
       const double upper = top > 0 ? top - (at(top) - level) / std::max(1e-9, at(top) - at(top - 1)) : top - 0.5;
-      const double lower =
-          bottom + 1 < rows ? bottom + (at(bottom) - level) / std::max(1e-9, at(bottom) - at(bottom + 1)) : bottom + 0.5;
+      const double lower = bottom + 1 < rows
+                               ? bottom + (at(bottom) - level) / std::max(1e-9, at(bottom) - at(bottom + 1))
+                               : bottom + 0.5;
       row_px = 0.5 * (upper + lower);
     }
     peaks.push_back(StripePeak{static_cast<double>(x), row_px, peak, run});
@@ -158,23 +202,33 @@ void SelectObjectPoints(std::vector<LaserPoint>& frame_points, const BeamModel* 
     const bool inside = silhouette == nullptr || InsideBeamModel(*silhouette, point.p_W, options.footprint_margin_m);
     point.kind = above && inside ? LaserPointKind::kObject : LaserPointKind::kTable;
   }
-  // §5.3.3: between two object points of the frame, every column without an object point gets an upper bound.
+  // §5.3.3: between two object points of the frame, every column without an object point gets an upper bound. With
+  // fill_object_edges, also between an object point and the nearest table point beyond a break next to it: the
+  // break is the object's laser shadow (or its occlusion of the stripe), and the line from the object's edge to the
+  // first lit table point is the shadow's ray, above which the surface would have been lit.
   std::vector<LaserPoint> filled;
-  const LaserPoint* previous = nullptr;
-  for (const LaserPoint& point : frame_points) {
-    if (point.kind != LaserPointKind::kObject) continue;
-    if (previous != nullptr) {
-      const double columns = point.column_px - previous->column_px;
-      const double span = std::abs(point.p_W.y() - previous->p_W.y());
-      if (columns > 1.5 && span <= options.max_gap_m) {
-        for (double column = std::floor(previous->column_px) + 1.0; column < point.column_px - 0.5; column += 1.0) {
-          const double t = (column - previous->column_px) / columns;
-          filled.push_back(LaserPoint{(1.0 - t) * previous->p_W + t * point.p_W, LaserPointKind::kUpperBound,
-                                      point.frame, column});
-        }
-      }
+  const auto fill = [&](const LaserPoint& a, const LaserPoint& b) {
+    const double columns = b.column_px - a.column_px;
+    if (!(columns > 1.5) || std::abs(b.p_W.y() - a.p_W.y()) > options.max_gap_m) return;
+    for (double column = std::floor(a.column_px) + 1.0; column < b.column_px - 0.5; column += 1.0) {
+      const double t = (column - a.column_px) / columns;
+      filled.push_back(LaserPoint{(1.0 - t) * a.p_W + t * b.p_W, LaserPointKind::kUpperBound, b.frame, column});
     }
-    previous = &point;
+  };
+  std::size_t first = frame_points.size();
+  std::size_t last = 0;
+  const LaserPoint* previous_object = nullptr;
+  for (std::size_t i = 0; i < frame_points.size(); ++i) {
+    const LaserPoint& point = frame_points[i];
+    if (point.kind != LaserPointKind::kObject) continue;
+    if (previous_object != nullptr) fill(*previous_object, point);
+    previous_object = &point;
+    first = std::min(first, i);
+    last = i;
+  }
+  if (options.fill_object_edges && first < frame_points.size()) {
+    if (first > 0) fill(frame_points[first - 1], frame_points[first]);  // the table point before the object
+    if (last + 1 < frame_points.size()) fill(frame_points[last], frame_points[last + 1]);
   }
   frame_points.insert(frame_points.end(), filled.begin(), filled.end());
   std::stable_sort(frame_points.begin(), frame_points.end(),
@@ -186,6 +240,12 @@ LaserMeasurement MeasureLaserScan(const LaserScan& scan, const BeamModel* silhou
   ValidateLaserRefinementOptions(options);
   LaserMeasurement out;
   out.stripe_points_per_frame.reserve(scan.frames.size());
+  // At most one measured point per column and frame, plus the upper bounds of the breaks: reserve once (growing a
+  // vector of ~10⁵ points costs more than the triangulation).
+  if (!scan.frames.empty()) {
+    out.points.reserve(scan.frames.size() * static_cast<std::size_t>(std::max(0, scan.frames.front().image.width)) * 5 /
+                       4);
+  }
   for (std::size_t k = 0; k < scan.frames.size(); ++k) {
     const LaserFrame& frame = scan.frames[k];
     const std::vector<StripePeak> peaks = ExtractStripe(frame.image, options.stripe);

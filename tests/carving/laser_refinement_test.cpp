@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <random>
 
 #include "common/expect_error.hpp"
@@ -88,15 +90,15 @@ TEST(ExtractStripe, RejectsABadImageAndBadOptions) {
   grey.height = 4;
   grey.channels = 1;
   grey.data.assign(16, 0);
-  EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([&] { (void)ExtractStripe(grey); }, "ExtractStripe",
-                                                                "R, G, B"));
+  EXPECT_TRUE(
+      testing::ThrowsWithMessage<InvalidArgumentError>([&] { (void)ExtractStripe(grey); }, "ExtractStripe", "R, G, B"));
   Image rgb = grey;
   rgb.channels = 3;
   rgb.data.assign(48, 0);
   StripeOptions bad;
   bad.run_fraction = 1.5;
   EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([&] { (void)ExtractStripe(rgb, bad); },
-                                                                "laser.stripe_run_fraction"));
+                                                               "laser.stripe_run_fraction"));
 }
 
 TEST(LaserFrameSpacing, IsSpeedOverFrameRate) {
@@ -104,8 +106,8 @@ TEST(LaserFrameSpacing, IsSpeedOverFrameRate) {
   const std::vector<Eigen::Vector3d> d = LaserScanDisplacements(3, 0.03, 30.0);
   ASSERT_EQ(d.size(), 3U);
   EXPECT_NEAR(d[2].x(), -0.002, 1e-15);
-  EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([] { (void)LaserFrameSpacing(0.03, 0.0); },
-                                                                "f_laser_cam = 0"));
+  EXPECT_TRUE(
+      testing::ThrowsWithMessage<InvalidArgumentError>([] { (void)LaserFrameSpacing(0.03, 0.0); }, "f_laser_cam = 0"));
 }
 
 TEST(LaserRefinementOptions, DefaultsAreTheThesisValuesAndValidateNamesTheField) {
@@ -119,7 +121,7 @@ TEST(LaserRefinementOptions, DefaultsAreTheThesisValuesAndValidateNamesTheField)
   for (const OptionField& field : group.fields) EXPECT_FALSE(field.doc.empty()) << field.name;
   options.cutter.b_short_m = -1.0;
   EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([&] { ValidateLaserRefinementOptions(options); },
-                                                                "laser.cutter_b_short_m"));
+                                                               "laser.cutter_b_short_m"));
 }
 
 TEST(TriangulateStripe, MapsPixelsThroughTheVerticalPlaneAndTheDisplacement) {
@@ -148,7 +150,8 @@ TEST(TriangulateStripe, MapsPixelsThroughTheVerticalPlaneAndTheDisplacement) {
 
 /// One frame's points along y at x, one per column (column = index), z from `height(y)`; NaN heights are missing
 /// columns (the stripe broke).
-std::vector<LaserPoint> FramePoints(double x, double y0, double dy, int count, const std::function<double(double)>& height) {
+std::vector<LaserPoint> FramePoints(double x, double y0, double dy, int count,
+                                    const std::function<double(double)>& height) {
   std::vector<LaserPoint> points;
   for (int i = 0; i < count; ++i) {
     const double y = y0 + i * dy;
@@ -161,8 +164,8 @@ std::vector<LaserPoint> FramePoints(double x, double y0, double dy, int count, c
 
 TEST(SelectObjectPoints, RemovesTheTableAndBumpsOutsideTheSilhouetteModel) {
   // The object: a 20 mm box |y| ≤ 10 mm, 12 mm tall; a 15 mm bump at y = 20 … 25 mm, outside the model.
-  const BeamModel model = MakeBeamModel(
-      Eigen::AlignedBox3d(Eigen::Vector3d(-0.01, -0.01, 0.0), Eigen::Vector3d(0.01, 0.01, 0.012)), 0.001);
+  const BeamModel model =
+      MakeBeamModel(Eigen::AlignedBox3d(Eigen::Vector3d(-0.01, -0.01, 0.0), Eigen::Vector3d(0.01, 0.01, 0.012)), 0.001);
   std::vector<LaserPoint> points = FramePoints(0.0, -0.03, 0.0005, 121, [](double y) {
     if (std::abs(y) <= 0.00951) return 0.012;
     if (y >= 0.02 && y <= 0.025) return 0.015;
@@ -187,7 +190,7 @@ TEST(SelectObjectPoints, FillsABreakOfTheStripeWithUpperBounds) {
   std::vector<LaserPoint> points = FramePoints(0.0, -0.025, 0.0005, 101, [](double y) {
     if (std::abs(y) > 0.0225) return 0.0;
     if (std::abs(y) < 0.0075) return y < 0.0 ? std::nan("") : 0.0;  // left half occluded, right half the table
-    return 0.028 + 0.1 * y;                                          // a slightly tilted top
+    return 0.028 + 0.1 * y;                                         // a slightly tilted top
   });
   SelectObjectPoints(points, nullptr);
   int upper = 0;
@@ -208,6 +211,31 @@ TEST(SelectObjectPoints, FillsABreakOfTheStripeWithUpperBounds) {
   narrow.max_gap_m = 0.01;
   SelectObjectPoints(wide, nullptr, narrow);
   for (const LaserPoint& point : wide) EXPECT_NE(point.kind, LaserPointKind::kUpperBound);
+}
+
+TEST(SelectObjectPoints, BridgesTheObjectsShadowToTheTableOnTheShadowRay) {
+  // A 20 mm top over |y| ≤ 10 mm; the stripe is missing (the laser shadow) for 10 < y < 13 mm, then the table.
+  std::vector<LaserPoint> points = FramePoints(0.0, -0.005, 0.0005, 41, [](double y) {
+    if (y <= 0.01) return 0.02;
+    return y < 0.013 ? std::nan("") : 0.0;
+  });
+  SelectObjectPoints(points, nullptr);
+  int bridged = 0;
+  for (const LaserPoint& point : points) {
+    if (point.kind != LaserPointKind::kUpperBound) continue;
+    ++bridged;
+    EXPECT_GT(point.p_W.y(), 0.01);
+    EXPECT_NEAR(point.p_W.z(), 0.02 * (0.013 - point.p_W.y()) / 0.003, 1e-9);  // on the line edge → first table point
+  }
+  EXPECT_EQ(bridged, 5);
+  ObjectSelectionOptions thesis;
+  thesis.fill_object_edges = false;
+  std::vector<LaserPoint> again = FramePoints(0.0, -0.005, 0.0005, 41, [](double y) {
+    if (y <= 0.01) return 0.02;
+    return y < 0.013 ? std::nan("") : 0.0;
+  });
+  SelectObjectPoints(again, nullptr, thesis);
+  for (const LaserPoint& point : again) EXPECT_NE(point.kind, LaserPointKind::kUpperBound);
 }
 
 /// A box model 40 × 30 mm, 40 mm tall, whose true object is the box up to 20 mm with a "hat" above it; laser points
@@ -276,6 +304,9 @@ TEST(CutWithLaser, BothFormsOnADiagonallyTiltedTopTheHeightMapIsTighter) {
   const CookieCutterDiagnostics h = CutWithLaser(height_map.model, height_map.points);
   const CookieCutterDiagnostics p = CutWithLaser(projections.model, projections.points, thesis);
   const double true_volume = 0.04 * 0.03 * 0.02;
+  std::printf("diagonal top: true %.2f cm³, height map %.2f cm³ (excess ≤ %.2f mm), projections %.2f cm³ (≤ %.2f mm)\n",
+              1e6 * true_volume, 1e6 * h.volume_after_m3, 1e3 * MaxExcess(height_map.model, top),
+              1e6 * p.volume_after_m3, 1e3 * MaxExcess(projections.model, top));
   EXPECT_GT(h.beams_shortened, 0U);
   EXPECT_LT(h.volume_after_m3, p.volume_after_m3);
   EXPECT_LT(std::abs(h.volume_after_m3 - true_volume), 0.04 * true_volume);
@@ -298,13 +329,14 @@ TEST(CutWithLaser, DoesNotCutWhereTheLaserHasNoData) {
   ASSERT_TRUE(high.exists);
   EXPECT_NEAR(high.hi, 0.02, 1e-12);  // the unscanned end is untouched
   EXPECT_GT(high.lo, -0.0015);        // the scanned end is cut back to about the scan's end (x = 0, filled + 1 cell)
-  // Table points do not cut unless asked to.
+  // Table points cut by default, and not in the thesis's exact procedure.
   HatCase table(top);
   for (LaserPoint& p : table.points) p.kind = LaserPointKind::kTable;
-  EXPECT_EQ(CutWithLaser(table.model, table.points).beams_removed, 0U);
-  CookieCutterOptions with_table;
-  with_table.cut_with_table_points = true;
-  EXPECT_GT(CutWithLaser(table.model, table.points, with_table).beams_removed, 0U);
+  HatCase table_copy = table;
+  CookieCutterOptions without_table;
+  without_table.cut_with_table_points = false;
+  EXPECT_EQ(CutWithLaser(table.model, table.points, without_table).beams_removed, 0U);
+  EXPECT_GT(CutWithLaser(table_copy.model, table_copy.points).beams_removed, 0U);
 }
 
 TEST(MeasureLaserScan, CountsEveryFramesPointsByKind) {
@@ -319,7 +351,8 @@ TEST(MeasureLaserScan, CountsEveryFramesPointsByKind) {
   scan.calibration.camera_P = camera;
   for (int k = 0; k < 2; ++k) {
     LaserFrame frame;
-    frame.image = GaussianLineImage(648, 488, 1.2, 200.0, 5, 1.0, [](int) { return 200.0; }, 3 + k);
+    frame.image = GaussianLineImage(
+        648, 488, 1.2, 200.0, 5, 1.0, [](int) { return 200.0; }, 3 + k);
     frame.displacement_W = Eigen::Vector3d(-0.001 * k, 0.0, 0.0);
     scan.frames.push_back(frame);
   }
