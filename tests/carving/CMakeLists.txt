@@ -14,4 +14,9 @@ if(GRASP_BUILD_SIM)
       carving_sim_test.cpp
     LIBS grasp::carving grasp::sim grasp::render grasp::camera grasp::hardware grasp::core fmt::fmt opencv_core
          opencv_imgcodecs opencv_imgproc)
+  grasp_add_test(NAME test_carving_laser_sim
+    SRCS
+      laser_refinement_sim_test.cpp
+    LIBS grasp::carving grasp::sim grasp::render grasp::camera grasp::hardware grasp::core fmt::fmt opencv_core
+         opencv_imgcodecs opencv_imgproc)
 endif()
