@@ -71,12 +71,12 @@ nlohmann::json VisionJson(const TrialRecord& r) {
           {"failure", r.vision->failure.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.vision->failure)}};
 }
 
-nlohmann::json ModelAccuracyJson(const TrialRecord& r) {
-  if (!r.model_accuracy) return nullptr;
+nlohmann::json ModelAccuracyJson(const std::optional<ModelAccuracy>& accuracy) {
+  if (!accuracy) return nullptr;
   auto stats = [](const DistanceStats& d) { return nlohmann::json{{"mean", d.mean_m}, {"p95", d.p95_m}, {"max", d.max_m}}; };
-  return {{"volume_ratio", r.model_accuracy->volume_ratio},
-          {"model_to_surface_m", stats(r.model_accuracy->model_to_surface)},
-          {"surface_to_model_m", stats(r.model_accuracy->surface_to_model)}};
+  return {{"volume_ratio", accuracy->volume_ratio},
+          {"model_to_surface_m", stats(accuracy->model_to_surface)},
+          {"surface_to_model_m", stats(accuracy->surface_to_model)}};
 }
 
 nlohmann::json TrialJson(const TrialRecord& r) {
@@ -99,7 +99,8 @@ nlohmann::json TrialJson(const TrialRecord& r) {
       {"surface", TableSurfaceName(r.surface)},
       {"model", TrialModelName(r.model)},
       {"vision", VisionJson(r)},
-      {"model_accuracy", ModelAccuracyJson(r)},
+      {"model_accuracy", ModelAccuracyJson(r.model_accuracy)},
+      {"silhouette_accuracy", ModelAccuracyJson(r.silhouette_accuracy)},
       {"planner", TrialPlannerName(r.planner)},
       {"planner_support", r.planner_support},
       {"repeatability",

@@ -131,6 +131,7 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
     t = WallClock::now();
     PointCloud observed_W;
     BeamModel vision_beams;
+    std::optional<ModelResult> silhouette_model;
     double capture_s = 0.0;  // inside this stage's wall time, counted apart
     if (options.model == TrialModel::kOracle) {
       observed_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
@@ -154,6 +155,7 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
       record.vision = std::move(summary);
       observed_W = seen.model.cloud_W;
       vision_beams = seen.model.beams;
+      silhouette_model = seen.silhouette_model;
     }
     // §6.4.5, the one height filter: the points min_point_height_m above the
     // support the planner knows (the table plane z_w = 0 without one). The
@@ -170,6 +172,11 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
         accuracy.seed = seed;
         record.model_accuracy = MeasureModelAccuracy(observed_W, vision_beams.SurfacePoints(), object.visual_mesh_O,
                                                      record.drop.X_WO, accuracy);
+        record.silhouette_accuracy.reset();
+        if (silhouette_model && silhouette_model->ok()) {
+          record.silhouette_accuracy = MeasureModelAccuracy(silhouette_model->cloud_W, silhouette_model->beams.SurfacePoints(),
+                                                            object.visual_mesh_O, record.drop.X_WO, accuracy);
+        }
       }
     }
     record.cloud_points = planner_options.support ? cloud_W.size() : observed_W.size();

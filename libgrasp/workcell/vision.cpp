@@ -94,6 +94,11 @@ VisionObservation ObserveWithVision(const SimObject& object, const Eigen::Isomet
   SimCaptureResult captured = CaptureInSim(object, X_WO, scene, options, calibration, seed);
   VisionObservation seen;
   seen.model = BuildModel(captured.capture, options.model);
+  if (options.silhouette_model_too && options.model.use_laser) {
+    ModelOptions silhouettes = options.model;
+    silhouettes.use_laser = false;
+    seen.silhouette_model = BuildModel(captured.capture, silhouettes);
+  }
   seen.capture = std::move(captured.capture);
   seen.report = std::move(captured.report);
   seen.capture_s = captured.capture_s;

@@ -147,6 +147,8 @@ struct TrialRecord {
   };
   std::optional<VisionSummary> vision;
   std::optional<ModelAccuracy> model_accuracy;
+  /// Vision: the same for the silhouette-only model of the same capture (VisionOptions::silhouette_model_too).
+  std::optional<ModelAccuracy> silhouette_accuracy;
   /// Whether the planner was given the support (planner_knows_support).
   bool planner_support = false;
   /// The repeatability noise the execution used.

@@ -63,6 +63,8 @@ struct VisionOptions {
   double nominal_f_m = 6.3e-3;
   /// Seed of the calibration session's rig.
   std::uint64_t calibration_seed = 1;
+  /// Also build the silhouette-only model of every capture (to measure what the laser adds; not planned on).
+  bool silhouette_model_too = true;
 };
 
 /// §4.4 in the simulated cell: the table card and the plane card rendered
@@ -86,6 +88,8 @@ struct VisionObservation {
   Capture capture;
   CaptureReport report;
   ModelResult model;
+  /// The same capture's model without the laser (options.silhouette_model_too).
+  std::optional<ModelResult> silhouette_model;
   double capture_s = 0.0;  ///< wall clock of the capture (rendering included) [s]
 };
 
