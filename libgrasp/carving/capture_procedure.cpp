@@ -321,8 +321,13 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
   CaptureReport& out = report != nullptr ? *report : local;
   out = {};
 
-  // Find the object: overhead images, moving over what was seen until the object is whole in view.
+  // Find the object: overhead images, moving over what was seen until the object is whole in view. Where
+  // nothing is seen, the neighbouring overhead positions of a small search pattern (one image width or
+  // height away) are looked at first.
+  const std::vector<Eigen::Vector2d> pattern = {{0.0, 0.0}, {0.0, 0.2}, {0.0, -0.2}, {0.15, 0.0}, {-0.15, 0.0}};
   Eigen::Vector2d centre = calibration.centre_W;
+  std::size_t next_in_pattern = 1;
+  bool seen_once = false;
   for (int search = 0;; ++search) {
     out.search_W.push_back(centre);
     const Status moved = MoveToolTo(arm, X_WB, X_FC, OverheadCameraPose(centre, options.views), options.move_speed_mps,
@@ -334,10 +339,18 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
         ShiftedCamera(overhead->camera, Eigen::Vector3d(centre.x() - calibration.centre_W.x(),
                                                         centre.y() - calibration.centre_W.y(), 0.0));
     const std::optional<ObjectLocation> found = LocateObject(image, camera_here, options.views.z_drop_m, model_options);
-    if (!found) throw CaptureError("capture: no object in the overhead image");
+    if (!found) {
+      if (seen_once || next_in_pattern >= pattern.size()) {
+        throw CaptureError(fmt::format("capture: no object in the overhead images ({} positions looked at)",
+                                       out.search_W.size()));
+      }
+      centre = calibration.centre_W + pattern[next_in_pattern++];
+      continue;
+    }
+    seen_once = true;
     const bool centred = (found->centre_W - centre).norm() < 0.005;
     centre = found->centre_W;
-    if ((found->whole && centred) || search + 1 >= max_search) break;
+    if ((found->whole && centred) || search + 1 >= max_search + static_cast<int>(next_in_pattern) - 1) break;
   }
 
   Capture capture = CaptureViews(arm, camera, calibration, X_WB, X_FC, centre, options);

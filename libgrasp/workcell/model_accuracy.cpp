@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -18,6 +19,9 @@ namespace {
 /// A uniform grid of points for nearest-neighbour queries.
 class PointGridIndex {
  public:
+  /// Rings searched before a query falls back to every point (a point 2 cm away at 2 mm cells).
+  static constexpr int kMaxRings = 10;
+
   PointGridIndex(const Eigen::Matrix3Xd& points, double cell_m) : points_(points), cell_(cell_m) {
     for (Eigen::Index i = 0; i < points.cols(); ++i) cells_[Key(Cell(points.col(i)))].push_back(i);
   }
@@ -25,7 +29,7 @@ class PointGridIndex {
   [[nodiscard]] double Nearest(const Eigen::Vector3d& p) const {
     const Eigen::Vector3i c = Cell(p);
     double best = std::numeric_limits<double>::infinity();
-    for (int ring = 0;; ++ring) {
+    for (int ring = 0; ring <= kMaxRings; ++ring) {
       // Every point within ring·cell of p lies in the rings searched so far.
       for (int dx = -ring; dx <= ring; ++dx) {
         for (int dy = -ring; dy <= ring; ++dy) {
@@ -38,8 +42,9 @@ class PointGridIndex {
         }
       }
       if (std::isfinite(best) && std::sqrt(best) <= ring * cell_) return std::sqrt(best);
-      if (ring > 1000) return std::sqrt(best);  // farther than 1000 cells: the answer is as good as it gets
     }
+    // Far from every point: all of them, once.
+    return std::sqrt((points_.colwise() - p).colwise().squaredNorm().minCoeff());
   }
 
  private:

@@ -136,8 +136,14 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
     if (options.model == TrialModel::kOracle) {
       observed_W = OracleCloud(object, record.drop.X_WO, options.cloud, rng);
     } else {
-      const VisionObservation seen = ObserveWithVision(object, record.drop.X_WO, world.Scene(), options.vision,
-                                                       *calibration, CaptureSeed(seed + static_cast<std::uint64_t>(attempt)));
+      VisionObservation seen;
+      try {
+        seen = ObserveWithVision(object, record.drop.X_WO, world.Scene(), options.vision, *calibration,
+                                 CaptureSeed(seed + static_cast<std::uint64_t>(attempt)));
+      } catch (const CaptureError& e) {
+        // The procedure found no object to capture (or could not centre on it): an outcome, not a fault.
+        seen.model.failure = e.what();
+      }
       capture_s = seen.capture_s;
       record.timing.capture_s += capture_s;
       TrialRecord::VisionSummary summary;

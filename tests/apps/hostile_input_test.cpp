@@ -309,6 +309,30 @@ std::vector<HostileCase> Cases() {
                                                     PngChunk("IEND", ""));
                    },
                    {"calibrate", "--image", "bad.png"}, "bad.png"});
+  // grasp model: a capture folder that is not one (docs/formats.md "Capture folder").
+  cases.push_back({"ModelOfAMissingCapture", nothing, {"model", "nowhere", "--output", "m.ply"}, "nowhere"});
+  cases.push_back({"ModelOfAFolderWithoutManifest", [](const fs::path& dir) { fs::create_directory(dir / "cap"); },
+                   {"model", "cap", "--output", "m.ply"}, "capture.yaml"});
+  cases.push_back({"ModelOfAManifestThatIsNotYaml",
+                   [](const fs::path& dir) {
+                     fs::create_directory(dir / "cap");
+                     WriteText(dir / "cap" / "capture.yaml", "format: [grasp-capture\n");
+                   },
+                   {"model", "cap", "--output", "m.ply"}, "capture.yaml"});
+  cases.push_back({"ModelOfAManifestWithNoViews",
+                   [](const fs::path& dir) {
+                     fs::create_directory(dir / "cap");
+                     WriteText(dir / "cap" / "capture.yaml",
+                               "format: grasp-capture\nversion: 1\ncentre_W_m: [0, 0]\ncalibration: cal.yaml\nviews: []\n");
+                     WriteText(dir / "cap" / "cal.yaml", "format: grasp-tsai-calibration\nversion: 1\nviewpoints: {}\n");
+                   },
+                   {"model", "cap", "--output", "m.ply"}, "cap"});
+  cases.push_back({"ModelOutputWithABadExtension", [](const fs::path& dir) { fs::create_directory(dir / "cap"); },
+                   {"model", "cap", "--output", "m.txt"}, "m.txt"});
+#endif
+#ifdef GRASP_TEST_SIM
+  cases.push_back({"CaptureOverAnExistingFolder", [](const fs::path& dir) { fs::create_directory(dir / "cap"); },
+                   {"capture", "--object", "cube", "--seed", "1", "--output", "cap"}, "cap: --output already exists"});
 #endif
   return cases;
 }

@@ -5,6 +5,7 @@ grasp_add_test(NAME test_workcell
     one_cell_test.cpp
     oracle_trial_test.cpp
     sim_cli_test.cpp
-  LIBS grasp::workcell grasp::sim grasp::hardware grasp::planner grasp::hull grasp::core fmt::fmt nlohmann_json::nlohmann_json)
+    vision_trial_test.cpp
+  LIBS grasp::workcell grasp::carving grasp::sim grasp::hardware grasp::planner grasp::hull grasp::core fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(test_workcell PRIVATE GRASP_CLI_PATH="$<TARGET_FILE:grasp_cli>")
 add_dependencies(test_workcell grasp_cli)

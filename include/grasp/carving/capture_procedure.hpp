@@ -212,7 +212,9 @@ struct CaptureReport {
 
 /// §3.2 step 1 whole: the overhead image at c0 finds the object (moving over
 /// it and looking again, at most `max_search` times, while the object touches
-/// the image border), then CaptureViews centred on it; with a laser, the
+/// the image border or is off centre; when nothing is seen at all, the
+/// overhead positions 0.2 m to either side in y_w and 0.15 m in x_w are
+/// looked at in turn), then CaptureViews centred on it; with a laser, the
 /// silhouette model (BuildModel without laser) gives the scan's X_w range
 /// and ScanLaser scans it (stripe centred on the object's y). Throws
 /// CaptureError when the object is not found or a device fails.
