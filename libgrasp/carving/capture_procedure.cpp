@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "grasp/carving/capture_io.hpp"
+#include "grasp/carving/laser_refinement.hpp"
 #include "grasp/carving/model.hpp"
 #include "grasp/carving/silhouette.hpp"
 #include "grasp/core/error.hpp"
@@ -70,7 +71,9 @@ void ValidateCaptureOptions(const CaptureOptions& options) {
   ValidateViewOptions(options.views);
 }
 
-double LaserFrameSpacing(const CaptureOptions& options) { return options.laser_speed_mps / options.laser_frame_rate_hz; }
+double LaserFrameSpacing(const CaptureOptions& options) {
+  return LaserFrameSpacing(options.laser_speed_mps, options.laser_frame_rate_hz);
+}
 
 const CalibratedView* ViewpointCalibration::Find(const std::string& name) const {
   const auto it = std::find_if(views.begin(), views.end(), [&](const CalibratedView& v) { return v.name == name; });

@@ -19,8 +19,8 @@ namespace {
 /// A uniform grid of points for nearest-neighbour queries.
 class PointGridIndex {
  public:
-  /// Rings searched before a query falls back to every point (a point 2 cm away at 2 mm cells).
-  static constexpr int kMaxRings = 10;
+  /// Rings searched before a query falls back to every point (a point 6 cm away at 4 mm cells).
+  static constexpr int kMaxRings = 15;
 
   PointGridIndex(const Eigen::Matrix3Xd& points, double cell_m) : points_(points), cell_(cell_m) {
     for (Eigen::Index i = 0; i < points.cols(); ++i) cells_[Key(Cell(points.col(i)))].push_back(i);
@@ -87,9 +87,9 @@ Eigen::Matrix3Xd Kept(const Eigen::Matrix3Xd& points, const ModelAccuracyOptions
 
 DistanceStats NearestDistances(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to) {
   if (to.cols() == 0) throw InvalidArgumentError("NearestDistances: no points to measure to");
-  // 2 mm cells: a few surface samples each at the densities used here, and a query 1 cm from
-  // the surface searches 6 rings (13³ cells), not hundreds.
-  constexpr double cell = 0.002;
+  // 4 mm cells: some tens of surface samples each at the densities used here, and a query 3 cm from
+  // the surface (a silhouette model's hat) searches 8 rings (17³ cells), not hundreds.
+  constexpr double cell = 0.004;
   const PointGridIndex index(to, cell);
   std::vector<double> d(static_cast<std::size_t>(from.cols()));
   for (Eigen::Index i = 0; i < from.cols(); ++i) d[static_cast<std::size_t>(i)] = index.Nearest(from.col(i));
