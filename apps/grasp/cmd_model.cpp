@@ -72,15 +72,28 @@ void WriteDebug(const fs::path& dir, const Capture& capture, const ModelResult& 
     if (model.views[i].name == reference->name) reference_mask = &model.silhouettes[i].mask;
   }
   std::size_t stage = 0;
+  std::vector<cv::Mat> drawn;
   for (const ModelViewReport& view : model.views) {
     if (!view.used || stage >= model.stages.size()) continue;
-    SaveImageFile((dir / "stages" / fmt::format("{:02d}_after_{}.png", stage, view.name)).string(),
-                  DrawStage(*reference, model.stages[stage], reference_mask));
+    drawn.push_back(DrawStage(*reference, model.stages[stage], reference_mask));
+    SaveImageFile((dir / "stages" / fmt::format("{:02d}_after_{}.png", stage, view.name)).string(), drawn.back());
     ++stage;
   }
   if (model.laser && stage < model.stages.size()) {
-    SaveImageFile((dir / "stages" / fmt::format("{:02d}_after_laser.png", stage)).string(),
-                  DrawStage(*reference, model.stages[stage], reference_mask));
+    drawn.push_back(DrawStage(*reference, model.stages[stage], reference_mask));
+    SaveImageFile((dir / "stages" / fmt::format("{:02d}_after_laser.png", stage)).string(), drawn.back());
+  }
+  // Figure 5-8 as one sheet: the stages at half size, three to a row, in order.
+  if (!drawn.empty()) {
+    const int w = drawn.front().cols / 2, h = drawn.front().rows / 2;
+    const int rows = static_cast<int>((drawn.size() + 2) / 3);
+    cv::Mat sheet(rows * h, 3 * w, CV_8UC3, cv::Scalar(0, 0, 0));
+    for (std::size_t i = 0; i < drawn.size(); ++i) {
+      cv::Mat half;
+      cv::resize(drawn[i], half, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+      half.copyTo(sheet(cv::Rect(static_cast<int>(i % 3) * w, static_cast<int>(i / 3) * h, w, h)));
+    }
+    SaveImageFile((dir / "stages" / "sheet.png").string(), sheet);
   }
   if (capture.laser) {
     fs::create_directories(dir / "laser");

@@ -12,4 +12,4 @@ grasp_add_test(NAME test_sim
     views_test.cpp
     capture_procedure_test.cpp
     workcell_view_test.cpp
-  LIBS grasp::carving grasp::sim grasp::render grasp::camera grasp::hardware grasp::core opencv_core opencv_imgproc mujoco::mujoco)
+  LIBS grasp::carving grasp::sim grasp::render grasp::camera grasp::hardware grasp::core fmt::fmt opencv_core opencv_imgproc mujoco::mujoco)

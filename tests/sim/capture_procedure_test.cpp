@@ -5,11 +5,18 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+
+#include <fmt/format.h>
 #include <memory>
 
 #include "common/expect_error.hpp"
 #include "grasp/carving/capture_io.hpp"
 #include "grasp/carving/capture_procedure.hpp"
+#include "grasp/carving/model.hpp"
+#include "grasp/hardware/reference_backends.hpp"
+#include "grasp/hardware/replay_camera.hpp"
+#include "grasp/sim/sim_object.hpp"
 #include "grasp/render/renderer.hpp"
 #include "grasp/sim/render_scene_builder.hpp"
 #include "grasp/sim/sim_rig.hpp"
@@ -223,6 +230,88 @@ TEST(CaptureProcedure, TheLaserScanStepsByVOverFAndTurnsTheLaserOff) {
   EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>(
       [&] { (void)ScanLaser(rig.Arm(), rig.Camera(), rig.Laser(), cal, rig.X_WB(), -0.52, -0.50, 0.0, options); },
       "start > end"));
+}
+
+/// A camera that keeps every image it passes on, in order, as PNG files — what a replay camera serves back.
+class RecordingCamera final : public Camera {
+ public:
+  RecordingCamera(Camera& inner, std::filesystem::path folder) : inner_(inner), folder_(std::move(folder)) {}
+
+ protected:
+  CaptureResult DoCapture(double timeout_s) override {
+    CaptureResult shot = inner_.Capture(timeout_s);
+    if (shot.status.IsOk()) {
+      SaveImageFile((folder_ / fmt::format("frame_{:04d}.png", count_++)).string(), ImageToMat(shot.image));
+    }
+    return shot;
+  }
+  CameraCalibration DoCalibration() const override { return inner_.Calibration(); }
+
+ private:
+  Camera& inner_;
+  std::filesystem::path folder_;
+  int count_ = 0;
+};
+
+// The procedure needs nothing but the interfaces: the images the simulated rig gave, replayed by the replay
+// camera on the reference kinematic arm and static laser, make the same capture.
+TEST(CaptureProcedure, RunsUnchangedOnTheReferenceBackends) {
+  namespace fs = std::filesystem;
+  SceneOptions scene;
+  RenderScene render = MakeWorkcellRenderScene(scene);
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = Eigen::Vector3d(-0.53, 0.03, 0.035);
+  render.meshes.push_back(ObjectRenderMesh(block, X_WO));
+  ManualClock clock;
+  SimRig rig(std::make_shared<const Renderer>(std::move(render)), PerfectRig(), clock);
+
+  // A calibration as the procedure would leave it (the cameras' truth at c0, for speed; calibration is tested above).
+  ViewpointCalibration cal;
+  cal.centre_W = {-0.545, 0.0};
+  cal.views.push_back({"overhead", rig.Camera().Model(), {}, 0});
+  cal.views.back().camera.SetPoseInWorld(OverheadCameraPose(cal.centre_W));
+  for (int k = 1; k <= kSlantedViewCount; ++k) {
+    cal.views.push_back({SlantedViewName(k), rig.Camera().Model(), {}, 0});
+    cal.views.back().camera.SetPoseInWorld(SlantedCameraPose(k, cal.centre_W));
+  }
+  cal.laser = LaserPlaneCalibration{};
+  cal.laser->X_WP = VerticalPlaneFrame(-0.545);
+  TsaiCamera laser_camera = rig.Camera().Model();
+  laser_camera.SetPoseInWorld(cal.laser->X_WP.inverse() * LaserScanView(-0.545, 0.0).X_WC);
+  cal.laser->camera_P = laser_camera;
+  cal.X_WL_calibration = LaserPlanePose(-0.545, 0.0);
+
+  const fs::path folder = fs::temp_directory_path() / "grasp_capture_procedure_replay";
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  RecordingCamera recorder(rig.Camera(), folder);
+  const ModelOptions model;
+  const Capture simulated = RunCapture(rig.Arm(), recorder, &rig.Laser(), cal, rig.X_WB(), rig.X_FC(), {}, model);
+  ASSERT_EQ(simulated.views.size(), 9u);
+  ASSERT_TRUE(simulated.laser.has_value());
+
+  ManualClock replay_clock;
+  KinematicArm arm(KinematicArmOptions{}, replay_clock);
+  ReplayCameraOptions replay;
+  replay.folder = folder;
+  replay.frame_rate_hz = 60.0;
+  ReplayCamera camera(replay, replay_clock);
+  StaticLaser laser(StaticLaserOptions{rig.X_FL(), false});
+  const Capture replayed = RunCapture(arm, camera, &laser, cal, rig.X_WB(), rig.X_FC(), {}, model);
+  ASSERT_EQ(replayed.views.size(), simulated.views.size());
+  for (std::size_t i = 0; i < replayed.views.size(); ++i) {
+    EXPECT_EQ(replayed.views[i].name, simulated.views[i].name);
+    EXPECT_EQ(replayed.views[i].image.data, simulated.views[i].image.data) << replayed.views[i].name;
+  }
+  ASSERT_TRUE(replayed.laser.has_value());
+  ASSERT_EQ(replayed.laser->frames.size(), simulated.laser->frames.size());
+  for (std::size_t k = 0; k < replayed.laser->frames.size(); ++k) {
+    EXPECT_TRUE(replayed.laser->frames[k].displacement_W.isApprox(simulated.laser->frames[k].displacement_W, 1e-12));
+  }
+  EXPECT_EQ(camera.NextIndex(), camera.Files().size());  // every recorded image was asked for, in order
+  EXPECT_FALSE(laser.IsOn());
+  fs::remove_all(folder);
 }
 
 }  // namespace
