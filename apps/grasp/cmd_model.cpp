@@ -83,17 +83,24 @@ void WriteDebug(const fs::path& dir, const Capture& capture, const ModelResult& 
     drawn.push_back(DrawStage(*reference, model.stages[stage], reference_mask));
     SaveImageFile((dir / "stages" / fmt::format("{:02d}_after_laser.png", stage)).string(), drawn.back());
   }
-  // Figure 5-8 as one sheet: the stages at half size, three to a row, in order.
+  // Figure 5-8 as one sheet: the stages cropped to the object (its silhouette's box in the reference
+  // view, grown by half on each side), three to a row, in order, at half size.
   if (!drawn.empty()) {
-    const int w = drawn.front().cols / 2, h = drawn.front().rows / 2;
-    const int rows = static_cast<int>((drawn.size() + 2) / 3);
-    cv::Mat sheet(rows * h, 3 * w, CV_8UC3, cv::Scalar(0, 0, 0));
-    for (std::size_t i = 0; i < drawn.size(); ++i) {
-      cv::Mat half;
-      cv::resize(drawn[i], half, cv::Size(w, h), 0, 0, cv::INTER_AREA);
-      half.copyTo(sheet(cv::Rect(static_cast<int>(i % 3) * w, static_cast<int>(i / 3) * h, w, h)));
+    cv::Rect crop(0, 0, drawn.front().cols, drawn.front().rows);
+    if (reference_mask != nullptr && !reference_mask->empty() && cv::countNonZero(*reference_mask) > 0) {
+      const cv::Rect box = cv::boundingRect(*reference_mask);
+      const int grow = std::max(box.width, box.height) / 2;
+      crop = cv::Rect(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow) & crop;
     }
-    SaveImageFile((dir / "stages" / "sheet.png").string(), sheet);
+    const int rows = static_cast<int>((drawn.size() + 2) / 3);
+    cv::Mat sheet(rows * crop.height, 3 * crop.width, CV_8UC3, cv::Scalar(0, 0, 0));
+    for (std::size_t i = 0; i < drawn.size(); ++i) {
+      drawn[i](crop).copyTo(sheet(cv::Rect(static_cast<int>(i % 3) * crop.width, static_cast<int>(i / 3) * crop.height,
+                                           crop.width, crop.height)));
+    }
+    cv::Mat small;  // half size: a sheet of a whole pitch of stages stays small enough to look at
+    cv::resize(sheet, small, cv::Size(sheet.cols / 2, sheet.rows / 2), 0, 0, cv::INTER_AREA);
+    SaveImageFile((dir / "stages" / "sheet.png").string(), small);
   }
   if (capture.laser) {
     fs::create_directories(dir / "laser");

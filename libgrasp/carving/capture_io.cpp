@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <set>
@@ -240,7 +241,7 @@ void SaveCapture(const fs::path& folder, const Capture& capture, const SaveCaptu
   }
   const fs::path parent = folder.has_parent_path() ? folder.parent_path() : fs::path(".");
   if (!fs::is_directory(parent, ec)) throw FileError(fmt::format("{}: the parent folder does not exist", folder.string()));
-  static int counter = 0;
+  static std::atomic<int> counter{0};  // temporaries of concurrent saves in one process never collide
   const fs::path temporary = parent / fmt::format(".{}.{}-{}.tmp", folder.filename().string(), ::getpid(), counter++);
   fs::remove_all(temporary, ec);
   try {

@@ -75,6 +75,27 @@ double LaserFrameSpacing(const CaptureOptions& options) {
   return LaserFrameSpacing(options.laser_speed_mps, options.laser_frame_rate_hz);
 }
 
+DotGridOptions TableCalibrationCard() {
+  DotGridOptions grid;
+  grid.cols = 9;
+  grid.rows = 7;
+  grid.spacing_m = 0.015;
+  grid.dot_diameter_m = 0.003;
+  return grid;
+}
+
+DotGridOptions PlaneCalibrationCard() {
+  DotGridOptions grid;
+  grid.cols = 7;
+  grid.rows = 5;
+  grid.spacing_m = 0.020;
+  grid.dot_diameter_m = 0.004;
+  grid.lattice_tolerance = 0.4;
+  grid.min_red = 35;
+  grid.min_red_margin = 20;
+  return grid;
+}
+
 const CalibratedView* ViewpointCalibration::Find(const std::string& name) const {
   const auto it = std::find_if(views.begin(), views.end(), [&](const CalibratedView& v) { return v.name == name; });
   return it == views.end() ? nullptr : &*it;

@@ -26,14 +26,7 @@ namespace {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
-DotGridOptions CardGrid() {
-  DotGridOptions grid;
-  grid.cols = 9;
-  grid.rows = 7;
-  grid.spacing_m = 0.015;
-  grid.dot_diameter_m = 0.003;
-  return grid;
-}
+DotGridOptions CardGrid() { return TableCalibrationCard(); }
 
 /// The flat table with the card lying on it, its first dot on `mark`, turned by `yaw`.
 std::shared_ptr<const Renderer> CardOnTable(const Eigen::Vector2d& mark, double yaw) {
@@ -48,18 +41,7 @@ std::shared_ptr<const Renderer> CardOnTable(const Eigen::Vector2d& mark, double 
   return std::make_shared<const Renderer>(std::move(render));
 }
 
-/// The laser-plane card: seen at 62° from its normal, strongly foreshortened, so fewer, larger, farther dots.
-DotGridOptions PlaneGrid() {
-  DotGridOptions grid;
-  grid.cols = 7;
-  grid.rows = 5;
-  grid.spacing_m = 0.020;
-  grid.dot_diameter_m = 0.004;
-  grid.lattice_tolerance = 0.4;
-  grid.min_red = 35;  // lit at a grazing angle by the ring light: the lowest rows are dim
-  grid.min_red_margin = 20;
-  return grid;
-}
+DotGridOptions PlaneGrid() { return PlaneCalibrationCard(); }
 
 /// The card standing in the plane frame P (Figure 4-11).
 std::shared_ptr<const Renderer> CardInPlane(const Eigen::Isometry3d& X_WP) {

@@ -89,6 +89,14 @@ void ValidateCaptureOptions(const CaptureOptions& options);
 /// d_laser_cam = v_laser / f_laser_cam (5-7). [m]
 double LaserFrameSpacing(const CaptureOptions& options);
 
+/// The card for §4.4 steps 1–2, lying on the table: 9 × 7 dots 15 mm apart, 3 mm dots (ours: the
+/// thesis's 5 × 5 grid at 20 mm leaves the lens's edges unconstrained, and a 9 × 7 grid at 20 mm
+/// does not fit in the slanted views).
+DotGridOptions TableCalibrationCard();
+/// The card for step 3, standing in the laser plane (Figure 4-11): seen at ≈ 62° from its normal,
+/// so 7 × 5 dots 20 mm apart, 4 mm dots, and a lower red threshold (its lowest rows are dimly lit) (ours).
+DotGridOptions PlaneCalibrationCard();
+
 /// How the calibration card lies (what the person who laid it knows).
 struct CalibrationCard {
   DotGridOptions grid;

@@ -35,28 +35,9 @@ struct VisionOptions {
   SimRigOptions rig;
   CaptureOptions capture;
   ModelOptions model;
-  /// The card laid on the table for §4.4 steps 1–2 (9 × 7 dots, 15 mm, 3 mm dots: ours).
-  DotGridOptions table_card = [] {
-    DotGridOptions grid;
-    grid.cols = 9;
-    grid.rows = 7;
-    grid.spacing_m = 0.015;
-    grid.dot_diameter_m = 0.003;
-    return grid;
-  }();
-  /// The card stood in the laser plane for step 3 (Figure 4-11): seen at ≈ 62° from its
-  /// normal, so fewer, larger dots and a lower red threshold (its lowest rows are dimly lit; ours).
-  DotGridOptions plane_card = [] {
-    DotGridOptions grid;
-    grid.cols = 7;
-    grid.rows = 5;
-    grid.spacing_m = 0.020;
-    grid.dot_diameter_m = 0.004;
-    grid.lattice_tolerance = 0.4;
-    grid.min_red = 35;
-    grid.min_red_margin = 20;
-    return grid;
-  }();
+  /// The card laid on the table for §4.4 steps 1–2, and the one stood in the laser plane for step 3.
+  DotGridOptions table_card = TableCalibrationCard();
+  DotGridOptions plane_card = PlaneCalibrationCard();
   /// The yaw the table card really lies at (§4.4 step 1 finds it; the layer meant 0). [rad]
   double table_card_yaw_rad = 0.02;
   /// The nominal lens the calibrations start from (the simulated camera's sensor, f = 6.3 mm, no distortion).
