@@ -193,7 +193,12 @@ function(grasp_add_test)
   target_compile_definitions(${ARG_NAME} PRIVATE
     GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # Rendering and physics run 5–10× slower under ASan + UBSan: a rendered-image test of 60 s takes 250–300 s there.
+  set(timeout 300)
+  if(GRASP_SANITIZE)
+    set(timeout 1200)
+  endif()
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
 # grasp_add_benchmark(NAME <name> SRCS ... LIBS ...)
