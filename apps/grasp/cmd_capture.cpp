@@ -65,6 +65,7 @@ int RunCaptureCommand(const CaptureArgs& args) {
       {"X_WO_true", ToJson(drop.X_WO)},  // the simulator's truth: printed here, never written to the capture
       {"centre_W", {captured.capture.centre_W.x(), captured.capture.centre_W.y()}},
       {"search_W", search},
+      {"view_scale", captured.report.view_scale},
       {"views", views},
       {"skipped", captured.capture.skipped},
       {"laser_frames", captured.capture.laser ? captured.capture.laser->frames.size() : 0},

@@ -68,6 +68,10 @@ nlohmann::json VisionJson(const TrialRecord& r) {
           {"views_skipped", r.vision->views_skipped},
           {"laser_frames", r.vision->laser_frames},
           {"model_points", r.vision->model_points},
+          {"view_scale", r.vision->view_scale},
+          {"rig_repeatability",
+           {{"position_stddev_m", r.vision->rig_repeatability.position_stddev_m},
+            {"rotation_stddev_rad", r.vision->rig_repeatability.rotation_stddev_rad}}},
           {"failure", r.vision->failure.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.vision->failure)}};
 }
 
@@ -314,6 +318,7 @@ struct TrialArgs {
   std::string repeatability = "on";
   double position_stddev_m = RepeatabilityOptions{}.position_stddev_m;
   double rotation_stddev_rad = RepeatabilityOptions{}.rotation_stddev_rad;
+  double camera_rotation_stddev_rad = kArmRepeatability.rotation_stddev_rad;
   BumpArgs bumps;
   bool quiet = false;
 };
@@ -340,8 +345,10 @@ int RunTrials(const TrialArgs& args) {
   options.planner_knows_support = args.planner_support == "on";
   options.repeatability = {args.position_stddev_m, args.rotation_stddev_rad};
   if (args.repeatability == "off") options.repeatability = {0.0, 0.0};
-  // The same robot carries the camera: its per-move error is the grasp's repeatability.
-  options.vision.rig.repeatability = options.repeatability;
+  // The same robot carries the camera: the same position error per move, and the arm's own rotation
+  // error (kArmRepeatability: the grasp's larger one includes the object turning in the jaws).
+  options.vision.rig.repeatability = {options.repeatability.position_stddev_m, args.camera_rotation_stddev_rad};
+  if (args.repeatability == "off") options.vision.rig.repeatability = {0.0, 0.0};
   PhysicsWorld world(object, scene);
   if (options.model == TrialModel::kVision) {
     // §4.4 once for the cell, as on the robot: every trial's capture uses these calibrations.
@@ -465,6 +472,12 @@ Command SimCommand() {
             trial
                 ->add_option("--rotation-stddev-rad", trial_args->rotation_stddev_rad,
                              "repeatability: tip rotation error per axis, 1 sigma [rad]")
+                ->capture_default_str()
+                ->check(FiniteNumber(0.0, 0.5, "rad"));
+            trial
+                ->add_option("--camera-rotation-stddev-rad", trial_args->camera_rotation_stddev_rad,
+                             "vision: the arm's rotation error per axis at every move of the camera and laser, "
+                             "1 sigma (default: the arm's own, docs/sim.md) [rad]")
                 ->capture_default_str()
                 ->check(FiniteNumber(0.0, 0.5, "rad"));
             AddBumpOptions(*trial, trial_args->bumps);

@@ -61,7 +61,9 @@ OptionGroup DescribeCaptureOptions(CaptureOptions& o) {
        NumberField("scan_margin_m", o.scan_margin_m, 0.0, 0.2, "m", "scan starts and ends this far beyond the model (ours)"),
        IntegerField("max_laser_frames", o.max_laser_frames, 1, 100000, "most frames of one scan"),
        NumberField("move_timeout_s", o.move_timeout_s, 1e-3, 3600.0, "s", "time limit of one move"),
-       NumberField("capture_timeout_s", o.capture_timeout_s, 1e-3, 60.0, "s", "time limit of one capture")}};
+       NumberField("capture_timeout_s", o.capture_timeout_s, 1e-3, 60.0, "s", "time limit of one capture"),
+       NumberField("max_view_scale", o.max_view_scale, 1.0, 10.0, "ratio",
+                   "farthest the views may move back for an object too big for the overhead image (ours)")}};
 }
 
 void ValidateCaptureOptions(const CaptureOptions& options) {
@@ -108,11 +110,38 @@ TsaiCamera ShiftedCamera(const TsaiCamera& camera, const Eigen::Vector3d& shift_
   return moved;
 }
 
+TsaiCamera CalibratedCameraAt(const ViewpointCalibration& calibration, const std::string& name,
+                              const Eigen::Isometry3d& X_WC) {
+  const CalibratedView* calibrated = calibration.Find(name);
+  if (calibrated == nullptr) throw InvalidArgumentError(fmt::format("capture: view {} is not calibrated", name));
+  const auto poses = ViewPoses(calibration.centre_W, calibration.view_options);
+  const auto it = std::find_if(poses.begin(), poses.end(), [&](const auto& p) { return p.first == name; });
+  if (it == poses.end()) throw InvalidArgumentError(fmt::format("capture: {} is not a viewpoint of §5.2.2", name));
+  const Eigen::Isometry3d& X_WC_calibrated = it->second;
+  const double turn_rad = Eigen::AngleAxisd(X_WC_calibrated.linear().transpose() * X_WC.linear()).angle();
+  if (!(turn_rad < 1e-6)) {
+    throw InvalidArgumentError(fmt::format("capture: view {} is turned {:.3g} rad from the pose it was calibrated at "
+                                           "(other view angles than the calibration's): recalibrate",
+                                           name, turn_rad));
+  }
+  return ShiftedCamera(calibrated->camera, X_WC.translation() - X_WC_calibrated.translation());
+}
+
+ViewOptions ScaledViews(const ViewOptions& views, double scale) {
+  if (!(std::isfinite(scale) && scale > 0.0)) {
+    throw InvalidArgumentError(fmt::format("view scale {}: expected a finite positive ratio", scale));
+  }
+  ViewOptions scaled = views;
+  scaled.h_m *= scale;
+  return scaled;
+}
+
 ViewpointCalibration CalibrateViewpoints(Arm& arm, Camera& camera, const Eigen::Isometry3d& X_WB,
                                          const Eigen::Isometry3d& X_FC, const CalibrationCard& card,
                                          const ViewpointCalibrationOptions& options) {
   ViewpointCalibration result;
   result.centre_W = options.centre_W;
+  result.view_options = options.views;
   // Every view's image and detection first (one pass of the arm), then the calibrations.
   struct Shot {
     std::string name;
@@ -246,13 +275,12 @@ Capture CaptureViews(Arm& arm, Camera& camera, const ViewpointCalibration& calib
   if (!centre_W.allFinite()) throw InvalidArgumentError("capture: the view centre must be finite");
   Capture capture;
   capture.centre_W = centre_W;
-  const Eigen::Vector3d shift_W(centre_W.x() - calibration.centre_W.x(), centre_W.y() - calibration.centre_W.y(), 0.0);
   for (const auto& [name, X_WC] : ViewPoses(centre_W, options.views)) {
-    const CalibratedView* calibrated = calibration.Find(name);
-    if (calibrated == nullptr) {
+    if (calibration.Find(name) == nullptr) {
       capture.skipped.push_back(fmt::format("{}: not calibrated", name));
       continue;
     }
+    const TsaiCamera calibrated = CalibratedCameraAt(calibration, name, X_WC);  // before the move: refuses other angles
     const Status moved = MoveToolTo(arm, X_WB, X_FC, X_WC, options.move_speed_mps, options.move_timeout_s);
     if (moved.code == StatusCode::kOutOfReach) {
       capture.skipped.push_back(fmt::format("{}: {}", name, moved.ToString()));
@@ -260,7 +288,7 @@ Capture CaptureViews(Arm& arm, Camera& camera, const ViewpointCalibration& calib
     }
     if (!moved.IsOk()) throw CaptureError(fmt::format("capture, view {}: the arm failed: {}", name, moved.ToString()));
     capture.views.push_back(
-        {name, CaptureOrThrow(camera, options.capture_timeout_s, "capture, view " + name), ShiftedCamera(calibrated->camera, shift_W)});
+        {name, CaptureOrThrow(camera, options.capture_timeout_s, "capture, view " + name), calibrated});
   }
   if (capture.views.empty() || capture.views.front().name != "overhead") {
     throw CaptureError(fmt::format("capture: no overhead image ({})",
@@ -332,6 +360,8 @@ std::optional<ObjectLocation> LocateObject(const Image& image, const TsaiCamera&
   location.centre_W = p_W->head<2>();
   location.whole = silhouette.status != SilhouetteStatus::kTouchesBorder;
   location.reason = fmt::format("{}: {}", SilhouetteStatusName(silhouette.status), silhouette.reason);
+  location.extent = Eigen::Vector2d(static_cast<double>(silhouette.boundary.box.width) / image.width,
+                                    static_cast<double>(silhouette.boundary.box.height) / image.height);
   return location;
 }
 
@@ -349,19 +379,20 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
   // nothing is seen, the neighbouring overhead positions of a small search pattern (one image width or
   // height away) are looked at first.
   const std::vector<Eigen::Vector2d> pattern = {{0.0, 0.0}, {0.0, 0.2}, {0.0, -0.2}, {0.15, 0.0}, {-0.15, 0.0}};
+  constexpr double kMaxExtent = 0.8;  // the largest share of the image width or height the object may fill
   Eigen::Vector2d centre = calibration.centre_W;
+  CaptureOptions views_here = options;  // options.views moved back when the object is too big
   std::size_t next_in_pattern = 1;
   bool seen_once = false;
+  int zoom_steps = 0;
   for (int search = 0;; ++search) {
     out.search_W.push_back(centre);
-    const Status moved = MoveToolTo(arm, X_WB, X_FC, OverheadCameraPose(centre, options.views), options.move_speed_mps,
-                                    options.move_timeout_s);
+    const Eigen::Isometry3d X_WC = OverheadCameraPose(centre, views_here.views);
+    const Status moved = MoveToolTo(arm, X_WB, X_FC, X_WC, options.move_speed_mps, options.move_timeout_s);
     if (!moved.IsOk()) throw CaptureError(fmt::format("capture: cannot reach the overhead view over ({:.3f}, {:.3f}) m: {}",
                                                       centre.x(), centre.y(), moved.ToString()));
     const Image image = CaptureOrThrow(camera, options.capture_timeout_s, "capture, finding the object");
-    const TsaiCamera camera_here =
-        ShiftedCamera(overhead->camera, Eigen::Vector3d(centre.x() - calibration.centre_W.x(),
-                                                        centre.y() - calibration.centre_W.y(), 0.0));
+    const TsaiCamera camera_here = CalibratedCameraAt(calibration, "overhead", X_WC);
     const std::optional<ObjectLocation> found = LocateObject(image, camera_here, options.views.z_drop_m, model_options);
     if (!found) {
       if (seen_once || next_in_pattern >= pattern.size()) {
@@ -374,10 +405,21 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
     seen_once = true;
     const bool centred = (found->centre_W - centre).norm() < 0.005;
     centre = found->centre_W;
-    if ((found->whole && centred) || search + 1 >= max_search + static_cast<int>(next_in_pattern) - 1) break;
+    // Too big for the view: cut off although centred on, or filling more than kMaxExtent. A box cut
+    // off by the border is smaller than the object, so a cut-off object moves back by at least 1.25×.
+    const double fill = found->extent.maxCoeff() / kMaxExtent;
+    const bool too_big = (!found->whole && centred) || fill > 1.0;
+    if (too_big && out.view_scale < options.max_view_scale) {
+      const double step = found->whole ? std::max(fill, 1.05) : std::max(fill, 1.25);
+      out.view_scale = std::min(out.view_scale * step, options.max_view_scale);
+      views_here.views = ScaledViews(options.views, out.view_scale);
+      ++zoom_steps;
+      continue;
+    }
+    if ((found->whole && centred) || search + 1 >= max_search + zoom_steps + static_cast<int>(next_in_pattern) - 1) break;
   }
 
-  Capture capture = CaptureViews(arm, camera, calibration, X_WB, X_FC, centre, options);
+  Capture capture = CaptureViews(arm, camera, calibration, X_WB, X_FC, centre, views_here);
   if (laser == nullptr || !calibration.laser) return capture;
 
   // §5.3.2 step 1: the silhouette model's X_w boundary.

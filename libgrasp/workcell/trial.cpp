@@ -157,6 +157,8 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
       for (const std::string& skipped : seen.capture.skipped) summary.views_skipped.push_back(skipped);
       summary.laser_frames = seen.capture.laser ? seen.capture.laser->frames.size() : 0;
       summary.model_points = seen.model.cloud_W.size();
+      summary.view_scale = seen.report.view_scale;
+      summary.rig_repeatability = options.vision.rig.repeatability;
       summary.failure = seen.model.failure;
       record.vision = std::move(summary);
       observed_W = seen.model.cloud_W;

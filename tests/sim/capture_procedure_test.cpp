@@ -214,6 +214,99 @@ TEST(CaptureProcedure, TheLaserScanStepsByVOverFAndTurnsTheLaserOff) {
       "start > end"));
 }
 
+/// A calibration of the nine viewpoints as the procedure would leave it: the cameras' truth at c0 (for
+/// speed; calibration is tested above).
+ViewpointCalibration TrueViewCalibration(SimRig& rig) {
+  ViewpointCalibration cal;
+  cal.centre_W = {-0.545, 0.0};
+  cal.views.push_back({"overhead", rig.Camera().Model(), {}, 0});
+  cal.views.back().camera.SetPoseInWorld(OverheadCameraPose(cal.centre_W));
+  for (int k = 1; k <= kSlantedViewCount; ++k) {
+    cal.views.push_back({SlantedViewName(k), rig.Camera().Model(), {}, 0});
+    cal.views.back().camera.SetPoseInWorld(SlantedCameraPose(k, cal.centre_W));
+  }
+  return cal;
+}
+
+TEST(CaptureProcedure, ACalibrationFollowsTheCameraMovedBackButNotTurned) {
+  ViewpointCalibration cal;
+  cal.centre_W = {-0.545, 0.0};
+  for (int k = 0; k <= kSlantedViewCount; ++k) {
+    const std::string name = k == 0 ? "overhead" : SlantedViewName(k);
+    cal.views.push_back({name, SimEyeInHandCamera(), {}, 0});
+    cal.views.back().camera.SetPoseInWorld(k == 0 ? OverheadCameraPose(cal.centre_W) : SlantedCameraPose(k, cal.centre_W));
+  }
+  const Eigen::Vector2d centre(-0.51, 0.03);
+  const ViewOptions farther = ScaledViews(ViewOptions{}, 1.6);
+  EXPECT_DOUBLE_EQ(farther.h_m, 1.6 * 0.309);
+  for (int k = 0; k <= kSlantedViewCount; ++k) {
+    const Eigen::Isometry3d X_WC = k == 0 ? OverheadCameraPose(centre, farther) : SlantedCameraPose(k, centre, farther);
+    const TsaiCamera moved = CalibratedCameraAt(cal, k == 0 ? "overhead" : SlantedViewName(k), X_WC);
+    EXPECT_LT((moved.X_WC().translation() - X_WC.translation()).norm(), 1e-12) << k;
+    EXPECT_LT(AngleBetween(moved.X_WC().linear(), X_WC.linear()), 1e-9) << k;
+  }
+  ViewOptions turned;
+  turned.theta_im_rad = 0.6;
+  EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>(
+      [&] { (void)CalibratedCameraAt(cal, "slanted_2", SlantedCameraPose(2, centre, turned)); }, "recalibrate"));
+  EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>(
+      [&] { (void)CalibratedCameraAt(cal, "slanted_9", OverheadCameraPose(centre)); }, "not calibrated"));
+  EXPECT_TRUE(testing::ThrowsWithOneLineMessage<InvalidArgumentError>([] { (void)ScaledViews(ViewOptions{}, 0.0); },
+                                                                      "view scale 0"));
+}
+
+// Table 5-1's h sees ≈ 250 × 186 mm of table: a 200 × 150 mm box does not fit in the overhead image. The
+// procedure moves the views back until it does, and the model is whole; with max_view_scale = 1 it is not.
+TEST(CaptureProcedure, AnObjectTooBigForTheViewIsSeenFromFarther) {
+  SceneOptions scene;
+  scene.cell.table.surface = TableSurface::kFlatTable;
+  RenderScene render = MakeWorkcellRenderScene(scene);
+  const Eigen::AlignedBox3d box_O(Eigen::Vector3d(-0.100, -0.075, -0.02), Eigen::Vector3d(0.100, 0.075, 0.02));
+  const SimObject big = MakeSimObject("big_box", MakeBoxMesh(box_O), {MakeBoxMesh(box_O)}, 0.5);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_WO.translation() = Eigen::Vector3d(-0.54, 0.01, 0.02);  // on the table
+  render.meshes.push_back(ObjectRenderMesh(big, X_WO, false));
+  ManualClock clock;
+  SimRigOptions rig_options = PerfectRig();
+  rig_options.camera.render.samples_per_axis = 1;
+  SimRig rig(std::make_shared<const Renderer>(std::move(render)), rig_options, clock);
+  const ViewpointCalibration cal = TrueViewCalibration(rig);
+  ModelOptions model;
+  model.use_laser = false;
+
+  CaptureReport report;
+  const Capture capture = RunCapture(rig.Arm(), rig.Camera(), nullptr, cal, rig.X_WB(), rig.X_FC(), {}, model, &report);
+  EXPECT_GT(report.view_scale, 1.2);
+  EXPECT_LE(report.view_scale, CaptureOptions{}.max_view_scale);
+  ASSERT_EQ(capture.views.size(), 9u);
+  const ViewOptions farther = ScaledViews(ViewOptions{}, report.view_scale);
+  EXPECT_LT((capture.views.front().camera.X_WC().translation() -
+             OverheadCameraPose(capture.centre_W, farther).translation()).norm(), 1e-9);
+  const ModelResult built = BuildModel(capture, model);
+  ASSERT_TRUE(built.ok()) << built.failure;
+  EXPECT_EQ(built.views.front().status, SilhouetteStatus::kOk) << built.views.front().reason;
+  // The silhouette model holds the box (its top seen from above, its sides from the slanted views).
+  const Eigen::Vector3d extent = built.cloud_W.points.rowwise().maxCoeff() - built.cloud_W.points.rowwise().minCoeff();
+  Eigen::AlignedBox3d box_W;
+  for (int corner = 0; corner < 8; ++corner) {
+    box_W.extend(X_WO * box_O.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
+  }
+  for (int axis = 0; axis < 2; ++axis) {
+    EXPECT_GT(extent[axis], 0.98 * box_W.sizes()[axis]) << axis;
+    EXPECT_LT(extent[axis], 1.10 * box_W.sizes()[axis]) << axis;
+  }
+
+  CaptureOptions fixed;
+  fixed.max_view_scale = 1.0;
+  CaptureReport fixed_report;
+  const Capture cut_off = RunCapture(rig.Arm(), rig.Camera(), nullptr, cal, rig.X_WB(), rig.X_FC(), fixed, model, &fixed_report);
+  EXPECT_EQ(fixed_report.view_scale, 1.0);
+  const ModelResult no_model = BuildModel(cut_off, model);
+  EXPECT_FALSE(no_model.ok());
+  EXPECT_NE(no_model.failure.find("touches_border"), std::string::npos) << no_model.failure;
+}
+
 /// A camera that keeps every image it passes on, in order, as PNG files — what a replay camera serves back.
 class RecordingCamera final : public Camera {
  public:
@@ -248,15 +341,7 @@ TEST(CaptureProcedure, RunsUnchangedOnTheReferenceBackends) {
   ManualClock clock;
   SimRig rig(std::make_shared<const Renderer>(std::move(render)), PerfectRig(), clock);
 
-  // A calibration as the procedure would leave it (the cameras' truth at c0, for speed; calibration is tested above).
-  ViewpointCalibration cal;
-  cal.centre_W = {-0.545, 0.0};
-  cal.views.push_back({"overhead", rig.Camera().Model(), {}, 0});
-  cal.views.back().camera.SetPoseInWorld(OverheadCameraPose(cal.centre_W));
-  for (int k = 1; k <= kSlantedViewCount; ++k) {
-    cal.views.push_back({SlantedViewName(k), rig.Camera().Model(), {}, 0});
-    cal.views.back().camera.SetPoseInWorld(SlantedCameraPose(k, cal.centre_W));
-  }
+  ViewpointCalibration cal = TrueViewCalibration(rig);
   cal.laser = LaserPlaneCalibration{};
   cal.laser->X_WP = VerticalPlaneFrame(-0.545);
   TsaiCamera laser_camera = rig.Camera().Model();

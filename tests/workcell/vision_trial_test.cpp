@@ -89,10 +89,12 @@ TEST_F(VisionTrial, ModelsThePlanningCloudAndHoldsTheBlock) {
   EXPECT_GT(r.vision->laser_frames, 60u);  // the block's ≈ 85 mm along x_w at d = 1 mm, plus margins
   ASSERT_TRUE(r.model_accuracy.has_value());
   ASSERT_TRUE(r.silhouette_accuracy.has_value());
-  // Measured (seed 3): volume 1.07, model to surface 2.1 mm mean; silhouettes alone are fatter (the hats of §5.3.1).
+  // Measured (seed 3, the arm's own repeatability on the camera): volume 1.28 — the whole model's hull reaches
+  // the table under the block, which rests on the bumps and which no camera sees — model to surface 1.0 mm mean;
+  // silhouettes alone are fatter (the hats of §5.3.1: 1.63, 5.7 mm).
   EXPECT_GT(r.model_accuracy->volume_ratio, 0.9);
-  EXPECT_LT(r.model_accuracy->volume_ratio, 1.25);
-  EXPECT_LT(r.model_accuracy->model_to_surface.mean_m, 0.004);
+  EXPECT_LT(r.model_accuracy->volume_ratio, 1.4);
+  EXPECT_LT(r.model_accuracy->model_to_surface.mean_m, 0.002);
   EXPECT_GT(r.silhouette_accuracy->volume_ratio, r.model_accuracy->volume_ratio);
   EXPECT_TRUE(r.held) << r.reason;
 }

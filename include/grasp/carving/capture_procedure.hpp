@@ -80,6 +80,11 @@ struct CaptureOptions {
   double move_timeout_s = 60.0;
   /// Time limit of one capture. [s]
   double capture_timeout_s = 1.0;
+  /// Largest factor by which RunCapture may move the viewpoints away from the
+  /// object (h, d_c and h_c of Table 5-1 scaled alike) when the object does not
+  /// fit in the overhead image (ours: Table 5-1's h suits 50–85 mm objects and
+  /// sees ≈ 250 × 186 mm of table; 1 = never). [ratio]
+  double max_view_scale = 2.0;
 };
 /// The YAML group "capture".
 OptionGroup DescribeCaptureOptions(CaptureOptions& options);
@@ -156,6 +161,8 @@ struct ViewpointCalibration {
   std::optional<LaserPlaneCalibration> laser;
   /// Where the laser frame was at step 3 (the scan's displacements are measured from it). [m]
   Eigen::Isometry3d X_WL_calibration = Eigen::Isometry3d::Identity();
+  /// The viewpoint geometry the views were calibrated at (centred on centre_W).
+  ViewOptions view_options;
 
   /// The view by name, or nullptr.
   [[nodiscard]] const CalibratedView* Find(const std::string& name) const;
@@ -181,9 +188,24 @@ void CalibrateScanLaser(Arm& arm, Camera& camera, const Eigen::Isometry3d& X_WB,
 /// translation from c0 to the capture's centre). [m]
 TsaiCamera ShiftedCamera(const TsaiCamera& camera, const Eigen::Vector3d& shift_W);
 
-/// §5.2.2: the overhead and eight slanted images centred on `centre_W`. Views
-/// the arm cannot reach, or that have no calibration, are skipped and listed.
-/// Throws CaptureError when a device fails otherwise.
+/// The calibration of viewpoint `name` carried to the commanded pose `X_WC`:
+/// the calibrated camera moved by the translation from the pose it was
+/// calibrated at (its viewpoint centred on c0 under `view_options`) to X_WC.
+/// A translation is all a calibration may follow: throws InvalidArgumentError
+/// when X_WC is turned from the calibrated viewpoint (other θ_im, θ_k) or the
+/// view is not calibrated.
+TsaiCamera CalibratedCameraAt(const ViewpointCalibration& calibration, const std::string& name,
+                              const Eigen::Isometry3d& X_WC);
+
+/// `views` with the viewpoints `scale` times as far from their centre (h_m × scale). Throws
+/// InvalidArgumentError unless scale is finite and positive.
+ViewOptions ScaledViews(const ViewOptions& views, double scale);
+
+/// §5.2.2: the overhead and eight slanted images centred on `centre_W`, at the
+/// viewpoints of `options.views` (which may be farther than the calibrated ones,
+/// ScaledViews; the angles must be the calibrated ones). Views the arm cannot
+/// reach, or that have no calibration, are skipped and listed. Throws
+/// CaptureError when a device fails otherwise.
 Capture CaptureViews(Arm& arm, Camera& camera, const ViewpointCalibration& calibration, const Eigen::Isometry3d& X_WB,
                      const Eigen::Isometry3d& X_FC, const Eigen::Vector2d& centre_W, const CaptureOptions& options = {});
 
@@ -205,6 +227,8 @@ struct ObjectLocation {
   Eigen::Vector2d centre_W = Eigen::Vector2d::Zero();
   bool whole = false;  ///< the silhouette did not touch the image border
   std::string reason;  ///< the silhouette's status line
+  /// The silhouette's bounding box as a fraction of the image's width and height (≤ 1). []
+  Eigen::Vector2d extent = Eigen::Vector2d::Zero();
 };
 std::optional<ObjectLocation> LocateObject(const Image& image, const TsaiCamera& camera, double z_m,
                                            const ModelOptions& model_options);
@@ -216,13 +240,19 @@ struct CaptureReport {
   /// The silhouette model's X_w range the scan was planned from. [m]
   double model_x_min_m = 0.0;
   double model_x_max_m = 0.0;
+  /// How many times Table 5-1's distances the views were taken at (1: the object fitted). [ratio]
+  double view_scale = 1.0;
 };
 
 /// §3.2 step 1 whole: the overhead image at c0 finds the object (moving over
 /// it and looking again, at most `max_search` times, while the object touches
 /// the image border or is off centre; when nothing is seen at all, the
 /// overhead positions 0.2 m to either side in y_w and 0.15 m in x_w are
-/// looked at in turn), then CaptureViews centred on it; with a laser, the
+/// looked at in turn). An object that still touches the border when centred
+/// is too big for the view: the viewpoints move back (ScaledViews) until its
+/// box fills at most 80 % of the image, up to `options.max_view_scale`
+/// (each step at least 1.25×, one more image each). Then CaptureViews centred on
+/// it at that scale; with a laser, the
 /// silhouette model (BuildModel without laser) gives the scan's X_w range
 /// and ScanLaser scans it (stripe centred on the object's y). Throws
 /// CaptureError when the object is not found or a device fails.

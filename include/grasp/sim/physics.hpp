@@ -193,6 +193,16 @@ struct RepeatabilityOptions {
   double rotation_stddev_rad = 0.0069;
 };
 
+/// The arm's own per-move error, for what is bolted to the flange (the
+/// eye-in-hand camera and laser of SimRig): 0.27 mm per axis as above, and
+/// the rotation of Table 9-3's θy row, sqrt(0.001² − 0.0005²) = 0.00087 rad.
+/// Table 9-3's larger θx, θz rows are the *block's* rotation in the pneumatic
+/// jaws after the arm's moves, seen by POSIT at its weakest: a flange rotation
+/// of 0.0069 rad would move the block's targets ≈ 0.1 m from the flange by
+/// ≈ 0.7 mm, yet the same test's X/Y translations vary by 0.004 mm
+/// (docs/sim.md, "The camera on the arm").
+inline constexpr RepeatabilityOptions kArmRepeatability{0.27e-3, 0.00087};
+
 /// Throws InvalidArgumentError naming the field unless both are finite and >= 0.
 void ValidateRepeatabilityOptions(const RepeatabilityOptions& options);
 

@@ -10,6 +10,7 @@
 // SimLaser's flange at X_WB X_BF δ, where X_BF is the flange the arm reached
 // and δ the robot's repeatability error of that move (RepeatabilityOptions:
 // a translation of N(0, σ_p) and a rotation vector of N(0, σ_r) per axis,
+// by default kArmRepeatability: 0.27 mm, 0.00087 rad,
 // drawn from the rig's own Rng — a new error at every move, so a calibrated
 // viewpoint is never quite where the camera returns to, as on the robot).
 // The arm reports the pose it was commanded to (its controller knows no
@@ -60,8 +61,9 @@ struct SimRigOptions {
   double laser_baseline_m = kSimLaserBaselineM;
   /// The emitter's height in the scan of views.hpp LaserScanView (only the camera-to-laser pose is taken from it). [m]
   double laser_height_m = 0.30;
-  /// The robot's per-move pose error (default: the thesis's sizes, docs/sim.md); zero both for a perfect robot.
-  RepeatabilityOptions repeatability;
+  /// The robot's per-move pose error (default: the arm's own, kArmRepeatability, docs/sim.md); zero both
+  /// for a perfect robot.
+  RepeatabilityOptions repeatability = kArmRepeatability;
   /// Seed of the per-move errors.
   std::uint64_t seed = 1;
 };

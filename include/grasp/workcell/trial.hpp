@@ -142,6 +142,10 @@ struct TrialRecord {
     std::vector<std::string> views_skipped;  ///< "name: reason"
     std::size_t laser_frames = 0;
     std::size_t model_points = 0;
+    /// The rig's per-move error the capture was made with (VisionOptions::rig.repeatability).
+    RepeatabilityOptions rig_repeatability;
+    /// How many times Table 5-1's distances the views were taken at (CaptureReport::view_scale). [ratio]
+    double view_scale = 1.0;
     /// Empty when a model was made.
     std::string failure;
   };
