@@ -15,8 +15,6 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
 #include <string>
 #include <tuple>
 
@@ -24,6 +22,7 @@
 #include "cli_common.hpp"
 #include "grasp/camera/calibration_io.hpp"
 #include "grasp/camera/dot_grid.hpp"
+#include "grasp/carving/capture_io.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/file_io.hpp"
 #include "grasp/sim/views.hpp"
@@ -74,13 +73,6 @@ std::pair<int, int> ParseGrid(const std::string& text) {
     throw InvalidArgumentError(fmt::format("--grid {}: expected COLSxROWS with 2 … 64 each, e.g. 5x5", text));
   }
   return {cols, rows};
-}
-
-cv::Mat ToBgr(const Image& image) {
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.data.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  return bgr;
 }
 
 // The pose image needs a held object: a real (simulated) grasp of the seeded drop, planned on the oracle cloud
@@ -161,9 +153,7 @@ int RunRender(const RenderArgs& args) {
   } else {
     out["camera"] = CameraJson(result.cameras.front());
     if (!args.labels_out.empty()) {
-      const cv::Mat grey(result.labels.height, result.labels.width, CV_8UC1,
-                         const_cast<std::uint8_t*>(result.labels.data.data()));
-      SaveImageFile(labels_path, grey);
+      SaveImageFile(labels_path, ImageToMat(result.labels));
       out["labels_out"] = args.labels_out;
     }
     if (!args.camera_out.empty()) {
@@ -174,7 +164,7 @@ int RunRender(const RenderArgs& args) {
       out["camera_out"] = args.camera_out;
     }
   }
-  SaveImageFile(out_path, ToBgr(result.image));
+  SaveImageFile(out_path, ImageToMat(result.image));
   outputs.Commit();
   out["image"] = {{"width_px", result.image.width}, {"height_px", result.image.height}};
   out["timing_s"] = SecondsSince(start);
