@@ -7,7 +7,8 @@ One row per file: trials, held (with the run's tumbling), held at the first
 attempt (= the same run without tumbling: a trial's first drop and capture do
 not depend on max_tumbles), no-grasp and failure reasons, and for vision
 records the mean over trials of the model accuracy (vision model and the
-silhouette-only model of the same captures) and the mean trial time.
+silhouette-only model of the same captures), the range of the capture's view
+scale (how far the views moved back for a big object) and the mean trial time.
 Standard library only.
 """
 import json
@@ -34,8 +35,8 @@ def accuracy_cells(records, key):
 def main(paths):
     print("| object | surface | trials | held | held at the 1st drop | no grasp | failed | "
           "volume ratio | model→surface mean / p95 [mm] | surface→model mean / p95 [mm] | "
-          "silhouettes only: volume | model→surface | surface→model | s / trial |")
-    print("|" + "---|" * 14)
+          "silhouettes only: volume | model→surface | surface→model | view scale | s / trial |")
+    print("|" + "---|" * 15)
     for path in paths:
         records = [json.loads(line) for line in open(path) if line.strip()]
         if not records:
@@ -50,6 +51,9 @@ def main(paths):
                  f"{first} ({100.0 * first / n:.0f} %)", fmt(no_grasp), fmt(failed)]
         cells += accuracy_cells(records, "model_accuracy")
         cells += accuracy_cells(records, "silhouette_accuracy")
+        scales = [r["vision"].get("view_scale", 1.0) for r in records if r.get("vision")]
+        cells.append(f"{min(scales):.2f}–{max(scales):.2f}" if scales and max(scales) > min(scales)
+                     else (f"{scales[0]:.2f}" if scales else "—"))
         cells.append(f"{mean(r['timing_s']['total'] for r in records):.1f}")
         print("| " + " | ".join(cells) + " |")
 
