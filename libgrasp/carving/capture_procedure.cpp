@@ -426,7 +426,7 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
   ModelOptions silhouette_only = model_options;
   silhouette_only.use_laser = false;
   silhouette_only.keep_diagnostics = false;
-  const ModelResult model = BuildModel(capture, silhouette_only);
+  ModelResult model = BuildModel(capture, silhouette_only);
   if (!model.ok()) {
     capture.skipped.push_back(fmt::format("laser scan: no silhouette model to scan ({})", model.failure));
     return capture;
@@ -434,6 +434,7 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
   const Eigen::Matrix3Xd& p = model.cloud_W.points;
   out.model_x_min_m = p.row(0).minCoeff();
   out.model_x_max_m = p.row(0).maxCoeff();
+  out.silhouette_model = std::move(model);
   capture.laser = ScanLaser(arm, camera, *laser, calibration, X_WB, out.model_x_max_m + options.scan_margin_m,
                             out.model_x_min_m - options.scan_margin_m, centre.y(), options);
   return capture;

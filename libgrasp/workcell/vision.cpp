@@ -95,9 +95,16 @@ VisionObservation ObserveWithVision(const SimObject& object, const Eigen::Isomet
   VisionObservation seen;
   seen.model = BuildModel(captured.capture, options.model);
   if (options.silhouette_model_too && options.model.use_laser) {
-    ModelOptions silhouettes = options.model;
-    silhouettes.use_laser = false;
-    seen.silhouette_model = BuildModel(captured.capture, silhouettes);
+    if (captured.report.silhouette_model) {
+      // RunCapture made it to plan the scan from: the same capture, the same options.
+      seen.silhouette_model = std::move(*captured.report.silhouette_model);
+      captured.report.silhouette_model.reset();
+    } else {
+      ModelOptions silhouettes = options.model;
+      silhouettes.use_laser = false;
+      silhouettes.keep_diagnostics = false;
+      seen.silhouette_model = BuildModel(captured.capture, silhouettes);
+    }
   }
   seen.capture = std::move(captured.capture);
   seen.report = std::move(captured.report);

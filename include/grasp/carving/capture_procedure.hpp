@@ -47,6 +47,7 @@
 #include "grasp/camera/dot_grid.hpp"
 #include "grasp/camera/tsai_camera.hpp"
 #include "grasp/carving/capture.hpp"
+#include "grasp/carving/model.hpp"
 #include "grasp/carving/viewpoints.hpp"
 #include "grasp/core/error.hpp"
 #include "grasp/core/options.hpp"
@@ -217,7 +218,6 @@ LaserScan ScanLaser(Arm& arm, Camera& camera, Laser& laser, const ViewpointCalib
                     const Eigen::Isometry3d& X_WB, double x_start_m, double x_end_m, double y_centre_m,
                     const CaptureOptions& options = {});
 
-struct ModelOptions;  // model.hpp
 
 /// Where the object is, from one image: the centroid of its silhouette
 /// (silhouette.hpp) met with the plane z_w = z_m through `camera`'s
@@ -242,6 +242,9 @@ struct CaptureReport {
   double model_x_max_m = 0.0;
   /// How many times Table 5-1's distances the views were taken at (1: the object fitted). [ratio]
   double view_scale = 1.0;
+  /// The silhouette model the scan was planned from (BuildModel without the laser or diagnostics);
+  /// empty without a laser scan.
+  std::optional<ModelResult> silhouette_model;
 };
 
 /// §3.2 step 1 whole: the overhead image at c0 finds the object (moving over
