@@ -62,6 +62,38 @@ bool InsideStepped(const SilhouetteView& view, const Eigen::Vector3d& p_W) {
   return px && MaskAt(view.mask, px->x(), px->y());
 }
 
+// A lower bound on each pixel's Euclidean distance to the nearest nonzero pixel of `mask` (0 on those), CV_32F: the
+// two-pass 3 × 3 chamfer transform with the weights a = cos 22.5°, b = a + sin 22.5° (the largest with a path
+// length never above the Euclidean distance: a cos θ + (b − a) sin θ ≤ 1), within 7.6 % of it. Pixels with no
+// nonzero pixel in the mask get a large value.
+cv::Mat LowerBoundDistance(const cv::Mat& mask) {
+  constexpr float kA = 0.92387953f, kB = 0.92387953f + 0.38268343f, kFar = 1e6f;
+  const int w = mask.cols, h = mask.rows;
+  cv::Mat d(h, w, CV_32F);
+  // Each pass: the three neighbours of the previous row (a loop without branches, which the compiler vectorises),
+  // then the one before in the row (sequential).
+  const auto from_row = [w](float* row, const float* other) {
+    row[0] = std::min(row[0], std::min(other[0] + kA, w > 1 ? other[1] + kB : kFar));
+    for (int x = 1; x + 1 < w; ++x) {
+      row[x] = std::min(row[x], std::min(other[x] + kA, std::min(other[x - 1], other[x + 1]) + kB));
+    }
+    if (w > 1) row[w - 1] = std::min(row[w - 1], std::min(other[w - 1] + kA, other[w - 2] + kB));
+  };
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    float* row = d.ptr<float>(y);
+    for (int x = 0; x < w; ++x) row[x] = m[x] != 0 ? 0.0f : kFar;
+    if (y > 0) from_row(row, d.ptr<float>(y - 1));
+    for (int x = 1; x < w; ++x) row[x] = std::min(row[x], row[x - 1] + kA);
+  }
+  for (int y = h - 1; y >= 0; --y) {
+    float* row = d.ptr<float>(y);
+    if (y + 1 < h) from_row(row, d.ptr<float>(y + 1));
+    for (int x = w - 2; x >= 0; --x) row[x] = std::min(row[x], row[x + 1] + kA);
+  }
+  return d;
+}
+
 // Per-view tables of the exact mode (see the overview).
 class ExactView {
  public:
@@ -76,8 +108,8 @@ class ExactView {
     constexpr int kMargin = 3;
     roi_ = cv::Rect(box.x - kMargin, box.y - kMargin, box.width + 2 * kMargin, box.height + 2 * kMargin) &
            cv::Rect(0, 0, mask.cols, mask.rows);
-    cv::Mat outside = mask(roi_) == 0;
-    cv::distanceTransform(outside, distance_, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    mask_roi_ = mask(roi_);
+    distance_ = LowerBoundDistance(mask_roi_);
     // The undistorted image of the ROI: bounded by the undistorted image of its border.
     u0_ = v0_ = std::numeric_limits<double>::infinity();
     u1_ = v1_ = -std::numeric_limits<double>::infinity();
@@ -141,24 +173,71 @@ class ExactView {
     return s0 <= s1;
   }
 
-  // Whether the undistorted pixel q is inside the silhouette (the stepped predicate, through the interpolated
-  // distortion map), and a distance [px] it is safe to move before that can change.
-  bool Inside(const Eigen::Vector2d& q, double& safe_px) const {
-    safe_px = 0.0;
+  // The distorted pixel of the undistorted pixel q, through the interpolated distortion map; false outside the map.
+  bool Distort(const Eigen::Vector2d& q, Eigen::Vector2d& d) const {
     const double gi = (q.x() - u0_) / kGrid, gj = (q.y() - v0_) / kGrid;
     if (!(gi >= 0.0 && gj >= 0.0 && gi < nu_ - 1 && gj < nv_ - 1)) return false;
     const int i = static_cast<int>(gi), j = static_cast<int>(gj);
     const float fu = static_cast<float>(gi - i), fv = static_cast<float>(gj - j);
     const std::size_t k = static_cast<std::size_t>(i + nu_ * j);
-    const Eigen::Vector2f d = (1.0f - fv) * ((1.0f - fu) * map_[k] + fu * map_[k + 1]) +
+    const Eigen::Vector2f m = (1.0f - fv) * ((1.0f - fu) * map_[k] + fu * map_[k + 1]) +
                               fv * ((1.0f - fu) * map_[k + nu_] + fu * map_[k + nu_ + 1]);
+    d = m.cast<double>();
+    return d.allFinite();
+  }
+
+  // Whether the undistorted pixel q is inside the silhouette (the stepped predicate, through the interpolated
+  // distortion map), and a distance [px] it is safe to move before that can change.
+  bool Inside(const Eigen::Vector2d& q, double& safe_px) const {
+    safe_px = 0.0;
+    Eigen::Vector2d d;
+    if (!Distort(q, d)) return false;
+    return InsideDistorted(d, safe_px);
+  }
+
+  // Inside for the distorted pixel d of q.
+  bool InsideDistorted(const Eigen::Vector2d& d, double& safe_px) const {
+    safe_px = 0.0;
     const double rx = std::floor(d.x() + 0.5), ry = std::floor(d.y() + 0.5);
     const int x = static_cast<int>(rx) - roi_.x, y = static_cast<int>(ry) - roi_.y;
-    if (!(rx == rx && ry == ry) || x < 0 || y < 0 || x >= roi_.width || y >= roi_.height) return false;
-    if (view_.mask.at<std::uint8_t>(y + roi_.y, x + roi_.x) != 0) return true;
+    if (x < 0 || y < 0 || x >= roi_.width || y >= roi_.height) return false;
+    if (mask_roi_.at<std::uint8_t>(y, x) != 0) return true;
     // Rounding moves a point by ≤ 0.71 px on each side; the distortion stretches by < 5 %.
     safe_px = std::max(0.0, (distance_.at<float>(y, x) - 1.5) / 1.05);
     return false;
+  }
+
+  // The pixels the straight distorted segment d0 → d1 crosses, in order (Amanatides–Woo on the rounding grid:
+  // pixel (x, y) holds [x − ½, x + ½) × [y − ½, y + ½)): the fraction of the segment where it first enters a
+  // silhouette pixel (0 if d0's is one), or a negative value if it enters none.
+  [[nodiscard]] double FirstInsideFraction(const Eigen::Vector2d& d0, const Eigen::Vector2d& d1) const {
+    const Eigen::Vector2d g0 = d0 + Eigen::Vector2d::Constant(0.5), delta = d1 - d0;
+    int cx = static_cast<int>(std::floor(g0.x())), cy = static_cast<int>(std::floor(g0.y()));
+    const Eigen::Vector2d g1 = d1 + Eigen::Vector2d::Constant(0.5);
+    const int ex = static_cast<int>(std::floor(g1.x())), ey = static_cast<int>(std::floor(g1.y()));
+    const int step_x = delta.x() > 0.0 ? 1 : -1, step_y = delta.y() > 0.0 ? 1 : -1;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const double dt_x = delta.x() != 0.0 ? 1.0 / std::abs(delta.x()) : kInf;
+    const double dt_y = delta.y() != 0.0 ? 1.0 / std::abs(delta.y()) : kInf;
+    double next_x = delta.x() != 0.0 ? ((step_x > 0 ? cx + 1 - g0.x() : g0.x() - cx) * dt_x) : kInf;
+    double next_y = delta.y() != 0.0 ? ((step_y > 0 ? cy + 1 - g0.y() : g0.y() - cy) * dt_y) : kInf;
+    double t = 0.0;
+    const int steps = std::abs(ex - cx) + std::abs(ey - cy);
+    for (int n = 0;; ++n) {
+      const int x = cx - roi_.x, y = cy - roi_.y;
+      if (x >= 0 && y >= 0 && x < roi_.width && y < roi_.height && mask_roi_.at<std::uint8_t>(y, x) != 0) return t;
+      if (n >= steps) return -1.0;
+      if (next_x < next_y) {
+        t = next_x;
+        next_x += dt_x;
+        cx += step_x;
+      } else {
+        t = next_y;
+        next_y += dt_y;
+        cy += step_y;
+      }
+      if (t > 1.0) return -1.0;
+    }
   }
 
  private:
@@ -167,6 +246,7 @@ class ExactView {
   bool empty_ = true;
   double fx_ = 0.0, fy_ = 0.0;
   cv::Rect roi_;
+  cv::Mat mask_roi_;  // the mask's ROI (a view, no copy)
   cv::Mat distance_;
   double u0_ = 0.0, v0_ = 0.0, u1_ = 0.0, v1_ = 0.0;
   int nu_ = 0, nv_ = 0;
@@ -176,31 +256,83 @@ class ExactView {
 // Perspective-correct: the beam fraction t of the image fraction s between end points at depths za, zb.
 double BeamFraction(double s, double za, double zb) { return s * za / ((1.0 - s) * zb + s * za); }
 
-// Walks from s_from towards s_to (either direction) to the first inside sample; returns its s, or NaN.
-// `outside_s` is the last outside sample before it (or s_from if that is inside).
+// Walks from s_from towards s_to (either direction) to the first inside point; returns its s, or NaN.
+// `outside_s` is an outside point just before it (or s_from if that is inside). Far from the silhouette the walk
+// jumps by the distance transform's bound; within kTracePx of it, it follows the pixels the segment crosses
+// (FirstInsideFraction on distorted chords of kTracePx of the segment), so it finds the first inside pixel however
+// thin the sliver of it the segment crosses, to kEntryPx.
 double Walk(const ExactView& ev, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double s_from, double s_to,
             double& outside_s) {
-  const double length_px = (b - a).norm();
+  const double length_px = std::max((b - a).norm(), 1e-9);
   const double direction = s_to >= s_from ? 1.0 : -1.0;
-  constexpr double kMinStepPx = 0.25;  // 0.5 px steps over one-pixel slivers of the L's notch (tested)
+  const double per_px = direction / length_px;  // Δs of one pixel towards s_to
+  constexpr double kTracePx = 8.0;   // the chord: the distortion bends 8 px of a segment by < 0.001 px
+  constexpr double kEntryPx = 1e-3;  // past a crossing into an inside pixel, where the predicate is checked
+  constexpr double kOffMapStepPx = 0.25;
+  const auto clamp = [&](double s) { return (s - s_to) * direction > 0.0 ? s_to : s; };
+  const auto at = [&](double s) -> Eigen::Vector2d { return a + s * (b - a); };
   double s = s_from;
   outside_s = s_from;
+  Eigen::Vector2d d;
+  bool mapped = ev.Distort(at(s), d);  // d: the distorted pixel of s, when mapped
   for (;;) {
     double safe = 0.0;
-    if (ev.Inside(a + s * (b - a), safe)) return s;
+    if (mapped && ev.InsideDistorted(d, safe)) return s;
     outside_s = s;
     if (s == s_to) return std::numeric_limits<double>::quiet_NaN();
-    const double step = std::max(kMinStepPx, safe) / std::max(length_px, 1e-9);
-    s += direction * step;
-    if ((s - s_to) * direction > 0.0) s = s_to;
+    if (!mapped) {
+      // Off the distortion map (outside the silhouette's box): sample every 0.25 px.
+      s = clamp(s + kOffMapStepPx * per_px);
+      mapped = ev.Distort(at(s), d);
+      continue;
+    }
+    if (safe >= kTracePx) {
+      s = clamp(s + safe * per_px);
+      mapped = ev.Distort(at(s), d);
+      continue;
+    }
+    // No inside pixel within `safe` of s: the chord starts there.
+    const double s_start = clamp(s + safe * per_px);
+    const double s_next = clamp(s_start + kTracePx * per_px);
+    Eigen::Vector2d d0 = d, d1;
+    if ((safe > 0.0 && !ev.Distort(at(s_start), d0)) || !ev.Distort(at(s_next), d1)) {
+      s = clamp(s + kOffMapStepPx * per_px);
+      mapped = ev.Distort(at(s), d);
+      continue;
+    }
+    const double f = ev.FirstInsideFraction(d0, d1);
+    if (f < 0.0) {
+      // The chord's pixels are all outside, its end's included.
+      s = s_next;
+      d = d1;
+      if (s == s_to) return std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    // The chord enters an inside pixel at s_entry: check the predicate just past it.
+    const double s_entry = s_start + f * (s_next - s_start);
+    const double s_in = clamp(s_entry + kEntryPx * per_px);
+    Eigen::Vector2d d_in;
+    double unused = 0.0;
+    if (ev.Distort(at(s_in), d_in) && ev.InsideDistorted(d_in, unused)) {
+      const double s_out = s_entry - kEntryPx * per_px;
+      if ((s_out - s) * direction > 0.0) outside_s = s_out;
+      return s_in;
+    }
+    // The bent segment misses the corner the chord clips: walk on from just past it.
+    s = s_in;
+    mapped = ev.Distort(at(s), d);
   }
 }
 
 // The exact mode for one beam; returns false if the beam is to be removed. lo, hi are updated.
-bool CarveBeamExact(const ExactView& ev, const SilhouetteView& view, const BeamStack& stack, std::size_t index,
+// `uz` is the beam's CellCentre (BeamStack::PointAt's, without its division by count_u).
+bool CarveBeamExact(const ExactView& ev, const SilhouetteView& view, const BeamStack& stack, const Eigen::Vector2d& uz,
                     double b_short, double& lo, double& hi, bool& fallback) {
-  const Eigen::Vector3d a_C = view.camera.WorldToCamera(stack.PointAt(index, lo));
-  const Eigen::Vector3d b_C = view.camera.WorldToCamera(stack.PointAt(index, hi));
+  const auto point_at = [&](double t) {
+    return stack.axis == 0 ? Eigen::Vector3d(t, uz.x(), uz.y()) : Eigen::Vector3d(uz.x(), t, uz.y());
+  };
+  const Eigen::Vector3d a_C = view.camera.WorldToCamera(point_at(lo));
+  const Eigen::Vector3d b_C = view.camera.WorldToCamera(point_at(hi));
   if (!(a_C.z() > 1e-6 && b_C.z() > 1e-6)) {
     fallback = true;
     return true;
@@ -297,14 +429,20 @@ CarveViewDiagnostics CarveView(BeamModel& model, const SilhouetteView& view, con
   std::optional<ExactView> exact;
   if (options.mode == CarveMode::kExact) exact.emplace(view);
   for (BeamStack* stack : {&model.along_x, &model.along_y}) {
+    int i_u = -1, i_z = 0;  // of beam i, counted along (BeamStack::Index)
     for (std::size_t i = 0; i < stack->beams.size(); ++i) {
+      if (++i_u == stack->count_u) {
+        i_u = 0;
+        ++i_z;
+      }
       Beam& beam = stack->beams[i];
       if (!beam.exists) continue;
       double lo = beam.lo, hi = beam.hi;
       bool keep = true;
       if (exact) {
         bool fallback = false;
-        keep = !exact->Empty() && CarveBeamExact(*exact, view, *stack, i, b_short, lo, hi, fallback);
+        const Eigen::Vector2d uz = stack->origin + stack->pitch_m * Eigen::Vector2d(i_u, i_z);  // CellCentre(i)
+        keep = !exact->Empty() && CarveBeamExact(*exact, view, *stack, uz, b_short, lo, hi, fallback);
         if (fallback) keep = CarveBeamStepped(view, *stack, i, b_short, lo, hi);
       } else {
         keep = CarveBeamStepped(view, *stack, i, b_short, lo, hi);

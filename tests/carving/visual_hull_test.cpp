@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 
 #include "carving/synthetic_views.hpp"
 #include "common/expect_error.hpp"
@@ -182,6 +185,71 @@ TEST(VisualHull, PointsOutsideTheImageAreOutsideTheSilhouette) {
       EXPECT_GE(px->y(), -0.5 - kMapTolerancePx);
       EXPECT_LT(px->y(), 487.5 + kMapTolerancePx);
     }
+  }
+}
+
+// The exact mode's ends are the first inside points of each beam (within its b_short/16 bisection): against the
+// stepped predicate (the full projection, rounded) sampled every b_short/32 along the uncarved beam, one slanted view
+// of the L (whose notch and edges make slivers of inside a fraction of a pixel wide). The exact mode reads the
+// distortion from its 4 px map (within 0.01 px) and finds slivers thinner than the sampling, so a few ends differ.
+TEST(VisualHull, ExactEndsAreTheFirstInsidePointsOfTheSegment) {
+  const std::vector<SilhouetteView> views = Views(LBlock());
+  CarveOptions options;
+  options.pitch_m = 0.0015;
+  const BeamModel start = MakeBeamModel(StartingBlock(views[0], options), options.pitch_m);
+  const double delta = options.b_short_m / 32.0;
+  for (std::size_t v : {1u, 6u}) {
+    BeamModel model = start;
+    CarveView(model, views[v], options);
+    std::size_t ends = 0, first = 0, removed_agree = 0, removed = 0;
+    double worst = 0.0;
+    for (int s = 0; s < 2; ++s) {
+      const BeamStack& before = s == 0 ? start.along_x : start.along_y;
+      const BeamStack& after = s == 0 ? model.along_x : model.along_y;
+      for (std::size_t i = 0; i < before.beams.size(); i += 11) {  // every 11th beam: the test's time
+        const Beam& b0 = before.beams[i];
+        const auto inside = [&](double t) {
+          const std::optional<Eigen::Vector2d> px = views[v].camera.Project(before.PointAt(i, t));
+          if (!px) return false;
+          const int x = static_cast<int>(std::floor(px->x() + 0.5)), y = static_cast<int>(std::floor(px->y() + 0.5));
+          return x >= 0 && y >= 0 && x < views[v].mask.cols && y < views[v].mask.rows &&
+                 views[v].mask.at<std::uint8_t>(y, x) != 0;
+        };
+        double t_lo = std::numeric_limits<double>::quiet_NaN(), t_hi = t_lo;
+        for (double t = b0.lo; t <= b0.hi; t += delta) {
+          if (inside(t)) {
+            t_lo = t;
+            break;
+          }
+        }
+        for (double t = b0.hi; t >= b0.lo; t -= delta) {
+          if (inside(t)) {
+            t_hi = t;
+            break;
+          }
+        }
+        const Beam& b1 = after.beams[i];
+        if (!b1.exists) {
+          ++removed;
+          removed_agree += std::isnan(t_lo) ? 1 : 0;
+          continue;
+        }
+        if (std::isnan(t_lo)) continue;
+        for (double e : {b1.lo - t_lo, t_hi - b1.hi}) {
+          ++ends;
+          // The end is at most b_short/16 inside the first sample found inside, and not outside it by more than a
+          // sampling step (a sliver between two samples).
+          first += e >= -delta - 1e-9 && e <= options.b_short_m / 16.0 + 1e-9 ? 1 : 0;
+          worst = std::max(worst, std::abs(e));
+        }
+      }
+    }
+    std::printf("%s: %zu of %zu ends at the first inside point, worst %.3g m; %zu of %zu removed beams have no "
+                "inside sample\n",
+                views[v].name.c_str(), first, ends, worst, removed_agree, removed);
+    ASSERT_GT(ends, 1000u);
+    EXPECT_GE(static_cast<double>(first), 0.995 * static_cast<double>(ends)) << views[v].name;
+    EXPECT_GE(static_cast<double>(removed_agree), 0.99 * static_cast<double>(removed)) << views[v].name;
   }
 }
 

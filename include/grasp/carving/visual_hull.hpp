@@ -19,14 +19,20 @@
 //  - kExact: the same predicate, evaluated on the straight segment the beam
 //    projects to once the distortion is removed. Per view: the distortion map
 //    (undistorted → distorted pixel, TsaiCamera::DistortPixel on a 4-pixel grid,
-//    interpolated) and the distance transform of the silhouette's outside,
-//    both over the silhouette's box only. Per beam end: walk the segment from
-//    that end, jumping by the distance to the silhouette (less 1.5 px for
-//    pixel rounding), to the first inside sample, then bisect the last step on
-//    the beam's parameter to b_short/16 (perspective-correct: image fraction s
-//    ↦ beam fraction t = s·z_A / ((1 − s)·z_B + s·z_A)). The end lands within
-//    b_short/16 of the first inside point; the stepped mode's end is the first
-//    inside point of its b_short grid, so the two agree within b_short.
+//    interpolated) and a lower bound on the distance to the silhouette (a 3 × 3
+//    chamfer transform whose weights never exceed the Euclidean distance), both
+//    over the silhouette's box only. Per beam end: walk the segment from that
+//    end, jumping by the distance bound (less 1.5 px for pixel rounding) while
+//    it is 8 px or more; nearer, follow the pixels the segment crosses
+//    (Amanatides–Woo on the rounding grid, along the distorted chord of 8 px of
+//    the segment) to the point where it first enters a silhouette pixel,
+//    however thin the sliver it crosses; check the predicate 0.001 px past it
+//    (perspective-correct: image fraction s ↦ beam fraction
+//    t = s·z_A / ((1 − s)·z_B + s·z_A); a bracket wider than b_short/16 on the
+//    beam is bisected). The end lands within b_short/16 of the first inside
+//    point (docs/carving-silhouette.md measures it); the stepped mode's end is
+//    the first inside point of its b_short grid, so the two agree within
+//    b_short but where the grid steps over a sliver.
 // Both modes shorten from the ends only and stop at the first inside point
 // from each end: a beam whose middle leaves the silhouette (the notch of the
 // L or T block seen along the beam) keeps its middle, as the BeamModel's one
@@ -63,7 +69,7 @@ struct CarveOptions {
   double max_object_height_m = 0.15;
   /// Added to the overhead footprint's box on every horizontal side (ours). [m]
   double block_margin_m = 0.005;
-  /// The exact mode (ours: 15 × faster than the thesis's stepped mode, the same ends within b_short but for
+  /// The exact mode (ours: ≈ 25 × faster than the thesis's stepped mode, the same ends within b_short but for
   /// beams grazing the silhouette's edge, docs/carving-silhouette.md), or the thesis's stepped one.
   CarveMode mode = CarveMode::kExact;
 };
