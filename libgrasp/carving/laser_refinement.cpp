@@ -45,7 +45,9 @@ OptionGroup DescribeLaserRefinementOptions(LaserRefinementOptions& o) {
        NumberField("speed_mps", o.speed_mps, 1e-6, 10.0, "m/s",
                    "v_laser: arm speed during the scan (Table 5-1: 30 mm/s)"),
        NumberField("frame_rate_hz", o.frame_rate_hz, 1e-3, 10000.0, "1/s",
-                   "f_laser_cam: camera frame rate during the scan (Table 5-1: 30 fps)")}};
+                   "f_laser_cam: camera frame rate during the scan (Table 5-1: 30 fps)"),
+       NumberField("region_margin_m", o.region_margin_m, 0.0, 1.0, "m",
+                   "growth of the silhouette model's box for each frame's stripe search region (ours)")}};
 }
 
 void ValidateLaserRefinementOptions(const LaserRefinementOptions& options) {
@@ -263,9 +265,14 @@ CookieCutterDiagnostics CutWithLaser(BeamModel& model, std::span<const LaserPoin
 }
 
 LaserRefinementDiagnostics RefineWithLaser(BeamModel& model, const LaserScan& scan,
-                                           const LaserRefinementOptions& options) {
+                                           const LaserRefinementOptions& options, StripeSearch search) {
+  ValidateLaserRefinementOptions(options);
   LaserRefinementDiagnostics out;
-  out.measurement = MeasureLaserScan(scan, &model, options);
+  const std::vector<StripeRegion> regions =
+      search == StripeSearch::kModelRegion
+          ? StripeRegionsOfModel(scan, model, options.region_margin_m, options.selection.table_z_m)
+          : std::vector<StripeRegion>{};
+  out.measurement = MeasureLaserScan(scan, &model, options, regions);
   out.cutter = CutWithLaser(model, out.measurement.points, options.cutter);
   return out;
 }

@@ -3,8 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <opencv2/core/hal/intrin.hpp>
 
 #include "grasp/carving/laser_refinement.hpp"
@@ -45,7 +49,14 @@ const char* LaserPointKindName(LaserPointKind kind) {
   return "unknown";
 }
 
-std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& options) {
+std::size_t StripeRegion::Area(int width, int height) const {
+  const auto span = [](int begin, int end, int size) {
+    return static_cast<std::size_t>(std::max(0, std::min(end, size) - std::max(begin, 0)));
+  };
+  return span(x_begin, x_end, width) * span(y_begin, y_end, height);
+}
+
+std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& options, const StripeRegion& region) {
   CheckRgbImage(image, "ExtractStripe");
   LaserRefinementOptions check;
   check.stripe = options;
@@ -53,6 +64,12 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
 
   const auto width = static_cast<std::size_t>(image.width);
   const auto height = static_cast<std::size_t>(image.height);
+  // The region, clipped to the image: columns [x0, x1), rows [y0, y1).
+  const auto x0 = static_cast<std::size_t>(std::clamp(region.x_begin, 0, image.width));
+  const auto x1 = static_cast<std::size_t>(std::clamp(region.x_end, static_cast<int>(x0), image.width));
+  const auto y0 = static_cast<std::size_t>(std::clamp(region.y_begin, 0, image.height));
+  const auto y1 = static_cast<std::size_t>(std::clamp(region.y_end, static_cast<int>(y0), image.height));
+  if (x0 >= x1 || y0 >= y1) return {};
   const std::uint8_t* data = image.data.data();
   const auto excess_at = [&](std::size_t x, std::size_t y) {
     const std::uint8_t* p = data + 3 * (width * y + x);
@@ -61,18 +78,22 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
   };
   // The search: one row-major pass over every search_row_step-th row for each column's strongest red excess
   // e = R − max(G, B) (0 where negative) and its first row, 16 columns at a time; then each column's maximum is
-  // refined over the rows around it. The pass is what costs (the whole image is read); the stripe is several
+  // refined over the rows around it. The pass is what costs (the whole region is read); the stripe is several
   // rows tall, so a step of 2 still samples its upper half.
   const auto step = static_cast<std::size_t>(options.search_row_step);
+  // The sampled rows are the whole image's (multiples of the step) within the region, so a region around the
+  // stripe finds what the whole image does; a region thinner than the step samples its first row.
   std::vector<std::uint8_t> best(width, 0);
   std::vector<std::uint16_t> best_row(width, 0);
-  for (std::size_t y = 0; y < height; y += step) {
+  std::size_t first_row = (y0 + step - 1) / step * step;
+  if (first_row >= y1) first_row = y0;
+  for (std::size_t y = first_row; y < y1; y += step) {
     const std::uint8_t* p = data + 3 * width * y;
-    std::size_t x = 0;
+    std::size_t x = x0;
 #if CV_SIMD128
     const cv::v_uint16x8 row_vector = cv::v_setall_u16(static_cast<std::uint16_t>(y));
     const cv::v_uint16x8 zero = cv::v_setzero_u16();
-    for (; x + 16 <= width; x += 16) {
+    for (; x + 16 <= x1; x += 16) {
       cv::v_uint8x16 r;
       cv::v_uint8x16 g;
       cv::v_uint8x16 b;
@@ -90,7 +111,7 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
       cv::v_store(best_row.data() + x + 8, cv::v_select(greater_hi != zero, row_vector, rows_hi));
     }
 #endif
-    for (; x < width; ++x) {
+    for (; x < x1; ++x) {
       const int e = excess_at(x, y);
       if (e > best[x]) {
         best[x] = static_cast<std::uint8_t>(e);
@@ -100,15 +121,15 @@ std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& o
   }
 
   std::vector<StripePeak> peaks;
-  peaks.reserve(width);
-  for (std::size_t x = 0; x < width; ++x) {
+  peaks.reserve(x1 - x0);
+  for (std::size_t x = x0; x < x1; ++x) {
     if (best[x] == 0) continue;
-    // The true maximum within a search step of the sampled one.
+    // The true maximum within a search step of the sampled one (and within the region).
     std::int64_t centre = best_row[x];
     int peak = best[x];
-    const auto refine_lo =
-        static_cast<std::size_t>(std::max<std::int64_t>(0, centre - static_cast<std::int64_t>(step) + 1));
-    const std::size_t refine_hi = std::min(height - 1, static_cast<std::size_t>(centre) + step - 1);
+    const auto refine_lo = static_cast<std::size_t>(
+        std::max<std::int64_t>(static_cast<std::int64_t>(y0), centre - static_cast<std::int64_t>(step) + 1));
+    const std::size_t refine_hi = std::min(y1 - 1, static_cast<std::size_t>(centre) + step - 1);
     for (std::size_t y = refine_lo; y <= refine_hi; ++y) {
       const int e = excess_at(x, y);
       if (e > peak) {
@@ -164,6 +185,144 @@ std::vector<LaserPoint> TriangulateStripe(std::span<const StripePeak> peaks, con
     points.push_back(LaserPoint{*p_W, LaserPointKind::kObject, frame, peak.column_px});
   }
   return points;
+}
+
+StripeRegion StripeRegionOfBox(const LaserPlaneCalibration& calibration, const Eigen::Vector3d& displacement_W,
+                               const Eigen::AlignedBox3d& box_W, double margin_m, int width, int height) {
+  if (box_W.isEmpty() || !box_W.min().allFinite() || !box_W.max().allFinite() || !displacement_W.allFinite()) {
+    throw InvalidArgumentError("StripeRegionOfBox: the box (and the displacement) must be finite and not empty");
+  }
+  if (!(margin_m >= 0.0 && std::isfinite(margin_m)) || width <= 0 || height <= 0) {
+    throw InvalidArgumentError(fmt::format(
+        "StripeRegionOfBox: margin {} m and image {} × {} px; expected a finite margin ≥ 0 and a size > 0", margin_m,
+        width, height));
+  }
+  const StripeRegion whole;
+  // At the calibration pose (camera and laser move together, so the camera's pose relative to the plane is the
+  // calibration's): the frame's box moved back by the displacement, and the plane through o with normal n, spanned
+  // by the horizontal e_h and e_v (upwards for a vertical plane).
+  const TsaiCamera camera = calibration.CameraInWorld();
+  const Eigen::Vector3d o = calibration.X_WP.translation();
+  const Eigen::Vector3d n = calibration.X_WP.linear().col(2);
+  Eigen::Vector3d e_h = n.cross(Eigen::Vector3d::UnitZ());
+  if (e_h.norm() < 1e-6) return whole;  // a horizontal plane: no lateral direction
+  e_h.normalize();
+  const Eigen::Vector3d e_v = n.cross(e_h);
+  Eigen::AlignedBox3d grown = box_W;
+  grown.min() -= Eigen::Vector3d::Constant(margin_m) + displacement_W;
+  grown.max() += Eigen::Vector3d::Constant(margin_m) - displacement_W;
+  std::array<Eigen::Vector3d, 8> corners;
+  std::array<double, 8> side;  // signed distance to the plane
+  double side_lo = std::numeric_limits<double>::infinity();
+  double side_hi = -side_lo;
+  for (int k = 0; k < 8; ++k) {
+    const auto index = static_cast<std::size_t>(k);
+    corners[index] = grown.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
+    side[index] = n.dot(corners[index] - o);
+    side_lo = std::min(side_lo, side[index]);
+    side_hi = std::max(side_hi, side[index]);
+  }
+  if (side_lo > 0.0 || side_hi < 0.0) return StripeRegion{0, 0, 0, 0};  // the plane misses the box
+  // The plane's section of the box, in (h, v): where its 12 edges cross the plane.
+  Eigen::AlignedBox2d section;
+  const auto plane_coordinates = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector2d(e_h.dot(p - o), e_v.dot(p - o));
+  };
+  for (int a = 0; a < 8; ++a) {
+    for (int b = a + 1; b < 8; ++b) {
+      if (std::popcount(static_cast<unsigned>(a ^ b)) != 1) continue;  // not an edge
+      const double sa = side[static_cast<std::size_t>(a)];
+      const double sb = side[static_cast<std::size_t>(b)];
+      if (sa * sb > 0.0) continue;
+      const Eigen::Vector3d& p = corners[static_cast<std::size_t>(a)];
+      const Eigen::Vector3d& q = corners[static_cast<std::size_t>(b)];
+      section.extend(plane_coordinates(sa == sb ? p : Eigen::Vector3d(p + sa / (sa - sb) * (q - p))));
+      if (sa == sb) section.extend(plane_coordinates(q));
+    }
+  }
+  // The stripe the box hides from the camera lies beside the section: widen it sideways (only: the stripe is on a
+  // surface between the table and the box's top) to the corners projected from the camera's centre onto the plane.
+  const Eigen::Vector3d c = camera.X_WC().translation();
+  const double side_c = n.dot(c - o);
+  if (side_c == 0.0) return whole;
+  for (std::size_t k = 0; k < 8; ++k) {
+    if (side[k] * side_c > 0.0 && std::abs(side[k]) >= std::abs(side_c)) return whole;  // at or behind the camera
+    const double t = side_c / (side_c - side[k]);
+    const double h = e_h.dot(c + t * (corners[k] - c) - o);
+    section.extend(Eigen::Vector2d(h, section.min().y()));
+  }
+  // The rectangle's border, projected (the distortion bends its sides: 8 samples a side), plus 3 px.
+  double u0 = std::numeric_limits<double>::infinity();
+  double v0 = u0;
+  double u1 = -u0;
+  double v1 = -u0;
+  constexpr int kSamples = 8;
+  const Eigen::Vector2d lo = section.min();
+  const Eigen::Vector2d hi = section.max();
+  for (int edge = 0; edge < 4; ++edge) {
+    for (int k = 0; k <= kSamples; ++k) {
+      const double f = static_cast<double>(k) / kSamples;
+      const Eigen::Vector2d hv = edge == 0   ? Eigen::Vector2d(lo.x() + f * (hi.x() - lo.x()), lo.y())
+                                 : edge == 1 ? Eigen::Vector2d(lo.x() + f * (hi.x() - lo.x()), hi.y())
+                                 : edge == 2 ? Eigen::Vector2d(lo.x(), lo.y() + f * (hi.y() - lo.y()))
+                                             : Eigen::Vector2d(hi.x(), lo.y() + f * (hi.y() - lo.y()));
+      const std::optional<Eigen::Vector2d> px = camera.Project(o + hv.x() * e_h + hv.y() * e_v);
+      if (!px || !px->allFinite()) return whole;
+      u0 = std::min(u0, px->x());
+      u1 = std::max(u1, px->x());
+      v0 = std::min(v0, px->y());
+      v1 = std::max(v1, px->y());
+    }
+  }
+  constexpr double kMarginPx = 3.0;
+  const auto clamp_px = [](double v, int size) {
+    return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(size)));
+  };
+  StripeRegion region;
+  region.x_begin = clamp_px(std::floor(u0 - kMarginPx), width);
+  region.x_end = clamp_px(std::ceil(u1 + kMarginPx) + 1.0, width);
+  region.y_begin = clamp_px(std::floor(v0 - kMarginPx), height);
+  region.y_end = clamp_px(std::ceil(v1 + kMarginPx) + 1.0, height);
+  return region;
+}
+
+Eigen::AlignedBox3d BeamModelBox(const BeamModel& model, double table_z_m) {
+  Eigen::AlignedBox3d box;
+  for (const BeamStack* stack : {&model.along_x, &model.along_y}) {
+    const double h = 0.5 * stack->pitch_m;
+    const int u_axis = stack->axis == 0 ? 1 : 0;
+    for (std::size_t i = 0; i < stack->beams.size(); ++i) {
+      const Beam& beam = stack->beams[i];
+      if (!beam.exists) continue;
+      const Eigen::Vector2d uz = stack->CellCentre(i);
+      Eigen::Vector3d lo;
+      Eigen::Vector3d hi;
+      lo[stack->axis] = beam.lo;
+      hi[stack->axis] = beam.hi;
+      lo[u_axis] = uz.x() - h;
+      hi[u_axis] = uz.x() + h;
+      lo.z() = uz.y() - h;
+      hi.z() = uz.y() + h;
+      box.extend(lo);
+      box.extend(hi);
+    }
+  }
+  if (!box.isEmpty()) box.min().z() = std::min(box.min().z(), table_z_m);
+  return box;
+}
+
+std::vector<StripeRegion> StripeRegionsOfModel(const LaserScan& scan, const BeamModel& silhouette, double margin_m,
+                                               double table_z_m) {
+  const Eigen::AlignedBox3d box = BeamModelBox(silhouette, table_z_m);
+  std::vector<StripeRegion> regions;
+  regions.reserve(scan.frames.size());
+  for (const LaserFrame& frame : scan.frames) {
+    regions.push_back(box.isEmpty() ? StripeRegion{0, 0, 0, 0}
+                                    : StripeRegionOfBox(scan.calibration, frame.displacement_W, box, margin_m,
+                                                        std::max(1, frame.image.width),
+                                                        std::max(1, frame.image.height)));
+  }
+  return regions;
 }
 
 bool InsideBeamModel(const BeamModel& model, const Eigen::Vector3d& p_W, double margin_m) {
@@ -236,8 +395,13 @@ void SelectObjectPoints(std::vector<LaserPoint>& frame_points, const BeamModel* 
 }
 
 LaserMeasurement MeasureLaserScan(const LaserScan& scan, const BeamModel* silhouette,
-                                  const LaserRefinementOptions& options) {
+                                  const LaserRefinementOptions& options, std::span<const StripeRegion> regions) {
   ValidateLaserRefinementOptions(options);
+  if (!regions.empty() && regions.size() != scan.frames.size()) {
+    throw InvalidArgumentError(fmt::format("MeasureLaserScan: {} stripe regions for {} frames; expected none or one "
+                                           "per frame",
+                                           regions.size(), scan.frames.size()));
+  }
   LaserMeasurement out;
   out.stripe_points_per_frame.reserve(scan.frames.size());
   // At most one measured point per column and frame, plus the upper bounds of the breaks: reserve once (growing a
@@ -248,7 +412,8 @@ LaserMeasurement MeasureLaserScan(const LaserScan& scan, const BeamModel* silhou
   }
   for (std::size_t k = 0; k < scan.frames.size(); ++k) {
     const LaserFrame& frame = scan.frames[k];
-    const std::vector<StripePeak> peaks = ExtractStripe(frame.image, options.stripe);
+    const std::vector<StripePeak> peaks =
+        ExtractStripe(frame.image, options.stripe, regions.empty() ? StripeRegion{} : regions[k]);
     out.stripe_points_per_frame.push_back(peaks.size());
     std::vector<LaserPoint> points =
         TriangulateStripe(peaks, scan.calibration, frame.displacement_W, static_cast<int>(k));

@@ -72,7 +72,8 @@ ModelResult BuildModel(const Capture& capture, const ModelOptions& options) {
   // §5.3: the laser's cookie cutter.
   if (options.use_laser && capture.laser && !capture.laser->frames.empty()) {
     t = Clock::now();
-    result.laser = RefineWithLaser(result.beams, *capture.laser, options.laser);
+    // Only each frame's region around the silhouette model is read (the same cut as the whole images).
+    result.laser = RefineWithLaser(result.beams, *capture.laser, options.laser, StripeSearch::kModelRegion);
     result.timing.laser_s = SecondsSince(t);
     if (options.keep_diagnostics) result.stages.push_back(result.beams);
   }

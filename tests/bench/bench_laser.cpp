@@ -1,7 +1,9 @@
 // grasp::carving laser benchmarks (docs/performance.md): a whole laser scan of
 // thesis §5.3.2 — 100 frames of 648 × 488 R, G, B (1 mm apart, (5-7)) — through
 // stripe extraction, triangulation and the table/convex-assumption selection
-// (MeasureLaserScan), and the §5.3.4 cookie cutter on a 1 mm beam model.
+// (MeasureLaserScan, over every pixel and over each frame's region around the silhouette model), and the §5.3.4
+// cookie cutter on a 1 mm beam model. Wall-clock time with the process's CPU time alongside (the machine may be
+// shared).
 // The frames are synthetic (no simulator): a Gaussian stripe on a dark noisy
 // background, raised where it crosses a 28 mm "object" and broken over a bore.
 #include <benchmark/benchmark.h>
@@ -70,20 +72,44 @@ LaserScan BenchScan(int frames) {
   return scan;
 }
 
+// range(0) = 0: every pixel of every frame (MeasureLaserScan's default); 1: each frame's region around the silhouette
+// model (StripeRegionsOfModel, computed in the loop, with LaserRefinementOptions::region_margin_m = 10 mm), as
+// BuildModel reads the scan.
 void BM_MeasureLaserScan100Frames(benchmark::State& state) {
   const LaserScan scan = BenchScan(100);
   const BeamModel silhouette =
       MakeBeamModel(Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.035, 0.0), Eigen::Vector3d(0.0, 0.035, 0.045)), 0.001);
+  const LaserRefinementOptions options;
+  const bool regions = state.range(0) == 1;
   std::size_t points = 0;
+  std::size_t object_points = 0;
+  std::size_t area = 0;
   for (auto _ : state) {
-    const LaserMeasurement m = MeasureLaserScan(scan, &silhouette);
+    std::vector<StripeRegion> region;
+    if (regions) {
+      region = StripeRegionsOfModel(scan, silhouette, options.region_margin_m, options.selection.table_z_m);
+    }
+    const LaserMeasurement m = MeasureLaserScan(scan, &silhouette, options, region);
     points = m.points.size();
+    object_points = m.object_points;
+    area = 0;
+    for (std::size_t k = 0; k < scan.frames.size(); ++k) {
+      area += regions ? region[k].Area(648, 488) : 648U * 488U;
+    }
     benchmark::DoNotOptimize(points);
   }
   state.counters["points"] = static_cast<double>(points);
+  state.counters["object_points"] = static_cast<double>(object_points);
   state.counters["frames"] = 100;
+  state.counters["pixels_read"] = static_cast<double>(area) / (100.0 * 648.0 * 488.0);  // fraction searched
 }
-BENCHMARK(BM_MeasureLaserScan100Frames)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeasureLaserScan100Frames)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("model_region")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void BM_ExtractAndTriangulate100Frames(benchmark::State& state) {
   const LaserScan scan = BenchScan(100);
@@ -100,7 +126,12 @@ void BM_ExtractAndTriangulate100Frames(benchmark::State& state) {
     benchmark::DoNotOptimize(n);
   }
 }
-BENCHMARK(BM_ExtractAndTriangulate100Frames)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExtractAndTriangulate100Frames)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 void BM_ExtractStripeOneFrame(benchmark::State& state) {
   const LaserScan scan = BenchScan(1);

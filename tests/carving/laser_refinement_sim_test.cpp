@@ -365,6 +365,55 @@ TEST(LaserSim, AFullScanOfTheNutCutsTheHatAndKeepsTheTrueSurfaceInside) {
   const LaserRefinementDiagnostics no_bridge = RefineWithLaser(no_bridge_model, s.scan, options);
   options = LaserRefinementOptions{};
 
+  // BuildModel's way: each frame's region around the silhouette model only (StripeRegionsOfModel). The same cut and
+  // the same object points; its points are the whole images' points there (the table's far from the model are not
+  // read).
+  {
+    BeamModel region_model = HatModel(s.mesh_W, pitch, 0.002, 0.015);
+    const std::vector<StripeRegion> regions =
+        StripeRegionsOfModel(s.scan, region_model, options.region_margin_m, options.selection.table_z_m);
+    std::size_t area = 0;
+    std::size_t empty = 0;
+    for (std::size_t k = 0; k < regions.size(); ++k) {
+      area += regions[k].Area(s.scan.frames[k].image.width, s.scan.frames[k].image.height);
+      empty += regions[k].Empty() ? 1 : 0;
+    }
+    const double fraction = static_cast<double>(area) / static_cast<double>(s.scan.frames.size() * 648U * 488U);
+    const LaserRefinementDiagnostics r = RefineWithLaser(region_model, s.scan, options, StripeSearch::kModelRegion);
+    std::printf(
+        "nut scan, model regions: %.1f %% of the pixels (%zu of %zu frames empty); %zu object / %zu table / %zu "
+        "upper-bound points (whole images: %zu / %zu / %zu)\n",
+        100.0 * fraction, empty, regions.size(), r.measurement.object_points, r.measurement.table_points,
+        r.measurement.upper_bound_points, d.measurement.object_points, d.measurement.table_points,
+        d.measurement.upper_bound_points);
+    EXPECT_LT(fraction, 0.25);
+    EXPECT_EQ(r.measurement.object_points, d.measurement.object_points);
+    EXPECT_LT(r.measurement.table_points, d.measurement.table_points);
+    const auto same = [](const LaserPoint& a, const LaserPoint& b) {
+      return a.frame == b.frame && a.column_px == b.column_px && a.kind == b.kind && a.p_W == b.p_W;
+    };
+    std::size_t missing = 0;
+    for (const LaserPoint& point : r.measurement.points) {
+      const bool found = std::any_of(d.measurement.points.begin(), d.measurement.points.end(),
+                                     [&](const LaserPoint& q) { return same(point, q); });
+      missing += found ? 0 : 1;
+    }
+    EXPECT_EQ(missing, 0U) << "points of the regions that the whole images do not have";
+    for (int stack = 0; stack < 2; ++stack) {
+      const BeamStack& a = stack == 0 ? model.along_x : model.along_y;
+      const BeamStack& b = stack == 0 ? region_model.along_x : region_model.along_y;
+      ASSERT_EQ(a.beams.size(), b.beams.size());
+      std::size_t different = 0;
+      for (std::size_t i = 0; i < a.beams.size(); ++i) {
+        const Beam& p = a.beams[i];
+        const Beam& q = b.beams[i];
+        different += p.exists != q.exists || p.lo != q.lo || p.hi != q.hi ? 1 : 0;
+      }
+      EXPECT_EQ(different, 0U) << "beams of stack " << stack << " cut differently";
+    }
+    EXPECT_EQ(r.cutter.volume_after_m3, d.cutter.volume_after_m3);
+  }
+
   // Accuracy on the points the renderer saw on the nut (the ray from the frame's camera to the point hits the nut).
   std::vector<LaserPoint> on_nut;
   std::size_t false_object = 0;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <random>
 
 #include "common/expect_error.hpp"
@@ -101,6 +102,153 @@ TEST(ExtractStripe, RejectsABadImageAndBadOptions) {
                                                                "laser.stripe_run_fraction"));
 }
 
+TEST(ExtractStripe, ARegionLimitsTheColumnsAndTheRowsSearched) {
+  // The stripe at row 60.3; a stronger red line at row 20 in columns 100 … 199 (a reflection). The region
+  // rows 40 … 79 (and columns 50 … 149) finds the stripe under the reflection too, and nothing outside its columns.
+  Image image = GaussianLineImage(200, 100, 1.0, 150.0, 5, 1.0, [](int) { return 60.3; });
+  for (int x = 100; x < 200; ++x) {
+    for (int y = 19; y <= 21; ++y) image.data[static_cast<std::size_t>((y * 200 + x) * 3)] = 250;
+  }
+  const std::vector<StripePeak> whole = ExtractStripe(image);
+  ASSERT_EQ(whole.size(), 200U);
+  EXPECT_NEAR(whole[150].row_px, 20.0, 0.1);  // the whole image takes the stronger line
+  // The default region is the whole image, and so is one larger than it.
+  const std::vector<StripePeak> larger = ExtractStripe(image, {}, StripeRegion{-5, 1000, -5, 1000});
+  ASSERT_EQ(larger.size(), whole.size());
+  for (std::size_t i = 0; i < whole.size(); ++i) EXPECT_EQ(larger[i].row_px, whole[i].row_px);
+  const StripeRegion region{50, 150, 40, 80};
+  EXPECT_EQ(region.Area(200, 100), 100U * 40U);
+  const std::vector<StripePeak> peaks = ExtractStripe(image, {}, region);
+  ASSERT_EQ(peaks.size(), 100U);
+  EXPECT_DOUBLE_EQ(peaks.front().column_px, 50.0);
+  EXPECT_DOUBLE_EQ(peaks.back().column_px, 149.0);
+  for (const StripePeak& peak : peaks) {
+    EXPECT_NEAR(peak.row_px, 60.3, 0.1) << peak.column_px;
+    if (peak.column_px < 100.0) {  // where the whole image found the stripe, the region finds the same peak
+      EXPECT_EQ(peak.row_px, whole[static_cast<std::size_t>(peak.column_px)].row_px);
+    }
+  }
+  // A region one row tall still finds the peak there; an empty region nothing.
+  EXPECT_EQ(ExtractStripe(image, {}, StripeRegion{0, 200, 60, 61}).size(), 200U);
+  EXPECT_TRUE(ExtractStripe(image, {}, StripeRegion{0, 0, 0, 100}).empty());
+  EXPECT_TRUE(StripeRegion({3, 3, 0, 10}).Empty());
+}
+
+/// The bench's scan geometry (sim/views.hpp LaserScanView): the camera 0.15 m towards +x_w of the plane x_w = 0,
+/// 0.30 m up, looking at the stripe's centre 15 mm above the table, image x along +y_w.
+LaserPlaneCalibration ScanCalibration() {
+  TsaiCamera camera = NominalCamera(SensorConstants{}, 6e-3);
+  camera.kappa1_per_m2 = 2000.0;
+  const Eigen::Vector3d eye(0.15, 0.0, 0.30);
+  const Eigen::Vector3d z = (Eigen::Vector3d(0.0, 0.0, 0.015) - eye).normalized();
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitY();
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  X_WC.linear() << x, z.cross(x), z;
+  X_WC.translation() = eye;
+  LaserPlaneCalibration calibration;
+  calibration.X_WP = VerticalPlaneFrame(0.0);
+  calibration.camera_P = camera;
+  calibration.camera_P.SetPoseInWorld(calibration.X_WP.inverse() * X_WC);
+  return calibration;
+}
+
+TEST(StripeRegionOfBox, HoldsTheStripeOnTheBoxAndWhatItHidesAndIsEmptyWhereThePlaneMissesIt) {
+  const LaserPlaneCalibration calibration = ScanCalibration();
+  const TsaiCamera camera = calibration.CameraInWorld();
+  // A 40 × 30 × 60 mm box 20 … 60 mm behind the calibration plane; frame k is displaced by (−k mm, 0, 0).
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(-0.06, -0.015, 0.0), Eigen::Vector3d(-0.02, 0.015, 0.06));
+  const double margin = 0.005;
+  // The plane misses the box grown by the margin before frame 15 and after frame 65.
+  EXPECT_TRUE(StripeRegionOfBox(calibration, Eigen::Vector3d(-0.0149, 0.0, 0.0), box, margin, 648, 488).Empty());
+  EXPECT_TRUE(StripeRegionOfBox(calibration, Eigen::Vector3d(-0.0651, 0.0, 0.0), box, margin, 648, 488).Empty());
+  for (int k = 16; k <= 64; k += 4) {
+    const Eigen::Vector3d d(-0.001 * k, 0.0, 0.0);
+    const StripeRegion region = StripeRegionOfBox(calibration, d, box, margin, 648, 488);
+    ASSERT_FALSE(region.Empty()) << k;
+    EXPECT_LT(region.Area(648, 488), 648U * 488U / 4U) << k;
+    // Every point of the frame's plane inside the box (what the stripe can light on it) is in the region, and the
+    // table's stripe up to the margin beside the box.
+    const auto expect_in = [&](const Eigen::Vector3d& p_W) {
+      const std::optional<Eigen::Vector2d> px = camera.Project(p_W - d);
+      ASSERT_TRUE(px.has_value());
+      EXPECT_GE(px->x(), region.x_begin) << k << " " << p_W.transpose();
+      EXPECT_LT(px->x(), region.x_end) << k << " " << p_W.transpose();
+      EXPECT_GE(px->y(), region.y_begin) << k << " " << p_W.transpose();
+      EXPECT_LT(px->y(), region.y_end) << k << " " << p_W.transpose();
+    };
+    const double x = d.x();  // the frame's plane
+    if (x >= box.min().x() && x <= box.max().x()) {
+      for (double y = box.min().y(); y <= box.max().y() + 1e-9; y += 0.003) {
+        for (double z = 0.0; z <= box.max().z() + 1e-9; z += 0.0025) expect_in(Eigen::Vector3d(x, y, z));
+      }
+    }
+    for (double y = box.min().y() - margin; y <= box.max().y() + margin + 1e-9; y += 0.001) {
+      expect_in(Eigen::Vector3d(x, y, 0.0));
+    }
+    // The table's stripe beside the box that the box hides from the camera (the segment from the camera to it
+    // crosses the box): the edge bridges reach across it. In the region even without a margin.
+    const StripeRegion tight = StripeRegionOfBox(calibration, d, box, 0.0, 648, 488);
+    const auto expect_in_tight = [&](const Eigen::Vector3d& p_W) {
+      const std::optional<Eigen::Vector2d> px = camera.Project(p_W - d);
+      ASSERT_TRUE(px.has_value());
+      EXPECT_TRUE(px->x() >= tight.x_begin && px->x() < tight.x_end && px->y() >= tight.y_begin &&
+                  px->y() < tight.y_end)
+          << k << " " << p_W.transpose();
+    };
+    const Eigen::Vector3d eye = camera.X_WC().translation() + d;
+    std::size_t hidden = 0;
+    for (double y = -0.05; y <= 0.05; y += 0.0005) {
+      const Eigen::Vector3d p(x, y, 0.0);
+      double t0 = 0.0, t1 = 1.0;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double delta = p[axis] - eye[axis];
+        double ta = (box.min()[axis] - eye[axis]) / delta, tb = (box.max()[axis] - eye[axis]) / delta;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+      }
+      const bool crossing = x >= box.min().x() && x <= box.max().x();  // else the margin's frames
+      if (crossing && t0 < t1 && !box.contains(p)) {  // beside the box, behind it
+        ++hidden;
+        expect_in_tight(p);
+      }
+    }
+    if (k >= 40 && k <= 60) {
+      EXPECT_GT(hidden, 0U) << k;
+    }
+    // The table's stripe far beside the box is not.
+    const std::optional<Eigen::Vector2d> far = camera.Project(Eigen::Vector3d(x, 0.08, 0.0) - d);
+    ASSERT_TRUE(far.has_value());
+    EXPECT_TRUE(far->x() < region.x_begin || far->x() >= region.x_end) << k;
+  }
+  // A box holding the camera cannot be cut down; bad arguments are named.
+  const Eigen::AlignedBox3d around_camera(Eigen::Vector3d(-0.1, -0.1, 0.0), Eigen::Vector3d(0.3, 0.1, 0.4));
+  const StripeRegion whole = StripeRegionOfBox(calibration, Eigen::Vector3d::Zero(), around_camera, 0.0, 648, 488);
+  EXPECT_EQ(whole.Area(648, 488), 648U * 488U);
+  EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>(
+      [&] { (void)StripeRegionOfBox(calibration, Eigen::Vector3d::Zero(), box, -0.001, 648, 488); },
+      "StripeRegionOfBox", "margin"));
+  EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>(
+      [&] { (void)StripeRegionOfBox(calibration, Eigen::Vector3d::Zero(), Eigen::AlignedBox3d(), 0.0, 648, 488); },
+      "StripeRegionOfBox", "box"));
+}
+
+TEST(BeamModelBox, IsTheExistingBeamsSectionsDownToTheTable) {
+  BeamModel model =
+      MakeBeamModel(Eigen::AlignedBox3d(Eigen::Vector3d(0.0, 0.0, 0.004), Eigen::Vector3d(0.01, 0.02, 0.01)), 0.001);
+  for (BeamStack* stack : {&model.along_x, &model.along_y}) {
+    for (std::size_t i = 0; i < stack->beams.size(); ++i) {
+      if (stack->CellCentre(i).x() > 0.006) stack->beams[i].Remove();  // keep u ≤ 6 mm
+    }
+  }
+  const Eigen::AlignedBox3d box = BeamModelBox(model, 0.0);
+  EXPECT_NEAR(box.min().z(), 0.0, 1e-12);  // down to the table
+  EXPECT_NEAR(box.max().z(), 0.01, 1e-12);
+  EXPECT_NEAR(box.max().x(), 0.01, 1e-12);  // the X stack's beams reach x = 10 mm
+  EXPECT_NEAR(box.max().y(), 0.02, 1e-12);  // the Y stack's too, y = 20 mm
+  EXPECT_TRUE(BeamModelBox(BeamModel{}, 0.0).isEmpty());
+}
+
 TEST(LaserFrameSpacing, IsSpeedOverFrameRate) {
   EXPECT_NEAR(LaserFrameSpacing(0.03, 30.0), 0.001, 1e-15);  // Table 5-1: 1 mm
   const std::vector<Eigen::Vector3d> d = LaserScanDisplacements(3, 0.03, 30.0);
@@ -122,6 +270,10 @@ TEST(LaserRefinementOptions, DefaultsAreTheThesisValuesAndValidateNamesTheField)
   options.cutter.b_short_m = -1.0;
   EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([&] { ValidateLaserRefinementOptions(options); },
                                                                "laser.cutter_b_short_m"));
+  options = LaserRefinementOptions{};
+  options.region_margin_m = -0.001;
+  EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>([&] { ValidateLaserRefinementOptions(options); },
+                                                               "laser.region_margin_m"));
 }
 
 TEST(TriangulateStripe, MapsPixelsThroughTheVerticalPlaneAndTheDisplacement) {
@@ -363,6 +515,13 @@ TEST(MeasureLaserScan, CountsEveryFramesPointsByKind) {
   EXPECT_EQ(m.points.size(), 2U * 648U);
   EXPECT_NEAR(m.points.back().p_W.x(), -0.001, 1e-12);
   EXPECT_EQ(LaserModelCloud(m.points).size(), m.object_points + m.upper_bound_points);
+  // Regions, one per frame: frame 1's empty; any other count is refused.
+  const std::vector<StripeRegion> regions = {StripeRegion{100, 200, 150, 250}, StripeRegion{0, 0, 0, 0}};
+  const LaserMeasurement r = MeasureLaserScan(scan, nullptr, {}, regions);
+  EXPECT_EQ(r.stripe_points_per_frame[0], 100U);
+  EXPECT_EQ(r.stripe_points_per_frame[1], 0U);
+  EXPECT_TRUE(testing::ThrowsWithMessage<InvalidArgumentError>(
+      [&] { (void)MeasureLaserScan(scan, nullptr, {}, std::span(regions).first(1)); }, "1 stripe regions for 2"));
 }
 
 }  // namespace

@@ -13,7 +13,11 @@
 //           column's strongest excess gives one sub-pixel row: the vertex of
 //           the Gaussian through it and its two neighbours (exact for the
 //           laser's Gaussian profile), or, for a clipped (saturated) profile,
-//           the midpoint of the two crossings of half the peak.
+//           the midpoint of the two crossings of half the peak. Ours: only
+//           a region of each frame need be read (StripeRegion) — BuildModel
+//           reads the rows and columns where the stripe can fall on the
+//           silhouette model (StripeRegionsOfModel): the same cut, ≈ 1/8 of
+//           the pixels.
 //   steps 4–5  TriangulateStripe: each peak's ray meets the calibrated
 //           vertical laser plane (Figure 4-11, LaserPlaneCalibration::
 //           PixelToWorld) moved by the frame's displacement; consecutive
@@ -63,8 +67,10 @@
 //   grasp::LaserMeasurement laser = grasp::MeasureLaserScan(scan, &silhouette_model, options);
 //   grasp::CookieCutterDiagnostics cut = grasp::CutWithLaser(silhouette_model, laser.points, options.cutter);
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -135,6 +141,10 @@ struct LaserRefinementOptions {
   double speed_mps = 0.03;
   /// f_laser_cam: the camera's frame rate during the scan (Table 5-1: 30 frames/s). [1/s]
   double frame_rate_hz = 30.0;
+  /// Growth of the silhouette model's box for each frame's stripe region (StripeRegionsOfModel; used by
+  /// RefineWithLaser with StripeSearch::kModelRegion, as BuildModel calls it): covers the laser shadow beside the
+  /// object, which the edge bridges reach across (ours). [m]
+  double region_margin_m = 0.01;
 };
 
 /// The YAML group "laser" of LaserRefinementOptions (every field, stripe_/selection_/cutter_ prefixed keys).
@@ -161,9 +171,45 @@ struct StripePeak {
   int run_px = 0;
 };
 
-/// At most one peak per column of an R, G, B image, in increasing column order. Throws InvalidArgumentError for an
-/// image that is not 3-channel or whose data does not match its size, or bad options.
-std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& options = {});
+/// A rectangle of image pixels, columns [x_begin, x_end) × rows [y_begin, y_end), clipped to the image by its
+/// users. The default is every pixel of any image; x_begin ≥ x_end or y_begin ≥ y_end is empty. [px]
+struct StripeRegion {
+  int x_begin = 0;
+  int x_end = std::numeric_limits<int>::max();
+  int y_begin = 0;
+  int y_end = std::numeric_limits<int>::max();
+
+  [[nodiscard]] bool Empty() const { return x_begin >= x_end || y_begin >= y_end; }
+  /// Pixels of a width × height image inside the region. [px]
+  [[nodiscard]] std::size_t Area(int width, int height) const;
+};
+
+/// At most one peak per column of an R, G, B image, in increasing column order. Only the columns of `region` get a
+/// peak, and each column's strongest excess is searched for among the region's rows only (its run and sub-pixel fit
+/// may read the rows just beyond); the default region is the whole image. Throws InvalidArgumentError for an image
+/// that is not 3-channel or whose data does not match its size, or bad options.
+std::vector<StripePeak> ExtractStripe(const Image& image, const StripeOptions& options = {},
+                                      const StripeRegion& region = {});
+
+/// The region of a frame's image where the stripe can meet `box_W` (in w at the frame's position) grown by
+/// `margin_m`: the laser plane, moved by `displacement_W`, cut with the grown box, as a rectangle on the plane
+/// (horizontal × vertical), widened sideways to the grown box's corners projected from the camera's centre onto the
+/// plane (the stripe the box hides from the camera, which the edge bridges reach across), projected through the
+/// calibration's camera (8 samples a side), plus 3 px. Empty when the plane misses the grown box; the whole image when
+/// part of it is behind the camera or the plane is horizontal. Throws InvalidArgumentError for an empty or
+/// non-finite box, a negative margin, or an image size ≤ 0. [px]
+StripeRegion StripeRegionOfBox(const LaserPlaneCalibration& calibration, const Eigen::Vector3d& displacement_W,
+                               const Eigen::AlignedBox3d& box_W, double margin_m, int width, int height);
+
+/// The box of `model`'s existing beams (both stacks, their square sections included), reaching down to the table
+/// at `table_z_m`; empty for a model without beams. [m]
+Eigen::AlignedBox3d BeamModelBox(const BeamModel& model, double table_z_m);
+
+/// One region per frame of `scan` (StripeRegionOfBox of BeamModelBox(silhouette, table_z_m), grown by margin_m):
+/// every point the stripe can have on the silhouette model, and every table point within margin_m of it. A model
+/// without beams gives empty regions.
+std::vector<StripeRegion> StripeRegionsOfModel(const LaserScan& scan, const BeamModel& silhouette, double margin_m,
+                                               double table_z_m);
 
 // ---------------------------------------------------------------- points (§5.3.2 steps 4–6, §5.3.3)
 
@@ -209,9 +255,11 @@ struct LaserMeasurement {
 };
 
 /// §5.3.2 steps 3–6 over a whole scan, frame by frame (ExtractStripe, TriangulateStripe, SelectObjectPoints).
-/// Throws InvalidArgumentError for bad options or a bad frame.
+/// `regions`: none (the whole of every image) or one per frame (ExtractStripe's region; StripeRegionsOfModel).
+/// Throws InvalidArgumentError for bad options, a bad frame, or a region count that is neither.
 LaserMeasurement MeasureLaserScan(const LaserScan& scan, const BeamModel* silhouette,
-                                  const LaserRefinementOptions& options = {});
+                                  const LaserRefinementOptions& options = {},
+                                  std::span<const StripeRegion> regions = {});
 
 /// The structured-light model as a plain cloud: the object points and upper bounds (§5.3.2 step 6). [m]
 PointCloud LaserModelCloud(std::span<const LaserPoint> points);
@@ -242,8 +290,17 @@ struct LaserRefinementDiagnostics {
   CookieCutterDiagnostics cutter;
 };
 
-/// MeasureLaserScan with `model` as the silhouette, then CutWithLaser on it.
+/// Where MeasureLaserScan looks for the stripe in RefineWithLaser.
+enum class StripeSearch {
+  kWholeImage,   ///< every pixel of every frame
+  kModelRegion,  ///< StripeRegionsOfModel(scan, model, options.region_margin_m, options.selection.table_z_m)
+};
+
+/// MeasureLaserScan with `model` as the silhouette, then CutWithLaser on it. kModelRegion reads only the frames'
+/// regions around the model (BuildModel's choice): the same cut as kWholeImage, fewer table points far from the
+/// model (docs/carving-laser.md, "Performance").
 LaserRefinementDiagnostics RefineWithLaser(BeamModel& model, const LaserScan& scan,
-                                           const LaserRefinementOptions& options = {});
+                                           const LaserRefinementOptions& options = {},
+                                           StripeSearch search = StripeSearch::kWholeImage);
 
 }  // namespace grasp
