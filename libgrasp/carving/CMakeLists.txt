@@ -13,6 +13,7 @@ grasp_add_library(NAME carving
     laser_stripe.cpp
     model.cpp
     silhouette.cpp
+    viewpoint_calibration_io.cpp
     viewpoints.cpp
     visual_hull.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware Eigen3::Eigen opencv_core

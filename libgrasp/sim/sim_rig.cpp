@@ -23,6 +23,10 @@ SimLaserOptions WithMount(SimLaserOptions laser, const Eigen::Isometry3d& X_FL) 
 
 }  // namespace
 
+Eigen::Isometry3d SimRigLaserInFlange(const SimRigOptions& options) {
+  return RigLaserInFlange(CameraInFlange(options.mounts), options);
+}
+
 Status SimRigArm::DoMoveTo(const Eigen::Isometry3d& X_BT, double speed_mps, double timeout_s) {
   const Status status = arm_.MoveTo(X_BT, speed_mps, timeout_s);
   // kOutOfReach leaves the arm where it was; a timeout stops it part way: either way the devices go where it is.

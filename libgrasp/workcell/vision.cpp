@@ -19,6 +19,24 @@ std::shared_ptr<const Renderer> BareTableWith(const SceneOptions& scene, const D
   return std::make_shared<const Renderer>(std::move(render));
 }
 
+/// The rig's camera, showing every image it serves to a hook first.
+class ServingCamera final : public Camera {
+ public:
+  ServingCamera(Camera& inner, const ServedImageHook& on_image) : inner_(inner), on_image_(on_image) {}
+
+ protected:
+  CaptureResult DoCapture(double timeout_s) override {
+    CaptureResult shot = inner_.Capture(timeout_s);
+    if (shot.status.IsOk() && on_image_) on_image_(shot.image);
+    return shot;
+  }
+  CameraCalibration DoCalibration() const override { return inner_.Calibration(); }
+
+ private:
+  Camera& inner_;
+  const ServedImageHook& on_image_;
+};
+
 }  // namespace
 
 std::uint64_t CaptureSeed(std::uint64_t trial_seed) {
@@ -71,7 +89,8 @@ ViewpointCalibration CalibrateSimCell(const SceneOptions& scene, const VisionOpt
 }
 
 SimCaptureResult CaptureInSim(const SimObject& object, const Eigen::Isometry3d& X_WO, const SceneOptions& scene,
-                              const VisionOptions& options, const ViewpointCalibration& calibration, std::uint64_t seed) {
+                              const VisionOptions& options, const ViewpointCalibration& calibration, std::uint64_t seed,
+                              const ServedImageHook& on_image) {
   const auto start = std::chrono::steady_clock::now();
   RenderScene render = MakeWorkcellRenderScene(scene);
   render.meshes.push_back(ObjectRenderMesh(object, X_WO));
@@ -82,8 +101,9 @@ SimCaptureResult CaptureInSim(const SimObject& object, const Eigen::Isometry3d& 
   rig_options.laser.jitter_seed = seed ^ 0x27d4eb2fULL;
   SimRig rig(std::make_shared<const Renderer>(std::move(render)), rig_options, clock);
   SimCaptureResult result;
-  result.capture = RunCapture(rig.Arm(), rig.Camera(), &rig.Laser(), calibration, rig.X_WB(), rig.X_FC(),
-                              options.capture, options.model, &result.report);
+  ServingCamera camera(rig.Camera(), on_image);
+  result.capture = RunCapture(rig.Arm(), camera, &rig.Laser(), calibration, rig.X_WB(), rig.X_FC(), options.capture,
+                              options.model, &result.report);
   result.capture_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

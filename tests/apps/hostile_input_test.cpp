@@ -333,6 +333,29 @@ std::vector<HostileCase> Cases() {
 #ifdef GRASP_TEST_SIM
   cases.push_back({"CaptureOverAnExistingFolder", [](const fs::path& dir) { fs::create_directory(dir / "cap"); },
                    {"capture", "--object", "cube", "--seed", "1", "--output", "cap"}, "cap: --output already exists"});
+  cases.push_back({"CaptureFramesOverAnExistingFolder", [](const fs::path& dir) { fs::create_directory(dir / "frames"); },
+                   {"capture", "--object", "cube", "--seed", "1", "--output", "cap", "--frames-out", "frames"},
+                   "frames: --frames-out already exists"});
+  cases.push_back({"CaptureCalibrationOutIsTheCalibration",
+                   [](const fs::path& dir) { WriteText(dir / "cal.yaml", "format: grasp-viewpoint-calibration\n"); },
+                   {"capture", "--object", "cube", "--seed", "1", "--output", "cap", "--calibration", "cal.yaml",
+                    "--calibration-out", "cal.yaml"},
+                   "cal.yaml"});
+  // grasp capture --workcell: the viewpoint calibration is read (and refused) before the workcell's devices are made.
+  const auto workcell = [](const fs::path& dir) {
+    WriteText(dir / "cell.yaml", "workcell:\n  clock: manual\n  arm: {backend: kinematic}\n");
+  };
+  cases.push_back({"CaptureWorkcellWithAMissingCalibration", workcell,
+                   {"capture", "--workcell", "cell.yaml", "--calibration", "none.yaml", "--output", "cap"}, "none.yaml"});
+  cases.push_back({"CaptureWorkcellWithACameraCalibration",
+                   [=](const fs::path& dir) {
+                     workcell(dir);
+                     WriteText(dir / "cal.yaml", "format: grasp-tsai-calibration\nversion: 1\nviewpoints: {}\n");
+                   },
+                   {"capture", "--workcell", "cell.yaml", "--calibration", "cal.yaml", "--output", "cap"},
+                   "cal.yaml.format: expected grasp-viewpoint-calibration"});
+  cases.push_back({"CaptureWorkcellAndObjectTogether", workcell,
+                   {"capture", "--workcell", "cell.yaml", "--object", "cube", "--output", "cap"}, "--object"});
 #endif
   return cases;
 }

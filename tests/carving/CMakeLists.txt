@@ -5,6 +5,7 @@ grasp_add_test(NAME test_carving
     capture_io_test.cpp
     laser_refinement_test.cpp
     silhouette_test.cpp
+    viewpoint_calibration_io_test.cpp
     visual_hull_test.cpp
   LIBS grasp::carving grasp::camera grasp::core fmt::fmt opencv_imgproc opencv_imgcodecs)
 # Carving on rendered images: needs the simulator, so a separate executable (test_carving stays simulator-free).

@@ -70,6 +70,10 @@ struct SimRigOptions {
 
 class SimRig;
 
+/// X_FL of a rig made with `options` (see the overview): what SimRig::X_FL() returns, without a rig — the
+/// laser mount a workcell file gives a static laser to replay the rig's capture.
+Eigen::Isometry3d SimRigLaserInFlange(const SimRigOptions& options);
+
 /// The rig's arm: a KinematicArm whose moves carry the camera and the laser.
 class SimRigArm final : public Arm {
  public:

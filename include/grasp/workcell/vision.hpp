@@ -17,6 +17,7 @@
 //   const grasp::ViewpointCalibration cal = grasp::CalibrateSimCell(scene, vision);
 //   grasp::VisionObservation seen = grasp::ObserveWithVision(object, drop.X_WO, scene, vision, cal, seed);
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include <Eigen/Geometry>
@@ -60,10 +61,15 @@ struct SimCaptureResult {
   double capture_s = 0.0;  ///< wall clock of the capture (rendering included) [s]
 };
 
+/// Called with every image the rig's camera served, in order (what a replay camera serves back).
+using ServedImageHook = std::function<void(const Image& image)>;
+
 /// The object at rest at X_WO in `scene`, captured by the rig (RunCapture), calibrated as
 /// `calibration` says; `seed` seeds the rig's noise and repeatability for this capture.
+/// `on_image`, if set, sees every image the camera served (an exception it throws ends the capture).
 SimCaptureResult CaptureInSim(const SimObject& object, const Eigen::Isometry3d& X_WO, const SceneOptions& scene,
-                              const VisionOptions& options, const ViewpointCalibration& calibration, std::uint64_t seed);
+                              const VisionOptions& options, const ViewpointCalibration& calibration, std::uint64_t seed,
+                              const ServedImageHook& on_image = {});
 
 struct VisionObservation {
   Capture capture;
