@@ -30,6 +30,7 @@
 #include "grasp/core/error.hpp"
 #include "grasp/core/file_io.hpp"
 #include "grasp/core/geometry.hpp"
+#include "grasp/core/options.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/core/workcell_model.hpp"
 #include "grasp/hardware/workcell.hpp"
@@ -54,6 +55,7 @@ struct CaptureArgs {
   std::string frames_out;       // --frames-out (sim mode)
   std::string workcell;         // --workcell: the workcell mode
   std::string camera = "eye_in_hand";
+  std::string config;           // --config: groups capture, silhouette, carve, laser, model
 };
 
 /// The options given on the command line, for the mode checks.
@@ -165,6 +167,15 @@ void CheckOutputs(const CaptureArgs& args, const std::vector<std::string>& input
   *calibration_tmp = files.Add(args.calibration_out, "--calibration-out");
 }
 
+/// --config: the groups "capture" (CaptureOptions but its views: those are the calibration's) and the
+/// model's (silhouette, carve, laser, model: the silhouette model that plans the scan).
+void LoadCaptureConfig(const std::string& path, CaptureOptions& capture, ModelOptions& model) {
+  if (path.empty()) return;
+  std::vector<OptionGroup> groups = DescribeModelOptions(model);
+  groups.push_back(DescribeCaptureOptions(capture));
+  LoadOptionsYamlFile(path, groups);
+}
+
 nlohmann::json CalibrationSummary(const ViewpointCalibration& calibration) {
   nlohmann::json calibrated = nlohmann::json::array();
   for (const CalibratedView& view : calibration.views) {
@@ -193,19 +204,21 @@ int RunSimCapture(const CaptureArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   OutputFiles files;
   fs::path calibration_tmp;
-  CheckOutputs(args, {args.calibration, ObjectFile(args.object)}, files, &calibration_tmp);
+  CheckOutputs(args, {args.calibration, ObjectFile(args.object), args.config}, files, &calibration_tmp);
+  VisionOptions vision;
+  LoadCaptureConfig(args.config, vision.capture, vision.model);
   std::optional<FramesFolder> frames;
   if (!args.frames_out.empty()) frames.emplace(args.frames_out, args.overwrite);
 
   const SimObject object = ResolveObject(args.object);
   const SceneOptions scene = MakeScene(args.object);
-  VisionOptions vision;
   if (args.repeatability == "off") vision.rig.repeatability = {0.0, 0.0};
   PhysicsWorld world(object, scene);
   Rng rng(args.seed);  // the first draws of `grasp sim trial --seeds N`: the same resting pose
   const DropResult drop = world.Drop(rng);
   const ViewpointCalibration calibration =
       args.calibration.empty() ? CalibrateSimCell(scene, vision) : LoadViewpointCalibration(args.calibration);
+  vision.capture.views = calibration.view_options;  // the viewpoints the cell was calibrated at
   ViewpointCalibration used = calibration;
   if (args.no_laser) used.laser.reset();
   ServedImageHook keep;
@@ -245,7 +258,10 @@ int RunWorkcellCapture(const CaptureArgs& args) {
   }
   OutputFiles files;
   fs::path calibration_tmp;
-  CheckOutputs(args, {args.workcell, args.calibration}, files, &calibration_tmp);
+  CheckOutputs(args, {args.workcell, args.calibration, args.config}, files, &calibration_tmp);
+  CaptureOptions options;
+  ModelOptions model;
+  LoadCaptureConfig(args.config, options, model);
 
   const ViewpointCalibration calibration = LoadViewpointCalibration(args.calibration);
   if (!args.no_laser && !calibration.laser) {
@@ -265,9 +281,7 @@ int RunWorkcellCapture(const CaptureArgs& args) {
   }
   ViewpointCalibration used = calibration;
   if (args.no_laser) used.laser.reset();
-  CaptureOptions options;
   options.views = calibration.view_options;  // the viewpoints the cell was calibrated at
-  const ModelOptions model;
   CaptureReport report;
   const auto capture_start = std::chrono::steady_clock::now();
   const Capture capture = RunCapture(arm, camera, laser, used, RobotBaseInWorldPose(), CameraInFlange(cell.model.mounts),
@@ -335,6 +349,9 @@ Command CaptureCommand() {
             sub.add_option("--workcell", args->workcell,
                            "capture on this workcell file's arm, camera and laser (docs/hardware.md) instead of "
                            "the simulated rig");
+            sub.add_option("--config", args->config,
+                           "YAML groups capture, silhouette, carve, laser, model (docs/cli.md; the viewpoints are "
+                           "the calibration's)");
             given->camera = sub.add_option("--camera", args->camera, "with --workcell: the eye-in-hand camera's name")
                                 ->capture_default_str();
             given->sim_only = {{"--object", sub.get_option("--object")},

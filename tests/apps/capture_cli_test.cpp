@@ -144,6 +144,13 @@ TEST(CaptureCli, ASimulatedCaptureReplaysThroughAWorkcellFileToTheSameCapture) {
                              (dir / "A" / "calibration.yaml").string(), "--output", (dir / "C").string()}),
                      "calibration.yaml.format: expected grasp-viewpoint-calibration, not grasp-tsai-calibration");
   nothing_written("C");
+  // --config reaches the procedure: a wider scan margin asks for more laser frames than were recorded.
+  std::ofstream(dir / "wide.yaml") << "capture:\n  scan_margin_m: 0.02\n";
+  ExpectOneLineError(RunCli({"capture", "--workcell", (dir / "cell.yaml").string(), "--calibration",
+                             (dir / "cal.yaml").string(), "--config", (dir / "wide.yaml").string(), "--output",
+                             (dir / "C").string()}),
+                     fmt::format("all {} images", frames));
+  nothing_written("C");
   ExpectOneLineError(RunCli({"capture", "--workcell", (dir / "cell.yaml").string(), "--calibration",
                              (dir / "cal.yaml").string(), "--output", (dir / "C").string(), "--frames-out",
                              (dir / "F").string()}),
@@ -163,6 +170,13 @@ TEST(CaptureCli, WorkcellModeRefusalsAreOneLineAndWriteNothing) {
   ExpectOneLineError(RunCli({"capture", "--workcell", (dir / "cell.yaml").string(), "--object", "block", "--seed", "1",
                              "--calibration", (dir / "cell.yaml").string(), "--output", (dir / "C").string()}),
                      "--object");
+  // --config is read before anything runs, its keys checked by name.
+  std::ofstream(dir / "config.yaml") << "capture:\n  max_laser_framez: 30\n";
+  ExpectOneLineError(RunCli({"capture", "--workcell", (dir / "cell.yaml").string(), "--calibration",
+                             (dir / "missing.yaml").string(), "--config", (dir / "config.yaml").string(), "--output",
+                             (dir / "C").string()}),
+                     "max_laser_framez");
+  fs::remove(dir / "config.yaml");
   ExpectOneLineError(RunCli({"capture", "--output", (dir / "C").string()}), "--workcell");
   ExpectOneLineError(RunCli({"capture", "--object", "block", "--output", (dir / "C").string()}), "--seed");
   // The calibration file given as the output folder: refused before anything runs.
