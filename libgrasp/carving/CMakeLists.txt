@@ -16,5 +16,6 @@ grasp_add_library(NAME carving
     viewpoint_calibration_io.cpp
     viewpoints.cpp
     visual_hull.cpp
+    yaml_fields.cpp
   PUBLIC_LINK_LIBS grasp::core grasp::camera grasp::hardware Eigen3::Eigen opencv_core
   PRIVATE_LINK_LIBS fmt::fmt yaml-cpp opencv_imgproc opencv_imgcodecs)

@@ -17,9 +17,20 @@
 #include "grasp/core/error.hpp"
 #include "grasp/core/file_io.hpp"
 #include "grasp/core/geometry.hpp"
+#include "yaml_fields.hpp"
 
 namespace grasp {
 namespace {
+
+// The field readers and writers shared with the other carving file (yaml_fields.hpp).
+using carving_yaml::CheckKeys;
+using carving_yaml::Required;
+using carving_yaml::Number;
+using carving_yaml::Text;
+using carving_yaml::Numbers;
+using carving_yaml::PoseFromRows;
+using carving_yaml::Num;
+using carving_yaml::EmitPose;
 
 namespace fs = std::filesystem;
 
@@ -28,52 +39,7 @@ constexpr const char* kCalibrationName = "calibration.yaml";
 constexpr const char* kLaserPlaneName = "laser_plane";
 constexpr std::size_t kMaxLaserFrames = 100'000;
 
-std::string Num(double value) { return fmt::format("{:.17g}", value); }
-
 // ------------------------------------------------------------------ reading helpers
-
-void CheckKeys(const YAML::Node& node, const std::string& where, std::initializer_list<const char*> allowed) {
-  if (!node.IsMap()) throw InvalidArgumentError(fmt::format("{}: expected a mapping", where));
-  for (const auto& entry : node) {
-    const auto key = entry.first.as<std::string>();
-    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) == allowed.end()) {
-      std::string list;
-      for (const char* a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
-      throw InvalidArgumentError(fmt::format("{}: unknown key '{}'; expected one of {}", where, key, list));
-    }
-  }
-}
-
-YAML::Node Required(const YAML::Node& map, const std::string& where, const char* key) {
-  const YAML::Node node = map[key];
-  if (!node) throw InvalidArgumentError(fmt::format("{}.{} is missing", where, key));
-  return node;
-}
-
-double Number(const YAML::Node& node, const std::string& where) {
-  double value = 0.0;
-  try {
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InvalidArgumentError(fmt::format("{}: expected a number", where));
-  }
-  if (!std::isfinite(value)) throw InvalidArgumentError(fmt::format("{} = {}: expected a finite number", where, value));
-  return value;
-}
-
-std::string Text(const YAML::Node& node, const std::string& where) {
-  if (!node.IsScalar()) throw InvalidArgumentError(fmt::format("{}: expected a string", where));
-  return node.as<std::string>();
-}
-
-Eigen::VectorXd Numbers(const YAML::Node& node, const std::string& where, int n) {
-  if (!node.IsSequence() || static_cast<int>(node.size()) != n) {
-    throw InvalidArgumentError(fmt::format("{}: expected a list of {} numbers", where, n));
-  }
-  Eigen::VectorXd values(n);
-  for (int i = 0; i < n; ++i) values[i] = Number(node[i], fmt::format("{}[{}]", where, i));
-  return values;
-}
 
 /// A relative path inside the capture folder: no absolute paths, no "..".
 fs::path InsidePath(const fs::path& folder, const std::string& relative, const std::string& where) {
@@ -96,30 +62,7 @@ Image LoadCheckedImage(const fs::path& path, const TsaiCamera& camera, const std
   return ImageFromMat(bgr);
 }
 
-Eigen::Isometry3d PoseFromRows(const YAML::Node& node, const std::string& where) {
-  if (!node.IsSequence() || node.size() != 4) throw InvalidArgumentError(fmt::format("{}: expected 4 rows of 4 numbers", where));
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r) m.row(r) = Numbers(node[r], fmt::format("{}[{}]", where, r), 4).transpose();
-  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-12) {
-    throw InvalidArgumentError(fmt::format("{}: the last row must be [0, 0, 0, 1]", where));
-  }
-  Eigen::Isometry3d X;
-  X.matrix() = m;
-  CheckRigidTransform(X, where.c_str());
-  return X;
-}
-
 // ------------------------------------------------------------------ writing helpers
-
-void EmitPose(YAML::Emitter& y, const Eigen::Isometry3d& X) {
-  y << YAML::BeginSeq;
-  for (int r = 0; r < 4; ++r) {
-    y << YAML::Flow << YAML::BeginSeq;
-    for (int c = 0; c < 4; ++c) y << Num(X.matrix()(r, c));
-    y << YAML::EndSeq;
-  }
-  y << YAML::EndSeq;
-}
 
 void CheckCaptureToSave(const Capture& capture) {
   std::set<std::string> names;

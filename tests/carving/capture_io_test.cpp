@@ -152,6 +152,8 @@ TEST(CaptureIo, BadFoldersAreOneLineErrorsNamingTheFileAndField) {
                 Replace(f / "capture.yaml", "name: slanted_4", "name: slanted_2");
               }),
               HasSubstr("given twice"));
+  EXPECT_THAT(MessageAfter("key_twice", [](const fs::path& f) { Replace(f / "capture.yaml", "version: 1", "version: 1\nversion: 1"); }),
+              HasSubstr("version: given twice"));
   EXPECT_THAT(MessageAfter("unknown_key", [](const fs::path& f) { Replace(f / "capture.yaml", "version: 1", "version: 1\nexposure: 3"); }),
               HasSubstr("unknown key 'exposure'"));
   EXPECT_THAT(MessageAfter("version", [](const fs::path& f) { Replace(f / "capture.yaml", "version: 1", "version: 7"); }),
