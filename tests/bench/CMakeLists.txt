@@ -4,6 +4,7 @@ grasp_add_benchmark(NAME bench_planner SRCS bench_planner.cpp LIBS grasp::planne
 if(GRASP_BUILD_CAMERA)
   grasp_add_benchmark(NAME bench_camera SRCS bench_camera.cpp LIBS grasp::camera grasp::core)
   grasp_add_benchmark(NAME bench_laser SRCS bench_laser.cpp LIBS grasp::carving grasp::camera grasp::core)
+  target_include_directories(bench_laser PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # carving/laser_scan_geometry.hpp
 endif()
 if(GRASP_BUILD_SIM)
   grasp_add_benchmark(NAME bench_sim SRCS bench_sim.cpp LIBS grasp::workcell grasp::sim grasp::core)

@@ -13,33 +13,17 @@
 #include <cmath>
 #include <vector>
 
+#include "carving/laser_scan_geometry.hpp"
 #include "grasp/carving/laser_refinement.hpp"
 #include "grasp/core/random.hpp"
 
 namespace grasp {
 namespace {
 
-// The simulated laser view's geometry (sim/views.hpp LaserScanView): camera 0.15 m towards +x_w of the plane,
-// 0.30 m above the table, looking at the stripe's centre 15 mm up, image x along +y_w.
-LaserPlaneCalibration BenchCalibration() {
-  TsaiCamera camera = NominalCamera(SensorConstants{}, 6e-3);
-  camera.kappa1_per_m2 = 2000.0;
-  const Eigen::Vector3d eye(0.15, 0.0, 0.30);
-  const Eigen::Vector3d z = (Eigen::Vector3d(0.0, 0.0, 0.015) - eye).normalized();
-  const Eigen::Vector3d x = Eigen::Vector3d::UnitY();
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  X_WC.linear() << x, z.cross(x), z;
-  X_WC.translation() = eye;
-  LaserPlaneCalibration calibration;
-  calibration.X_WP = VerticalPlaneFrame(0.0);
-  calibration.camera_P = camera;
-  calibration.camera_P.SetPoseInWorld(calibration.X_WP.inverse() * X_WC);
-  return calibration;
-}
 
 LaserScan BenchScan(int frames) {
   LaserScan scan;
-  scan.calibration = BenchCalibration();
+  scan.calibration = testing::ScanViewCalibration();
   const TsaiCamera camera = scan.calibration.CameraInWorld();
   Rng rng(5);
   for (int k = 0; k < frames; ++k) {

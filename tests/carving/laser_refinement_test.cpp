@@ -12,6 +12,7 @@
 #include <optional>
 #include <random>
 
+#include "carving/laser_scan_geometry.hpp"
 #include "common/expect_error.hpp"
 
 namespace grasp {
@@ -134,26 +135,9 @@ TEST(ExtractStripe, ARegionLimitsTheColumnsAndTheRowsSearched) {
   EXPECT_TRUE(StripeRegion({3, 3, 0, 10}).Empty());
 }
 
-/// The bench's scan geometry (sim/views.hpp LaserScanView): the camera 0.15 m towards +x_w of the plane x_w = 0,
-/// 0.30 m up, looking at the stripe's centre 15 mm above the table, image x along +y_w.
-LaserPlaneCalibration ScanCalibration() {
-  TsaiCamera camera = NominalCamera(SensorConstants{}, 6e-3);
-  camera.kappa1_per_m2 = 2000.0;
-  const Eigen::Vector3d eye(0.15, 0.0, 0.30);
-  const Eigen::Vector3d z = (Eigen::Vector3d(0.0, 0.0, 0.015) - eye).normalized();
-  const Eigen::Vector3d x = Eigen::Vector3d::UnitY();
-  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  X_WC.linear() << x, z.cross(x), z;
-  X_WC.translation() = eye;
-  LaserPlaneCalibration calibration;
-  calibration.X_WP = VerticalPlaneFrame(0.0);
-  calibration.camera_P = camera;
-  calibration.camera_P.SetPoseInWorld(calibration.X_WP.inverse() * X_WC);
-  return calibration;
-}
 
 TEST(StripeRegionOfBox, HoldsTheStripeOnTheBoxAndWhatItHidesAndIsEmptyWhereThePlaneMissesIt) {
-  const LaserPlaneCalibration calibration = ScanCalibration();
+  const LaserPlaneCalibration calibration = testing::ScanViewCalibration();
   const TsaiCamera camera = calibration.CameraInWorld();
   // A 40 × 30 × 60 mm box 20 … 60 mm behind the calibration plane; frame k is displaced by (−k mm, 0, 0).
   const Eigen::AlignedBox3d box(Eigen::Vector3d(-0.06, -0.015, 0.0), Eigen::Vector3d(-0.02, 0.015, 0.06));
