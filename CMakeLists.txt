@@ -51,9 +51,9 @@ include(GraspHelpers)
 # The installed package's components, one per library (grasp::<component>), and
 # the option that builds each. find_package(grasp CONFIG COMPONENTS planner)
 # loads only grasp::planner and the components it links (cmake/graspConfig.cmake.in).
-set(GRASP_ALL_COMPONENTS core hardware camera carving hull planner render sim workcell)
+set(GRASP_ALL_COMPONENTS core hardware camera carving evaluation hull planner render sim workcell)
 set(GRASP_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/grasp")
-foreach(c hardware camera carving)
+foreach(c hardware camera carving evaluation)
   set(GRASP_COMPONENT_OPTION_${c} GRASP_BUILD_CAMERA)
 endforeach()
 foreach(c render sim workcell)

@@ -5,6 +5,7 @@ if(GRASP_BUILD_CAMERA)
   add_subdirectory(hardware)  # its replay camera decodes images with OpenCV
   add_subdirectory(camera)
   add_subdirectory(carving)  # ch. 5: needs only core, camera, hardware's Image and OpenCV
+  add_subdirectory(evaluation)  # ch. 7: needs only core, camera and OpenCV
 endif()
 add_subdirectory(hull)
 add_subdirectory(planner)

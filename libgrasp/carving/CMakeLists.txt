@@ -6,7 +6,6 @@
 grasp_add_library(NAME carving
   SRCS
     beam_model.cpp
-    boundary.cpp
     capture_io.cpp
     capture_procedure.cpp
     laser_refinement.cpp

@@ -12,6 +12,7 @@ grasp_add_library(NAME core
     point_cloud.cpp
     random.cpp
     resting_pose.cpp
+    ring_targets.cpp
     surface_sampling.cpp
     thesis_objects.cpp
     workcell_model.cpp

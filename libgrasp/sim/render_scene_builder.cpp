@@ -7,16 +7,9 @@
 #include <string>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/ring_targets.hpp"
 
 namespace grasp {
-namespace {
-
-// The repeatability block's size (grasp/core/thesis_objects.hpp): 85 × 57 × 40 mm, frame o at the bottom face's centre.
-constexpr double kBlockX = 0.085, kBlockY = 0.057, kBlockZ = 0.040;
-constexpr double kTargetRadius = 0.006;
-
-}  // namespace
-
 RenderScene MakeWorkcellRenderScene(const SceneOptions& scene, const WorkcellLook& look) {
   RenderScene render;
   if (scene.cell.table.surface == TableSurface::kPlayfield) {
@@ -42,28 +35,15 @@ RenderMesh ObjectRenderMesh(const SimObject& object, const Eigen::Isometry3d& X_
 
 std::vector<RingTarget> ThesisBlockRingTargets() {
   std::vector<RingTarget> targets;
-  int id = 16;
-  auto add = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& normal) {
+  for (const RingTargetSpec& spec : ThesisBlockTargets()) {
     RingTarget target;
-    target.centre_M = centre;
-    target.normal_M = normal;
-    target.outer_radius_m = kTargetRadius;
-    target.id = id++;
+    target.centre_M = spec.centre_O;
+    target.normal_M = spec.normal_O;
+    target.outer_radius_m = spec.outer_radius_m;
+    target.rings = spec.rings;
+    target.id = spec.id;
     targets.push_back(target);
-  };
-  // The two 85 × 57 faces (bottom z = 0 and top z = 40 mm): a quincunx.
-  for (const double z : {kBlockZ, 0.0}) {
-    const Eigen::Vector3d n(0.0, 0.0, z > 0.0 ? 1.0 : -1.0);
-    add({0.0, 0.0, z}, n);
-    for (const double x : {-0.026, 0.026}) {
-      for (const double y : {-0.014, 0.014}) add({x, y, z}, n);
-    }
   }
-  // The two 57 × 40 end faces (x = ±42.5 mm): two each.
-  for (const double x : {kBlockX / 2, -kBlockX / 2}) {
-    for (const double y : {-0.014, 0.014}) add({x, y, kBlockZ / 2}, {x > 0.0 ? 1.0 : -1.0, 0.0, 0.0});
-  }
-  static_assert(kBlockY > 4 * kTargetRadius, "the end-face targets must fit side by side");
   return targets;
 }
 

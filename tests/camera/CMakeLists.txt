@@ -5,6 +5,7 @@ grasp_add_test(NAME test_camera
     calibration_io_test.cpp
     frames_test.cpp
     dot_grid_test.cpp
+    boundary_test.cpp
     calibration_procedure_test.cpp
     golden_data_test.cpp
     opencv_peer_test.cpp

@@ -1,6 +1,6 @@
 #pragma once
 // The object's silhouette in one model-building image (thesis §5.2.3):
-// Sobel filter, threshold, boundary following (§7.6.2.1, boundary.hpp), and
+// Sobel filter, threshold, boundary following (§7.6.2.1, grasp/camera/boundary.hpp), and
 // the fill of the OUTER boundary — one mask per view, the input of the visual
 // hull (visual_hull.hpp).
 //
@@ -38,7 +38,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-#include "grasp/carving/boundary.hpp"
+#include "grasp/camera/boundary.hpp"
 #include "grasp/core/options.hpp"
 #include "grasp/hardware/image.hpp"
 

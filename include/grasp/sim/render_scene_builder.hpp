@@ -42,10 +42,8 @@ RenderScene MakeWorkcellRenderScene(const SceneOptions& scene, const WorkcellLoo
 RenderMesh ObjectRenderMesh(const SimObject& object, const Eigen::Isometry3d& X_WO, bool targets = true,
                             const WorkcellLook& look = {});
 
-/// Ring-barcode targets of the repeatability block (§8.2: "on the two larger
-/// rectangular faces as well as the two end faces"; Appendix B). Ours: five
-/// 12 mm targets on each 85 × 57 mm face (a quincunx), two on each 57 × 40 mm
-/// end face, ids 16 … 29 (7-10), in the block's frame o (grasp/core/thesis_objects.hpp).
+/// The repeatability block's ring-barcode targets, ThesisBlockTargets() (grasp/core/ring_targets.hpp: ids 16 … 29 on
+/// the two 85 × 57 mm faces and the two end faces), as decals in the block's frame o.
 std::vector<RingTarget> ThesisBlockRingTargets();
 
 /// The two jaw plates of the gripper at X_WG (grasp/sim/physics.hpp's frame G:

@@ -1,4 +1,4 @@
-#include "grasp/carving/boundary.hpp"
+#include "grasp/camera/boundary.hpp"
 
 #include <fmt/format.h>
 
