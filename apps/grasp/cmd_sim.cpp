@@ -1,4 +1,4 @@
-// grasp sim drop|tilts|cloud|grasp|trial — the simulated workcell (docs/sim.md)
+// grasp sim drop|tilts|cloud|grasp|trial|repeatability — the simulated workcell (docs/sim.md)
 // from the command line: seeded drops onto the playfield or the flat table and
 // the distribution of their resting tilts, the oracle cloud of the settled
 // object, execution of a `grasp plan` grasp, and oracle-model trials of the
@@ -27,6 +27,7 @@
 #include "grasp/core/file_io.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/workcell/oracle_cloud.hpp"
+#include "grasp/workcell/evaluation_experiments.hpp"
 #include "grasp/workcell/trial.hpp"
 
 namespace grasp::cli {
@@ -83,6 +84,22 @@ nlohmann::json ModelAccuracyJson(const std::optional<ModelAccuracy>& accuracy) {
           {"surface_to_model_m", stats(accuracy->surface_to_model)}};
 }
 
+nlohmann::json PoseEstimateJson(const std::optional<HeldPoseEvaluation>& pose) {
+  if (!pose) return nullptr;
+  const bool ok = pose->ok();
+  return {{"status", PoseStatusName(pose->status)},
+          {"reason", ok ? nlohmann::json(nullptr) : nlohmann::json(pose->reason)},
+          {"method", PoseMethodName(pose->method)},
+          {"targets_found", pose->targets_found},
+          {"blobs_rejected", pose->blobs_rejected},
+          {"unknown_ids", pose->unknown_ids},
+          {"X_GO", ok ? ToJson(pose->X_GO) : nlohmann::json(nullptr)},
+          {"X_GO_true", ToJson(pose->X_GO_true)},
+          {"reprojection_rms_px", ok ? nlohmann::json(pose->reprojection_rms_px) : nlohmann::json(nullptr)},
+          {"translation_error_m", ok ? nlohmann::json(pose->translation_error_m) : nlohmann::json(nullptr)},
+          {"rotation_error_rad", ok ? nlohmann::json(pose->rotation_error_rad) : nlohmann::json(nullptr)}};
+}
+
 nlohmann::json TrialJson(const TrialRecord& r) {
   const bool thesis = r.planner == TrialPlanner::kThesis;
   nlohmann::json rejected = nlohmann::json::object();
@@ -126,6 +143,7 @@ nlohmann::json TrialJson(const TrialRecord& r) {
       {"plan",
        {{"summary", r.plan_summary}, {"candidates", r.candidates}, {"feasible", r.feasible}, {"rejected", rejected}}},
       {"execution", execution},
+      {"pose_estimate", PoseEstimateJson(r.pose_estimate)},
       {"timing_s",
        {{"drop", r.timing.drop_s},
         {"capture", r.timing.capture_s},
@@ -133,6 +151,7 @@ nlohmann::json TrialJson(const TrialRecord& r) {
         {"hull", r.timing.hull_s},
         {"plan", r.timing.plan_s},
         {"execute", r.timing.execute_s},
+        {"evaluate", r.timing.evaluate_s},
         {"total", r.timing.total_s}}},
   };
 }
@@ -319,6 +338,8 @@ struct TrialArgs {
   double position_stddev_m = RepeatabilityOptions{}.position_stddev_m;
   double rotation_stddev_rad = RepeatabilityOptions{}.rotation_stddev_rad;
   double camera_rotation_stddev_rad = kArmRepeatability.rotation_stddev_rad;
+  std::string evaluate_pose = "on";
+  std::string pose_method = PoseMethodName(PoseEvaluationOptions{}.method);
   BumpArgs bumps;
   bool quiet = false;
 };
@@ -349,7 +370,14 @@ int RunTrials(const TrialArgs& args) {
   // error (kArmRepeatability: the grasp's larger one includes the object turning in the jaws).
   options.vision.rig.repeatability = {options.repeatability.position_stddev_m, args.camera_rotation_stddev_rad};
   if (args.repeatability == "off") options.vision.rig.repeatability = {0.0, 0.0};
+  options.evaluate_pose = args.evaluate_pose == "on";
+  options.pose_evaluation.method = PoseMethodFromName(args.pose_method);
   PhysicsWorld world(object, scene);
+  if (options.evaluate_pose && SimObjectTargetModel(object)) {
+    // §4.4 step 4 once for the cell: every held grasp's pose image is measured through this calibration.
+    options.pose_camera =
+        std::make_shared<const PoseCameraCalibration>(CalibrateSimPoseCamera(scene, options.pose_evaluation));
+  }
   if (options.model == TrialModel::kVision) {
     // §4.4 once for the cell, as on the robot: every trial's capture uses these calibrations.
     options.calibration = std::make_shared<const ViewpointCalibration>(CalibrateSimCell(scene, options.vision));
@@ -377,6 +405,67 @@ int RunTrials(const TrialArgs& args) {
   }
   if (file) file->Commit();
   std::cout << summary.Line(object.name + " " + args.object.surface) << '\n';
+  return kExitOk;
+}
+
+// ---- grasp sim repeatability ----
+
+struct RepeatabilityArgs {
+  std::string test = "stationary";
+  std::string surface = "flat";
+  std::string model = "oracle";
+  std::string seeds = "1..200";
+  std::string pose_method = PoseMethodName(PoseEvaluationOptions{}.method);
+  int max_tumbles = 3;
+  std::string output;
+  bool quiet = false;
+};
+
+nlohmann::json SampleJson(const EvaluationSample& s) {
+  nlohmann::json centroids = nlohmann::json::object();
+  for (const auto& [id, c] : s.centroids_px) centroids[std::to_string(id)] = {c.x(), c.y()};
+  auto offset = [](const std::optional<PoseOffset>& o) -> nlohmann::json {
+    if (!o) return nullptr;
+    return {{"translation_m", ToJson(o->translation_m)}, {"angles_rad", ToJson(o->angles_rad)}};
+  };
+  return {{"seed", s.seed},
+          {"ok", s.ok},
+          {"reason", s.ok ? nlohmann::json(nullptr) : nlohmann::json(s.reason)},
+          {"X_C_centre", s.ok ? ToJson(s.X_C_centre) : nlohmann::json(nullptr)},
+          {"angles_rad", s.ok ? ToJson(s.angles_rad) : nlohmann::json(nullptr)},
+          {"offset", offset(s.offset)},
+          {"thesis_offset", offset(s.thesis_offset)},
+          {"centroids_px", centroids},
+          {"translation_error_m", s.ok ? nlohmann::json(s.translation_error_m) : nlohmann::json(nullptr)},
+          {"rotation_error_rad", s.ok ? nlohmann::json(s.rotation_error_rad) : nlohmann::json(nullptr)}};
+}
+
+int RunRepeatability(const RepeatabilityArgs& args) {
+  const auto [first, last] = ParseSeedRange(args.seeds);
+  std::optional<AtomicOutputStream> file;
+  if (!args.output.empty()) file.emplace(args.output, "--output", std::vector<std::filesystem::path>{});
+  ObjectArgs object;
+  object.object = "block";
+  object.surface = args.surface;
+  const SceneOptions scene = MakeScene(object);
+  EvaluationExperimentOptions options;
+  options.test = EvaluationTestFromName(args.test);
+  options.images = static_cast<int>(last - first + 1);
+  options.seed = first;
+  options.evaluation.method = PoseMethodFromName(args.pose_method);
+  options.trial.model = TrialModelFromName(args.model);
+  options.trial.max_tumbles = args.max_tumbles;
+  if (options.test == EvaluationTest::kGrasp && options.trial.model == TrialModel::kVision) {
+    options.trial.calibration =
+        std::make_shared<const ViewpointCalibration>(CalibrateSimCell(scene, options.trial.vision));
+  }
+  const EvaluationExperiment experiment = RunEvaluationExperiment(scene, options);
+  if (file) {
+    for (const EvaluationSample& sample : experiment.samples) file->stream() << SampleJson(sample).dump() << '\n';
+    file->Commit();
+  }
+  std::cout << EvaluationExperimentTable(experiment);
+  CheckStdout();
   return kExitOk;
 }
 
@@ -436,6 +525,31 @@ Command SimCommand() {
             grasp->callback([chosen, grasp_args] { *chosen = [grasp_args] { return RunGrasp(*grasp_args); }; });
 
             auto trial_args = std::make_shared<TrialArgs>();
+            CLI::App* rep = sub.add_subcommand(
+                "repeatability",
+                "the block's pose-repeatability experiments (§8.4, §9.1–9.3): stationary, robot or grasp; a table "
+                "beside the thesis's Tables 9-1 … 9-5");
+            auto rep_args = std::make_shared<RepeatabilityArgs>();
+            rep->add_option("--test", rep_args->test, "stationary (Tables 9-1, 9-2) | robot (9-3) | grasp (9-4, 9-5)")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"stationary", "robot", "grasp"}));
+            rep->add_option("--seeds", rep_args->seeds, "seeds A..B: one image (or trial, for grasp) each")
+                ->capture_default_str();
+            rep->add_option("--surface", rep_args->surface, "grasp test: flat (Table 9-4) or playfield (9-5)")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"flat", "playfield"}));
+            rep->add_option("--model", rep_args->model, "grasp test: oracle or vision")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"oracle", "vision"}));
+            rep->add_option("--max-tumbles", rep_args->max_tumbles, "grasp test: re-drops after a no-grasp pose")
+                ->capture_default_str()
+                ->check(CLI::Range(0, 100));
+            rep->add_option("--pose-method", rep_args->pose_method, "posit | posit_refined | pnp_iterative | pnp_sqpnp")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"posit", "posit_refined", "pnp_iterative", "pnp_sqpnp"}));
+            rep->add_option("--output", rep_args->output, "one JSON line per image or trial (for histograms)");
+            rep->callback([chosen, rep_args] { *chosen = [rep_args] { return RunRepeatability(*rep_args); }; });
+
             CLI::App* trial = sub.add_subcommand(
                 "trial", "oracle-model trials (§8.5.3): drop, oracle cloud, plan, execute; JSONL + summary line");
             AddObjectOptions(*trial, trial_args->object);
@@ -480,6 +594,17 @@ Command SimCommand() {
                              "1 sigma (default: the arm's own, docs/sim.md) [rad]")
                 ->capture_default_str()
                 ->check(FiniteNumber(0.0, 0.5, "rad"));
+            trial
+                ->add_option("--evaluate-pose", trial_args->evaluate_pose,
+                             "after a held grasp of an object with ring targets (the block): the pose image, its "
+                             "targets and the pose (§7.2), recorded as pose_estimate")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"on", "off"}));
+            trial
+                ->add_option("--pose-method", trial_args->pose_method,
+                             "posit | posit_refined | pnp_iterative | pnp_sqpnp (§7.5)")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"posit", "posit_refined", "pnp_iterative", "pnp_sqpnp"}));
             AddBumpOptions(*trial, trial_args->bumps);
             trial->add_option("--output", trial_args->output, "write the JSONL here (summary line on stdout)");
             trial->add_flag("--quiet", trial_args->quiet, "no progress lines on stderr");

@@ -15,6 +15,8 @@ Command HullCommand();
 #ifdef GRASP_HAVE_CAMERA
 Command CalibrateCommand();
 Command ModelCommand();
+Command TargetsCommand();
+Command PoseCommand();
 #endif
 #ifdef GRASP_HAVE_SIM
 Command SimCommand();
@@ -32,6 +34,8 @@ int main(int argc, char** argv) {
 #ifdef GRASP_HAVE_CAMERA
       CalibrateCommand(),
       ModelCommand(),
+      TargetsCommand(),
+      PoseCommand(),
 #endif
 #ifdef GRASP_HAVE_SIM
       SimCommand(),

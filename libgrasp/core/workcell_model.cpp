@@ -208,7 +208,10 @@ std::vector<OptionGroup> DescribeWorkcellModel(WorkcellModel& m) {
                    NumberField("pose_position_y_m", s.pose_position_W.y(), -2.0, 2.0, "m", "(Table 5-1: -0.020 m)"),
                    NumberField("pose_position_z_m", s.pose_position_W.z(), 0.0, 2.0, "m", "(Table 5-1: 0.410 m)"),
                    NumberField("pose_camera_distance_m", s.pose_camera_distance_m, 0.05, 5.0, "m",
-                               "pose camera to pose position along +y_w (ours: 0.60 m)")}},
+                               "pose camera to pose position along +y_w (ours: 0.60 m)"),
+                   NumberField("pose_camera_elevation_rad", s.pose_camera_elevation_rad, -1.4, 1.4, "rad",
+                               "rise of the pose camera's line of sight above the horizontal; it looks up at the "
+                               "held object from below (ours: 0.698 rad = 40°)")}},
   };
 }
 

@@ -40,11 +40,16 @@ LaserScanPose LaserScanView(double x_plane_m, double y_centre_m, const ViewOptio
 
 Eigen::Isometry3d PoseCameraPose(const PoseStationModel& station) {
   if (!(station.pose_position_W.allFinite() && std::isfinite(station.pose_camera_distance_m) &&
-        station.pose_camera_distance_m > 0.0)) {
-    throw InvalidArgumentError("pose_station: the pose position and the camera distance must be finite, the distance > 0");
+        station.pose_camera_distance_m > 0.0 && std::isfinite(station.pose_camera_elevation_rad) &&
+        std::abs(station.pose_camera_elevation_rad) < 1.5)) {
+    throw InvalidArgumentError(
+        "pose_station: the pose position, camera distance and elevation must be finite, the distance > 0, "
+        "|elevation| < 1.5 rad");
   }
   const Eigen::Vector3d& p = station.pose_position_W;
-  return LookAt(p - station.pose_camera_distance_m * Eigen::Vector3d::UnitY(), p, Eigen::Vector3d::UnitX());
+  const double e = station.pose_camera_elevation_rad;
+  const Eigen::Vector3d sight(0.0, std::cos(e), std::sin(e));  // along +y_w, rising by e
+  return LookAt(p - station.pose_camera_distance_m * sight, p, Eigen::Vector3d::UnitX());
 }
 
 ViewSpec ParseViewSpec(const std::string& text) {

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "grasp/core/error.hpp"
+#include "grasp/core/geometry.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/render/render_scene.hpp"
 #include "grasp/sim/render_scene_builder.hpp"
@@ -22,14 +23,18 @@ Eigen::Vector2d DropRegionCentre() {
 }
 
 /// §4.4: the card lies flat on the bare table; for the pose camera it is held at the pose position instead, facing
-/// the camera (z_T = −y_w), rows up, centred on the pose position.
+/// the camera (z_T back along its line of sight), rows up, centred on the pose position.
 DotGridCard PlaceCard(const WorkcellViewOptions& options) {
   const DotGridOptions& grid = options.grid;
   DotGridCard card = DotGridCardOnTable(DropRegionCentre(), grid);
   if (!options.nine_views && options.view.kind == ViewKind::kPose) {
-    card.X_WT.linear().col(0) = Eigen::Vector3d::UnitX();
-    card.X_WT.linear().col(1) = Eigen::Vector3d::UnitZ();
-    card.X_WT.linear().col(2) = -Eigen::Vector3d::UnitY();
+    // Square to the camera's line of sight (PoseCameraPose): z_T back along it, x_T = +x_w; then tilted about x_T.
+    const double e = options.scene.cell.pose_station.pose_camera_elevation_rad;
+    Eigen::Matrix3d R_square;
+    R_square.col(0) = Eigen::Vector3d::UnitX();
+    R_square.col(1) = Eigen::Vector3d(0.0, -std::sin(e), std::cos(e));
+    R_square.col(2) = Eigen::Vector3d(0.0, -std::cos(e), -std::sin(e));
+    card.X_WT.linear() = R_square * Eigen::AngleAxisd(options.pose_card_tilt_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
     const Eigen::Vector3d middle_T(grid.origin_x_m + 0.5 * (grid.cols - 1) * grid.spacing_m,
                                    grid.origin_y_m + 0.5 * (grid.rows - 1) * grid.spacing_m, 0.0);
     card.X_WT.translation() = options.scene.cell.pose_station.pose_position_W - card.X_WT.linear() * middle_T;
@@ -76,6 +81,11 @@ WorkcellView RenderWorkcellView(const WorkcellViewOptions& options) {
   if (options.nine_views && options.labels) {
     throw InvalidArgumentError("workcell view: labels need a single view, not nine_views");
   }
+  CheckRigidTransform(options.pose_hand_error, "workcell view: pose_hand_error");
+  if (!(std::isfinite(options.pose_card_tilt_rad) && std::abs(options.pose_card_tilt_rad) < 1.4)) {
+    throw InvalidArgumentError(
+        fmt::format("workcell view: pose_card_tilt_rad = {}; expected |tilt| < 1.4 rad", options.pose_card_tilt_rad));
+  }
   if (!dot_grid && pose && !options.held) {
     throw InvalidArgumentError("workcell view: the pose view of the object needs the held object (options.held)");
   }
@@ -95,7 +105,8 @@ WorkcellView RenderWorkcellView(const WorkcellViewOptions& options) {
     render_scene = MakeWorkcellRenderScene(options.scene);
     if (pose) {
       // Figure 7-2: the object as the gripper holds it at the pose position after a real (simulated) grasp.
-      const Eigen::Isometry3d X_WG = HandAtPosePosition(*options.held, options.scene.cell.pose_station.pose_position_W);
+      const Eigen::Isometry3d X_WG =
+          HandAtPosePosition(*options.held, options.scene.cell.pose_station.pose_position_W) * options.pose_hand_error;
       const Eigen::Isometry3d X_WO = X_WG * options.held->X_GO;
       render_scene.meshes.push_back(ObjectRenderMesh(object, X_WO, options.ring_targets));
       for (RenderMesh& jaw : GripperJawMeshes(X_WG, options.held->jaw_opening_m, options.scene.cell.gripper)) {

@@ -239,6 +239,21 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
   record.timing.execute_s = SecondsSince(t);
   record.held = record.execution->held;
   if (!record.held) record.reason = ExecutionOutcomeName(record.execution->reason);
+  if (record.held && options.evaluate_pose && SimObjectTargetModel(object)) {
+    const auto t_pose = WallClock::now();
+    std::shared_ptr<const PoseCameraCalibration> pose_camera = options.pose_camera;
+    if (!pose_camera) {
+      pose_camera = std::make_shared<const PoseCameraCalibration>(
+          CalibrateSimPoseCamera(world.Scene(), options.pose_evaluation));
+    }
+    const HeldObject held{command.X_WG, record.execution->X_GO, record.execution->jaw_opening_m};
+    HeldPoseEvaluation pose =
+        EvaluateHeldPose(object, world.Scene(), held, *pose_camera, options.pose_evaluation, seed);
+    pose.image = Image{};
+    pose.detection.mask.release();
+    record.pose_estimate = std::move(pose);
+    record.timing.evaluate_s = SecondsSince(t_pose);
+  }
   record.timing.total_s = SecondsSince(start);
   return record;
 }

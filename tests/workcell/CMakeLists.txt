@@ -3,9 +3,10 @@
 grasp_add_test(NAME test_workcell
   SRCS
     one_cell_test.cpp
+    pose_evaluation_test.cpp
     oracle_trial_test.cpp
     sim_cli_test.cpp
     vision_trial_test.cpp
-  LIBS grasp::workcell grasp::carving grasp::sim grasp::hardware grasp::planner grasp::hull grasp::core fmt::fmt nlohmann_json::nlohmann_json)
+  LIBS grasp::workcell grasp::evaluation grasp::carving grasp::sim grasp::hardware grasp::planner grasp::hull grasp::core fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(test_workcell PRIVATE GRASP_CLI_PATH="$<TARGET_FILE:grasp_cli>")
 add_dependencies(test_workcell grasp_cli)

@@ -73,6 +73,12 @@ struct WorkcellViewOptions {
   DotGridOptions grid;
   /// The ring-barcode targets on the thesis block (ObjectRenderMesh).
   bool ring_targets = true;
+  /// Pose view: the arm's error at the pose position, X_WG = X_WG_nominal · pose_hand_error (the hand's error, in
+  /// G; grasp/sim/physics.hpp PerturbGraspCommand's form). Identity: exactly at the pose position.
+  Eigen::Isometry3d pose_hand_error = Eigen::Isometry3d::Identity();
+  /// Pose view of the dot grid (target kDotGrid): the card turned about its x axis from square to the camera's
+  /// line of sight, so that coplanar calibration can separate f from T_z ((4-38) is degenerate face-on). [rad]
+  double pose_card_tilt_rad = 0.5;
   /// Samples per axis, pixel noise and the rest; threads default to all cores.
   RenderOptions render;
   /// Seed of the pixel noise: one Rng for the frame (or the nine frames, in order). []

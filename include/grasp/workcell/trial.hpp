@@ -56,6 +56,7 @@
 #include "grasp/hull/convex_hull.hpp"
 #include "grasp/workcell/model_accuracy.hpp"
 #include "grasp/workcell/oracle_cloud.hpp"
+#include "grasp/workcell/pose_evaluation.hpp"
 #include "grasp/workcell/vision.hpp"
 
 namespace grasp {
@@ -110,6 +111,13 @@ struct TrialOptions {
   /// Robot repeatability noise on the executed grasp. Default: the thesis's
   /// sizes (docs/sim.md); zero both deviations for a perfect robot.
   RepeatabilityOptions repeatability;
+  /// Grasp evaluation (§7.2, §8.5.3 steps 8–9) after a held grasp of an object that carries ring targets (the
+  /// block): the pose image, its targets, the pose (grasp/workcell/pose_evaluation.hpp). Default on.
+  bool evaluate_pose = true;
+  PoseEvaluationOptions pose_evaluation;
+  /// The pose camera's calibration; null: CalibrateSimPoseCamera(scene, pose_evaluation) at every trial that needs
+  /// it — give one made once to run many trials.
+  std::shared_ptr<const PoseCameraCalibration> pose_camera;
 };
 
 enum class TrialStatus {
@@ -126,6 +134,7 @@ struct TrialTiming {
   double hull_s = 0.0;     ///< convex hull(s)
   double plan_s = 0.0;     ///< planner run(s)
   double execute_s = 0.0;  ///< grasp execution
+  double evaluate_s = 0.0;  ///< grasp evaluation: the pose image, its targets and the pose
   double total_s = 0.0;
 };
 
@@ -187,6 +196,9 @@ struct TrialRecord {
   std::optional<Eigen::Isometry3d> X_WG_executed;
   /// The execution's result; empty for no_grasp.
   std::optional<ExecutionResult> execution;
+  /// Grasp evaluation of a held object with targets (TrialOptions::evaluate_pose): the pose from the pose image
+  /// beside the simulator's truth (its image and mask dropped); empty when not held, off, or no targets.
+  std::optional<HeldPoseEvaluation> pose_estimate;
   TrialTiming timing;
 };
 
