@@ -76,8 +76,11 @@ OptionGroup DescribeTargetDetectionOptions(TargetDetectionOptions& options);
 /// The thesis's frontal target diameter in its pose images, from its 280 px upper boundary limit: 280 / π. [px]
 inline constexpr double kThesisTargetDiameterPx = 89.1;
 /// `options` with the §7.6.2.2 limits (boundary lengths and extent) scaled by
-/// frontal_diameter_px / kThesisTargetDiameterPx, for a camera that sees a target face-on frontal_diameter_px
+/// k = frontal_diameter_px / kThesisTargetDiameterPx, for a camera that sees a target face-on frontal_diameter_px
 /// across (2 R f / (d · pixel size)). The lower limit then keeps its meaning: a target tilted up to about 72°.
+/// The morphology element scales too: its side becomes the largest odd integer ≤ k · morphology_size_px (at least 1),
+/// since an open erases ring segments narrower than the element (our 68 px targets: 3 × 3 → 1, no morphology;
+/// docs/evaluation-detection.md). Throws InvalidArgumentError unless frontal_diameter_px is finite and > 0.
 TargetDetectionOptions ScaledTargetFilter(const TargetDetectionOptions& options, double frontal_diameter_px);
 
 /// A target found and read.
