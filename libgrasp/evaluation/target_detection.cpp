@@ -26,25 +26,20 @@ struct PixelThresholds {
   int v_max = 0;  ///< V ≤ v_max
 };
 
-/// H in degrees [0, 360) and S in [0, 1] of one BGR pixel with max channel v > 0 and min channel lo, as
-/// cv::cvtColor(COLOR_BGR2HSV) computes them on floats: H = 60 · (G − B) / Δ when R is the largest, 120 + … when G,
-/// 240 + … when B, +360 when negative; S = Δ / V.
-inline void PixelHueSaturation(int b, int g, int r, int v, int lo, float& h, float& s) {
-  const int delta = v - lo;
-  s = static_cast<float>(delta) / static_cast<float>(v);
-  if (delta == 0) {
-    h = 0.0F;
-    return;
-  }
-  const float k = 60.0F / static_cast<float>(delta);
+/// H · Δ, H the hue in degrees [0, 360) of one BGR pixel with largest channel v and Δ = v − the smallest, as
+/// cv::cvtColor(COLOR_BGR2HSV) computes H on floats — 60 · (G − B) / Δ when R is the largest, 120 + 60 · (B − R) / Δ
+/// when G, 240 + 60 · (R − G) / Δ when B, + 360 when negative — but times Δ, so that the hue tests need no division:
+/// H > a ⇔ H·Δ > a·Δ for Δ > 0 (Δ = 0 means S = 0, which no set accepts).
+inline float HueTimesDelta(int b, int g, int r, int v, float delta) {
+  float hd = 0.0F;
   if (v == r) {
-    h = k * static_cast<float>(g - b);
+    hd = 60.0F * static_cast<float>(g - b);
   } else if (v == g) {
-    h = 120.0F + k * static_cast<float>(b - r);
+    hd = 120.0F * delta + 60.0F * static_cast<float>(b - r);
   } else {
-    h = 240.0F + k * static_cast<float>(r - g);
+    hd = 240.0F * delta + 60.0F * static_cast<float>(r - g);
   }
-  if (h < 0.0F) h += 360.0F;
+  return hd < 0.0F ? hd + 360.0F * delta : hd;
 }
 
 }  // namespace internal
@@ -61,9 +56,10 @@ std::string SetName(std::size_t index) {
 
 void RequireBgr(const cv::Mat& bgr) {
   if (bgr.empty() || bgr.type() != CV_8UC3) {
-    throw InvalidArgumentError(fmt::format("target detection: the image must be a non-empty CV_8UC3 (BGR) image, got "
-                                           "{}x{} of type {}",
-                                           bgr.cols, bgr.rows, bgr.type()));
+    throw InvalidArgumentError(
+        fmt::format("target detection: the image must be a non-empty CV_8UC3 (BGR) image, got "
+                    "{}x{} of type {}",
+                    bgr.cols, bgr.rows, bgr.type()));
   }
 }
 
@@ -98,11 +94,14 @@ void ThresholdTargets(const cv::Mat& bgr, const TargetDetectionOptions& options,
       o[x] = 0;
       // Most pixels fail V alone (the dark cloth) or are not red-to-magenta. Cheap tests first.
       if (v <= v_floor || (reds_only && r <= g)) continue;
+      // S = Δ / V and H as HueTimesDelta: every test multiplied through by V or Δ, no division.
       const int lo = std::min(r, std::min(g, b));
-      float h = 0.0F, s = 0.0F;
-      internal::PixelHueSaturation(b, g, r, v, lo, h, s);
+      const float delta = static_cast<float>(v - lo);
+      const float vf = static_cast<float>(v);
+      const float hd = internal::HueTimesDelta(b, g, r, v, delta);
       for (const internal::PixelThresholds& t : sets) {
-        if (v > t.v_min && v <= t.v_max && s > t.s_min && s < t.s_max && (h > t.hue_above || h < t.hue_below)) {
+        if (v > t.v_min && v <= t.v_max && delta > t.s_min * vf && delta < t.s_max * vf &&
+            (hd > t.hue_above * delta || hd < t.hue_below * delta)) {
           o[x] = 255;
           break;
         }
@@ -199,12 +198,12 @@ void ValidateTargetDetectionOptions(const TargetDetectionOptions& options) {
     const HsvThresholds& t = options.thresholds[i];
     const std::string set = SetName(i);
     if (!(t.s_min < t.s_max)) {
-      throw InvalidArgumentError(fmt::format("{}.{}_s_min = {}: expected below {}_s_max = {}", kGroup, set, t.s_min,
-                                             set, t.s_max));
+      throw InvalidArgumentError(
+          fmt::format("{}.{}_s_min = {}: expected below {}_s_max = {}", kGroup, set, t.s_min, set, t.s_max));
     }
     if (!(t.v_min < t.v_max)) {
-      throw InvalidArgumentError(fmt::format("{}.{}_v_min = {}: expected below {}_v_max = {}", kGroup, set, t.v_min,
-                                             set, t.v_max));
+      throw InvalidArgumentError(
+          fmt::format("{}.{}_v_min = {}: expected below {}_v_max = {}", kGroup, set, t.v_min, set, t.v_max));
     }
   }
   if (options.morphology_size_px % 2 == 0) {

@@ -14,3 +14,8 @@ if(GRASP_BUILD_CAMERA)
   grasp_add_benchmark(NAME bench_carving SRCS bench_carving.cpp LIBS grasp::carving grasp::camera grasp::core opencv_imgproc)
   target_include_directories(bench_carving PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # carving/synthetic_views.hpp
 endif()
+if(GRASP_BUILD_SIM)
+  grasp_add_benchmark(NAME bench_evaluation SRCS bench_evaluation.cpp
+                      LIBS grasp::evaluation grasp::sim grasp::render grasp::camera grasp::core opencv_imgproc)
+  target_include_directories(bench_evaluation PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # evaluation/block_pose_image.hpp
+endif()

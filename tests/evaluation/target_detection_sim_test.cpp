@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -20,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "evaluation/block_pose_image.hpp"
 #include "grasp/core/mesh.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/core/ring_targets.hpp"
@@ -35,30 +37,20 @@ namespace {
 constexpr double kTargetRadiusM = 0.006;
 constexpr double kSpacingM = 0.022;  // between target centres on the card
 
-/// The paint of our targets: a crimson whose rendered S under the pose camera's warm lights is ≈ 0.58 with H just
-/// below 360°, inside the S ranges of both Table 7-2 and Table 7-3, so the union of the two sets covers every V from
-/// 25 (a target tilted 75°) up. The renderer's default decal red (0.85, 0.08, 0.06) renders at S ≈ 0.94, outside
-/// both thesis sets (docs/evaluation-detection.md, "Paint").
-const Rgb kTargetPaint{0.80, 0.36, 0.47};
+using testing::kBlockTargetPaint;
 
-/// The pose camera at its station.
-TsaiCamera PoseCamera() {
-  TsaiCamera camera = SimPoseCamera();
-  camera.SetPoseInWorld(PoseCameraPose());
-  return camera;
-}
+TsaiCamera PoseCamera() { return testing::PoseStationCamera(); }
 
-/// 2 R f / (d · pixel size) for the pose camera at its 0.60 m.
 double ExpectedDiameterPx(const TsaiCamera& camera) {
-  const PoseStationModel station;
-  return 2.0 * kTargetRadiusM * camera.FocalLengthYPx() / station.pose_camera_distance_m;
+  return testing::PoseImageTargetDiameterPx(camera, kTargetRadiusM);
 }
 
 /// A 70 × 70 × 2 mm card with four targets (a 2 × 2 grid, kSpacingM apart) on its +z face, the first id `first_id`.
 RenderMesh Card(int first_id) {
   RenderMesh card;
   card.name = "card";
-  card.mesh_M = MakeBoxMesh(Eigen::AlignedBox3d(Eigen::Vector3d(-0.035, -0.035, -0.002), Eigen::Vector3d(0.035, 0.035, 0.0)));
+  card.mesh_M =
+      MakeBoxMesh(Eigen::AlignedBox3d(Eigen::Vector3d(-0.035, -0.035, -0.002), Eigen::Vector3d(0.035, 0.035, 0.0)));
   card.albedo = WorkcellLook{}.object_albedo;
   int k = 0;
   for (const double y : {-0.5, 0.5}) {
@@ -69,7 +61,7 @@ RenderMesh Card(int first_id) {
       t.outer_radius_m = kTargetRadiusM;
       t.rings = 5;
       t.id = 16 + (first_id - 16 + k++) % 16;
-      t.colour = kTargetPaint;
+      t.colour = kBlockTargetPaint;
       card.targets.push_back(t);
     }
   }
@@ -138,9 +130,10 @@ void Dump(const std::string& name, const cv::Mat& bgr, const TargetDetection& fo
   cv::Mat overlay = bgr.clone();
   for (const DetectedTarget& t : found.targets) {
     cv::rectangle(overlay, t.box, cv::Scalar(0, 255, 0), 1);
-    cv::circle(overlay, cv::Point(static_cast<int>(std::lround(t.centroid_px.x())),
-                                  static_cast<int>(std::lround(t.centroid_px.y()))),
-               2, cv::Scalar(255, 255, 0), -1);
+    cv::circle(
+        overlay,
+        cv::Point(static_cast<int>(std::lround(t.centroid_px.x())), static_cast<int>(std::lround(t.centroid_px.y()))),
+        2, cv::Scalar(255, 255, 0), -1);
     cv::putText(overlay, std::to_string(t.id), t.box.tl() + cv::Point(0, -3), cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar(0, 255, 0), 1);
   }
@@ -156,11 +149,13 @@ struct Tally {
   int correct = 0;
   double max_centroid_error_px = 0.0;
   double sum_centroid_error_px = 0.0;
+  double sum_boundary_px = 0.0;
+  std::map<std::string, int> missed;  ///< the nearest rejected blob's reason for each target not found
 };
 
 /// Renders `rotations` tilt axes (and spins) at `tilt_deg` with the simulator's pixel noise and tallies the targets.
-Tally RunTilt(const TsaiCamera& camera, const TargetDetectionOptions& options, double tilt_deg,
-              int rotations, Rng& rng, int& next_id) {
+Tally RunTilt(const TsaiCamera& camera, const TargetDetectionOptions& options, double tilt_deg, int rotations, Rng& rng,
+              int& next_id) {
   Tally tally;
   RenderOptions render;
   render.pixel_noise_stddev = kSimPixelNoiseStddev;
@@ -182,12 +177,23 @@ Tally RunTilt(const TsaiCamera& camera, const TargetDetectionOptions& options, d
     for (const Truth& truth : TrueTargets(camera, card)) {
       ++tally.visible;
       const DetectedTarget* t = Nearest(found, truth.centre_px, diameter / 3.0);
-      if (t == nullptr) continue;
+      if (t == nullptr) {
+        const RejectedBlob* nearest = nullptr;
+        for (const RejectedBlob& r : found.rejected) {
+          if (nearest == nullptr ||
+              (r.centroid_px - truth.centre_px).norm() < (nearest->centroid_px - truth.centre_px).norm()) {
+            nearest = &r;
+          }
+        }
+        ++tally.missed[nearest != nullptr ? BlobRejectionName(nearest->reason) : "no_blob"];
+        continue;
+      }
       ++tally.found;
       if (t->id == truth.id) ++tally.correct;
       const double e = (t->centroid_px - truth.centre_px).norm();
       tally.max_centroid_error_px = std::max(tally.max_centroid_error_px, e);
       tally.sum_centroid_error_px += e;
+      tally.sum_boundary_px += t->boundary_px;
     }
   }
   return tally;
@@ -207,12 +213,15 @@ TEST(TargetDetectionSim, ReadabilityFallsOffPastSixtyDegrees) {
   int next_id = 16;
   int visible_to_60 = 0, correct_to_60 = 0;
   double centroid_max_to_60 = 0.0;
-  std::printf("tilt_deg visible found%% correct%% centroid_err_mean_px centroid_err_max_px\n");
+  std::printf("limits: boundary %.1f ... %.1f px, extent %.1f px, element %d\n", options.min_boundary_px,
+              options.max_boundary_px, options.min_extent_px, options.morphology_size_px);
+  std::printf("tilt_deg visible found%% correct%% centroid_err_mean_px centroid_err_max_px boundary_mean_px\n");
   for (const double tilt : {0.0, 10.0, 20.0, 30.0, 40.0, 45.0, 50.0, 55.0, 60.0, 65.0, 70.0, 75.0}) {
     const Tally t = RunTilt(camera, options, tilt, 12, rng, next_id);
-    std::printf("%5.0f %4d %6.1f %6.1f %6.2f %6.2f\n", tilt, t.visible, 100.0 * t.found / t.visible,
+    std::printf("%5.0f %4d %6.1f %6.1f %6.2f %6.2f %6.1f\n", tilt, t.visible, 100.0 * t.found / t.visible,
                 100.0 * t.correct / t.visible, t.found > 0 ? t.sum_centroid_error_px / t.found : 0.0,
-                t.max_centroid_error_px);
+                t.max_centroid_error_px, t.found > 0 ? t.sum_boundary_px / t.found : 0.0);
+    for (const auto& [reason, n] : t.missed) std::printf("      missed: %s %d\n", reason.c_str(), n);
     if (tilt <= 60.0) {
       visible_to_60 += t.visible;
       correct_to_60 += t.correct;
@@ -225,6 +234,31 @@ TEST(TargetDetectionSim, ReadabilityFallsOffPastSixtyDegrees) {
   // The filled boundary's centroid against the projected true centre (perspective moves the ellipse's centre off the
   // projected centre by a fraction of a pixel at these sizes).
   EXPECT_LT(centroid_max_to_60, 0.5);
+}
+
+TEST(TargetDetectionSim, BlockPoseImageShowsItsSevenTargets) {
+  const testing::BlockPoseImage image = testing::RenderBlockPoseImage();
+  const TargetDetection found = DetectTargets(image.bgr, ScaledTargetFilter({}, ExpectedDiameterPx(image.camera)));
+  Dump("block", image.bgr, found);
+  // The visible targets: facing the camera, centre in the image.
+  const Eigen::Vector3d eye = image.camera.X_WC().translation();
+  int visible = 0;
+  for (const RingTargetSpec& spec : ThesisBlockTargets()) {
+    const Eigen::Vector3d p_W = image.X_WO * spec.centre_O;
+    const Eigen::Vector3d n_W = image.X_WO.linear() * spec.normal_O;
+    const double facing = n_W.dot((eye - p_W).normalized());
+    if (facing <= 0.0) continue;
+    const std::optional<Eigen::Vector2d> px = image.camera.Project(p_W);
+    ASSERT_TRUE(px.has_value());
+    ++visible;
+    const DetectedTarget* t = Nearest(found, *px, ExpectedDiameterPx(image.camera) / 3.0);
+    ASSERT_NE(t, nullptr) << "id " << spec.id << " at " << px->transpose() << ", "
+                          << std::acos(facing) * 180.0 / std::numbers::pi << " deg off";
+    EXPECT_EQ(t->id, spec.id);
+    EXPECT_LT((t->centroid_px - *px).norm(), 0.5) << "id " << spec.id;
+  }
+  EXPECT_EQ(visible, 7);
+  EXPECT_EQ(found.targets.size(), 7U);  // nothing else reads as a target
 }
 
 }  // namespace

@@ -37,8 +37,8 @@ void DrawTarget(cv::Mat& bgr, int id, const cv::Point2d& centre, double r, doubl
     const double f = (ring + 1) / 5.0;
     const cv::Point p(static_cast<int>(std::lround(centre.x * s)), static_cast<int>(std::lround(centre.y * s)));
     const cv::Size axes(static_cast<int>(std::lround(f * r * s)), static_cast<int>(std::lround(f * r * c * s)));
-    cv::ellipse(bgr, p, axes, angle_deg, 0, 360, RingIsPainted(id, ring) ? paint : background, cv::FILLED,
-                cv::LINE_AA, kShift);
+    cv::ellipse(bgr, p, axes, angle_deg, 0, 360, RingIsPainted(id, ring) ? paint : background, cv::FILLED, cv::LINE_AA,
+                kShift);
   }
 }
 
@@ -121,8 +121,9 @@ TEST(TargetDetection, OptionGroupLoadsFromYaml) {
   TargetDetectionOptions o;
   const OptionGroup group = DescribeTargetDetectionOptions(o);
   EXPECT_EQ(group.name, "targets");
-  LoadOptionsYamlString("targets:\n  side_s_max: 0.65\n  front_hue_below_deg: 12\n  morphology_size_px: 5\n  rings: 4\n",
-                        "test", std::span<const OptionGroup>(&group, 1));
+  LoadOptionsYamlString(
+      "targets:\n  side_s_max: 0.65\n  front_hue_below_deg: 12\n  morphology_size_px: 5\n  rings: 4\n", "test",
+      std::span<const OptionGroup>(&group, 1));
   EXPECT_EQ(o.thresholds[1].s_max, 0.65);
   EXPECT_EQ(o.thresholds[0].hue_below_deg, 12.0);
   EXPECT_EQ(o.morphology_size_px, 5);
@@ -143,7 +144,7 @@ TEST(TargetDetection, ScaledFilterScalesLimitsAndElement) {
   EXPECT_NEAR(ours.min_boundary_px, 170.0 * 68.0 / 89.1, 1e-9);
   EXPECT_NEAR(ours.max_boundary_px, 280.0 * 68.0 / 89.1, 1e-9);
   EXPECT_NEAR(ours.min_extent_px, 20.0 * 68.0 / 89.1, 1e-9);
-  EXPECT_EQ(ours.morphology_size_px, 1);  // 3 · 0.76 = 2.3 → 1
+  EXPECT_EQ(ours.morphology_size_px, 1);                               // 3 · 0.76 = 2.3 → 1
   EXPECT_EQ(ScaledTargetFilter(thesis, 180.0).morphology_size_px, 5);  // 3 · 2.02 = 6.06 → 5
   EXPECT_EQ(ours.thresholds[0].s_max, thesis.thresholds[0].s_max);
   // The derivation: a frontal circle's boundary ≈ π d, so 280 px ↔ 89.1 px and 170 px ↔ cos 72° of the area…
@@ -170,8 +171,8 @@ bool InSet(const cv::Vec3f& hsv, const HsvThresholds& t) {
 /// Whether a pixel's S or H is within a rounding error of a threshold (the two conversions may disagree there).
 bool NearLimit(const cv::Vec3f& hsv, const HsvThresholds& t) {
   const double h = hsv[0], s = hsv[1], v = hsv[2] * 255.0;
-  return std::abs(v - t.v_min) < 1e-3 || std::abs(v - t.v_max) < 1e-3 || std::abs(s - t.s_min) < 1e-4 || std::abs(s - t.s_max) < 1e-4 || std::abs(h - t.hue_above_deg) < 1e-3 ||
-         std::abs(h - t.hue_below_deg) < 1e-3;
+  return std::abs(v - t.v_min) < 1e-3 || std::abs(v - t.v_max) < 1e-3 || std::abs(s - t.s_min) < 1e-4 ||
+         std::abs(s - t.s_max) < 1e-4 || std::abs(h - t.hue_above_deg) < 1e-3 || std::abs(h - t.hue_below_deg) < 1e-3;
 }
 
 TEST(TargetDetection, SegmentationAgreesWithOpenCvHsvOnRandomPixels) {
@@ -320,13 +321,13 @@ const RejectedBlob* FindReason(const TargetDetection& found, BlobRejection reaso
 
 TEST(TargetDetection, EveryRejectionHasItsReason) {
   cv::Mat bgr = Canvas(600, 400);
-  cv::circle(bgr, {60, 60}, 8, kPaint, cv::FILLED);       // boundary ≈ 50 px: too short
-  cv::circle(bgr, {420, 250}, 90, kPaint, cv::FILLED);    // ≈ 500 px: too long
-  DrawTarget(bgr, 19, {150.0, 300.0}, 34.0, 0.0, 0.0);    // a target
-  DrawTarget(bgr, 24, {300.0, 60.0}, 34.0, 10.0, 0.0);    // id 24 twice: both duplicates
+  cv::circle(bgr, {60, 60}, 8, kPaint, cv::FILLED);     // boundary ≈ 50 px: too short
+  cv::circle(bgr, {420, 250}, 90, kPaint, cv::FILLED);  // ≈ 500 px: too long
+  DrawTarget(bgr, 19, {150.0, 300.0}, 34.0, 0.0, 0.0);  // a target
+  DrawTarget(bgr, 24, {300.0, 60.0}, 34.0, 10.0, 0.0);  // id 24 twice: both duplicates
   DrawTarget(bgr, 24, {150.0, 150.0}, 34.0, 30.0, 50.0);
   DrawTarget(bgr, 29, {-10.0, 200.0}, 34.0, 0.0, 0.0);    // cut by the left border
-  cv::circle(bgr, {520, 70}, 33, kPaint, 2, cv::LINE_8);   // a thin circle: its outer ring reads unpainted
+  cv::circle(bgr, {520, 70}, 33, kPaint, 2, cv::LINE_8);  // a thin circle: its outer ring reads unpainted
   const TargetDetection found = DetectTargets(bgr, Options68());
   ASSERT_EQ(found.targets.size(), 1U);
   EXPECT_EQ(found.targets[0].id, 19);

@@ -19,8 +19,13 @@
 //    the four directions X+, X−, Y+, Y− (ring 0 once, at the centre); a
 //    sample along X votes with weight = the box's width, along Y with its
 //    height, so the better-resolved axis of a tilted target wins; a ring is
-//    painted when its painted votes outweigh the unpainted ones. The id is
-//    (7-10); an outer ring read as unpainted rejects the blob.
+//    painted when its painted votes outweigh the unpainted ones (a tie reads
+//    unpainted). The id is (7-10); an outer ring read as unpainted rejects the
+//    blob. Ours where the thesis is silent: the centre is the centroid of the
+//    filled outer boundary; ring i is sampled at its mid radius (i + ½)/rings
+//    of the target's extent measured along that ray, from the centroid to the
+//    edge of the fill, not of half the box (a target rotated in the image is
+//    not spanned by its box along the X and Y rays).
 //
 // Every blob the tracer finds is either a DetectedTarget or a RejectedBlob
 // with its reason: nothing is dropped silently.
