@@ -19,8 +19,13 @@
 //    the four directions X+, X−, Y+, Y− (ring 0 once, at the centre); a
 //    sample along X votes with weight = the box's width, along Y with its
 //    height, so the better-resolved axis of a tilted target wins; a ring is
-//    painted when its painted votes outweigh the unpainted ones. The id is
-//    (7-10); an outer ring read as unpainted rejects the blob.
+//    painted when its painted votes outweigh the unpainted ones (a tie reads
+//    unpainted). The id is (7-10); an outer ring read as unpainted rejects the
+//    blob. Ours where the thesis is silent: the centre is the centroid of the
+//    filled outer boundary; ring i is sampled at its mid radius (i + ½)/rings
+//    of the target's extent measured along that ray, from the centroid to the
+//    edge of the fill, not of half the box (a target rotated in the image is
+//    not spanned by its box along the X and Y rays).
 //
 // Every blob the tracer finds is either a DetectedTarget or a RejectedBlob
 // with its reason: nothing is dropped silently.
@@ -76,8 +81,11 @@ OptionGroup DescribeTargetDetectionOptions(TargetDetectionOptions& options);
 /// The thesis's frontal target diameter in its pose images, from its 280 px upper boundary limit: 280 / π. [px]
 inline constexpr double kThesisTargetDiameterPx = 89.1;
 /// `options` with the §7.6.2.2 limits (boundary lengths and extent) scaled by
-/// frontal_diameter_px / kThesisTargetDiameterPx, for a camera that sees a target face-on frontal_diameter_px
+/// k = frontal_diameter_px / kThesisTargetDiameterPx, for a camera that sees a target face-on frontal_diameter_px
 /// across (2 R f / (d · pixel size)). The lower limit then keeps its meaning: a target tilted up to about 72°.
+/// The morphology element scales too: its side becomes the largest odd integer ≤ k · morphology_size_px (at least 1),
+/// since an open erases ring segments narrower than the element (our 68 px targets: 3 × 3 → 1, no morphology;
+/// docs/evaluation-detection.md). Throws InvalidArgumentError unless frontal_diameter_px is finite and > 0.
 TargetDetectionOptions ScaledTargetFilter(const TargetDetectionOptions& options, double frontal_diameter_px);
 
 /// A target found and read.
