@@ -1,0 +1,8 @@
+#include "grasp/evaluation/pose_offset.hpp"
+
+#include <gtest/gtest.h>
+
+namespace grasp {
+namespace {
+}  // namespace
+}  // namespace grasp
