@@ -4,7 +4,6 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
-#include <cfloat>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -173,12 +172,17 @@ CvPoints ToCvPoints(const NormalisedPoints& pts) {
   return out;
 }
 
+/// kPositRefined's LM stops when a step changes (rvec, tvec) by less than this (rad, m), or after so many steps.
+/// DBL_EPSILON would never be reached on noisy data (100 steps, 160 µs); 1e-12 is reached in a handful.
+constexpr double kLmStep = 1e-12;
+constexpr int kLmMaxIterations = 50;
+
 /// Levenberg–Marquardt on the normalised reprojection error from `X_CO` (K = I, no distortion).
 Eigen::Isometry3d RefineLm(const CvPoints& cv_pts, const Eigen::Isometry3d& X_CO) {
   cv::Mat rvec, tvec;
   ToCv(X_CO, rvec, tvec);
   cv::solvePnPRefineLM(cv_pts.object, cv_pts.image, cv::Mat::eye(3, 3, CV_64F), cv::noArray(), rvec, tvec,
-                       cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, DBL_EPSILON));
+                       cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, kLmMaxIterations, kLmStep));
   return FromCv(rvec, tvec);
 }
 

@@ -14,3 +14,7 @@ if(GRASP_BUILD_CAMERA)
   grasp_add_benchmark(NAME bench_carving SRCS bench_carving.cpp LIBS grasp::carving grasp::camera grasp::core opencv_imgproc)
   target_include_directories(bench_carving PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # carving/synthetic_views.hpp
 endif()
+if(GRASP_BUILD_CAMERA)
+  grasp_add_benchmark(NAME bench_pose SRCS bench_pose.cpp LIBS grasp::evaluation grasp::camera grasp::core)
+  target_include_directories(bench_pose PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # evaluation/pose_synthetic.hpp
+endif()

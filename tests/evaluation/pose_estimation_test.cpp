@@ -265,7 +265,7 @@ TEST(PoseEstimation, TheCamerasDistortionIsUndone) {
     const PoseEstimate wrong = EstimatePose(matches, no_kappa, method, Tight());
     ASSERT_TRUE(right.ok() && wrong.ok()) << PoseMethodName(method);
     EXPECT_LT(testing::CentreErrorM(right.X_CO, X_CO), 1e-9) << PoseMethodName(method);
-    EXPECT_GT(testing::CentreErrorM(wrong.X_CO, X_CO), 1e-5) << PoseMethodName(method);
+    EXPECT_GT(testing::CentreErrorM(wrong.X_CO, X_CO), 1e-4) << PoseMethodName(method);  // 0.45 mm on average
     EXPECT_GT(wrong.reprojection_max_px, 1e-2) << PoseMethodName(method);
   }
 }
@@ -282,6 +282,33 @@ TEST(PoseEstimation, PositStopsAtItsIterationLimit) {
     EXPECT_EQ(e.status, PoseStatus::kNotConverged) << PoseMethodName(method);
     EXPECT_EQ(e.iterations, 1);
     EXPECT_THAT(e.reason, ::testing::HasSubstr("posit_max_iterations"));
+  }
+}
+
+TEST(PoseEstimation, APoseWithATargetBehindTheCameraIsNeverOk) {
+  // Inconsistent data (random model points in a 10 cm cube, random pixels): some fits put a point behind the
+  // camera. Those are behind_camera, naming the target; every ok pose has all targets in front.
+  const TsaiCamera camera = PoseTestCamera();
+  Rng rng(5);
+  for (const PoseMethod method : {PoseMethod::kPosit, PoseMethod::kPnpIterative, PoseMethod::kPnpSqpnp}) {
+    int behind = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+      std::vector<PointMatch> m;
+      for (int i = 0; i < 5; ++i) {
+        m.push_back({16 + i,
+                     Eigen::Vector3d(rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05)),
+                     Eigen::Vector2d(rng.Uniform(50, 600), rng.Uniform(50, 440))});
+      }
+      const PoseEstimate e = EstimatePose(m, camera, method);
+      if (e.status == PoseStatus::kBehindCamera) {
+        ++behind;
+        EXPECT_THAT(e.reason, ::testing::HasSubstr("behind the camera"));
+      }
+      if (e.ok()) {
+        for (const PointMatch& p : m) EXPECT_GT((e.X_CO * p.p_O).z(), 0.0) << PoseMethodName(method);
+      }
+    }
+    EXPECT_GT(behind, 0) << PoseMethodName(method);
   }
 }
 
