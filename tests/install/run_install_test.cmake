@@ -188,7 +188,7 @@ elseif(MODE STREQUAL "components")
 
   # An unknown component fails the find and says which.
   probe_configure(fail unknown "-DPROBE_REQUIRED=planner nosuch")
-  expect_in("${last_output}" "unknown component 'nosuch' \\(libgrasp's components: core, hardware, camera, carving, hull"
+  expect_in("${last_output}" "unknown component 'nosuch' \\(libgrasp's components: core, hardware, camera, carving, evaluation, hull"
             "REQUIRED COMPONENTS nosuch")
 
   # The hidden view: planner loads; an optional camera (needs OpenCV) does not, and is reported.
