@@ -19,3 +19,7 @@ if(GRASP_BUILD_SIM)
                       LIBS grasp::evaluation grasp::sim grasp::render grasp::camera grasp::core opencv_imgproc)
   target_include_directories(bench_evaluation PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # evaluation/block_pose_image.hpp
 endif()
+if(GRASP_BUILD_CAMERA)
+  grasp_add_benchmark(NAME bench_pose SRCS bench_pose.cpp LIBS grasp::evaluation grasp::camera grasp::core)
+  target_include_directories(bench_pose PRIVATE "${PROJECT_SOURCE_DIR}/tests")  # evaluation/pose_synthetic.hpp
+endif()
