@@ -79,7 +79,9 @@ std::pair<int, int> ParseGrid(const std::string& text) {
 // (grasp::workcell, which comes after grasp::sim: hence here, not in RenderWorkcellView).
 HeldObject HoldAfterOracleTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed) {
   PhysicsWorld world(object, scene);
-  const TrialRecord record = RunTrial(world, object, seed);
+  TrialOptions options;
+  options.evaluate_pose = false;  // the image is the output here, not its measurement
+  const TrialRecord record = RunTrial(world, object, seed, options);
   if (!record.held || !record.grasp || !record.execution) {
     throw InvalidArgumentError(fmt::format("--view pose: seed {} ends {} ({}); the pose image needs a held object",
                                            seed, record.held ? "held" : "not held",

@@ -87,6 +87,15 @@ nlohmann::json ModelAccuracyJson(const std::optional<ModelAccuracy>& accuracy) {
 nlohmann::json PoseEstimateJson(const std::optional<HeldPoseEvaluation>& pose) {
   if (!pose) return nullptr;
   const bool ok = pose->ok();
+  nlohmann::json methods = nlohmann::json::object();
+  for (const PoseMethodResult& m : pose->methods) {
+    const bool has = m.status == PoseStatus::kOk;
+    methods[PoseMethodName(m.method)] = {
+        {"status", PoseStatusName(m.status)},
+        {"translation_error_m", has ? nlohmann::json(m.translation_error_m) : nlohmann::json(nullptr)},
+        {"rotation_error_rad", has ? nlohmann::json(m.rotation_error_rad) : nlohmann::json(nullptr)},
+        {"reprojection_rms_px", has ? nlohmann::json(m.reprojection_rms_px) : nlohmann::json(nullptr)}};
+  }
   return {{"status", PoseStatusName(pose->status)},
           {"reason", ok ? nlohmann::json(nullptr) : nlohmann::json(pose->reason)},
           {"method", PoseMethodName(pose->method)},
@@ -97,7 +106,8 @@ nlohmann::json PoseEstimateJson(const std::optional<HeldPoseEvaluation>& pose) {
           {"X_GO_true", ToJson(pose->X_GO_true)},
           {"reprojection_rms_px", ok ? nlohmann::json(pose->reprojection_rms_px) : nlohmann::json(nullptr)},
           {"translation_error_m", ok ? nlohmann::json(pose->translation_error_m) : nlohmann::json(nullptr)},
-          {"rotation_error_rad", ok ? nlohmann::json(pose->rotation_error_rad) : nlohmann::json(nullptr)}};
+          {"rotation_error_rad", ok ? nlohmann::json(pose->rotation_error_rad) : nlohmann::json(nullptr)},
+          {"methods", methods}};
 }
 
 nlohmann::json TrialJson(const TrialRecord& r) {

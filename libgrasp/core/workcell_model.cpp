@@ -211,7 +211,10 @@ std::vector<OptionGroup> DescribeWorkcellModel(WorkcellModel& m) {
                                "pose camera to pose position along +y_w (ours: 0.60 m)"),
                    NumberField("pose_camera_elevation_rad", s.pose_camera_elevation_rad, -1.4, 1.4, "rad",
                                "rise of the pose camera's line of sight above the horizontal; it looks up at the "
-                               "held object from below (ours: 0.698 rad = 40°)")}},
+                               "held object from below (ours: 0.611 rad = 35°)"),
+                   NumberField("pose_camera_aim_height_m", s.pose_camera_aim_height_m, -0.5, 0.5, "m",
+                               "the pose camera looks at this height above the pose position (ours: 0.030 m, the "
+                               "middle of the jaws)")}},
   };
 }
 

@@ -108,18 +108,26 @@ HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points) {
     result.triangles.push_back({static_cast<int>(hull_ids[face[0]]), static_cast<int>(hull_ids[face[1]]),
                                 static_cast<int>(hull_ids[face[2]])});
   }
-  // Outward orientation, checked per triangle against an interior point (the
-  // mean of the hull vertices): CGAL 5.5 returns the hull of exactly four
-  // points (a tetrahedron, built by a special case) with every triangle
-  // inward for some input orders. On a convex hull every triangle must have
-  // the interior point strictly behind it; one that does not is flipped.
+  // Outward orientation: CGAL 5.5 returns the hull of exactly four points (a
+  // tetrahedron, built by a special case) with every triangle inward for some
+  // input orders; otherwise its triangles come out consistently oriented (one
+  // closed polyhedron). So the orientation is decided once for the whole
+  // surface, by the sign of its volume about an interior point (the mean of
+  // the hull vertices), and every triangle flipped or none. (Deciding per
+  // triangle, as before, flipped the odd sliver — three nearly collinear
+  // vertices, whose normal's sign is roundoff — and broke the surface: "an
+  // edge has no twin" in the facet merging, seen on a vision model of the hex
+  // nut on the flat table.)
   Eigen::Vector3d interior = Eigen::Vector3d::Zero();
   for (const Index id : hull_ids) interior += points.col(static_cast<Eigen::Index>(id));
   interior /= static_cast<double>(hull_ids.size());
-  for (auto& t : result.triangles) {
-    const Eigen::Vector3d a = points.col(t[0]);
-    const Eigen::Vector3d normal = (points.col(t[1]) - a).cross(points.col(t[2]) - a);
-    if (normal.dot(interior - a) > 0.0) std::swap(t[1], t[2]);
+  double volume6 = 0.0;
+  for (const auto& t : result.triangles) {
+    const Eigen::Vector3d a = points.col(t[0]) - interior;
+    volume6 += a.dot((points.col(t[1]) - interior).cross(points.col(t[2]) - interior));
+  }
+  if (volume6 < 0.0) {
+    for (auto& t : result.triangles) std::swap(t[1], t[2]);
   }
   // CGAL's output order (of the triangles, and where each starts) depends on
   // where its data structure happened to allocate its faces: the same cloud

@@ -42,6 +42,7 @@ std::vector<RingTarget> ThesisBlockRingTargets() {
     target.outer_radius_m = spec.outer_radius_m;
     target.rings = spec.rings;
     target.id = spec.id;
+    target.colour = kThesisTargetPaint;
     targets.push_back(target);
   }
   return targets;
@@ -67,10 +68,12 @@ std::vector<RenderMesh> GripperJawMeshes(const Eigen::Isometry3d& X_WG, double o
   return jaws;
 }
 
-std::vector<PointLight> SimPoseCameraLights(const TsaiCamera& pose_camera) {
-  // Camera frame: x right, y down (rows), z forward.
+std::vector<PointLight> SimPoseCameraLights(const TsaiCamera& pose_camera, const PoseStationModel& station) {
+  // The top light beside the camera (camera frame: x right, y down, z forward); the bottom one under the held
+  // object, in front of it and to the right, so that its underside (the camera looks up at it) is lit too.
   const Eigen::Isometry3d X_WC = pose_camera.X_WC();
-  return PoseCameraLights(X_WC * Eigen::Vector3d(-0.25, -0.30, 0.0), X_WC * Eigen::Vector3d(0.25, 0.15, 0.0));
+  const Eigen::Vector3d aim_W = station.pose_position_W + Eigen::Vector3d(0.0, 0.0, station.pose_camera_aim_height_m);
+  return PoseCameraLights(X_WC * Eigen::Vector3d(-0.25, -0.30, 0.0), aim_W + Eigen::Vector3d(0.15, -0.30, -0.38));
 }
 
 DotGridCard DotGridCardOnTable(const Eigen::Vector2d& centre_W, const DotGridOptions& grid, double yaw_rad) {

@@ -46,7 +46,10 @@ Eigen::Isometry3d PoseCameraPose(const PoseStationModel& station) {
         "pose_station: the pose position, camera distance and elevation must be finite, the distance > 0, "
         "|elevation| < 1.5 rad");
   }
-  const Eigen::Vector3d& p = station.pose_position_W;
+  if (!std::isfinite(station.pose_camera_aim_height_m)) {
+    throw InvalidArgumentError("pose_station: pose_camera_aim_height_m must be finite");
+  }
+  const Eigen::Vector3d p = station.pose_position_W + Eigen::Vector3d(0.0, 0.0, station.pose_camera_aim_height_m);
   const double e = station.pose_camera_elevation_rad;
   const Eigen::Vector3d sight(0.0, std::cos(e), std::sin(e));  // along +y_w, rising by e
   return LookAt(p - station.pose_camera_distance_m * sight, p, Eigen::Vector3d::UnitX());

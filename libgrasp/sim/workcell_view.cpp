@@ -23,7 +23,7 @@ Eigen::Vector2d DropRegionCentre() {
 }
 
 /// §4.4: the card lies flat on the bare table; for the pose camera it is held at the pose position instead, facing
-/// the camera (z_T back along its line of sight), rows up, centred on the pose position.
+/// the camera (z_T back along its line of sight, then tilted), rows up, centred where the camera looks.
 DotGridCard PlaceCard(const WorkcellViewOptions& options) {
   const DotGridOptions& grid = options.grid;
   DotGridCard card = DotGridCardOnTable(DropRegionCentre(), grid);
@@ -37,7 +37,9 @@ DotGridCard PlaceCard(const WorkcellViewOptions& options) {
     card.X_WT.linear() = R_square * Eigen::AngleAxisd(options.pose_card_tilt_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
     const Eigen::Vector3d middle_T(grid.origin_x_m + 0.5 * (grid.cols - 1) * grid.spacing_m,
                                    grid.origin_y_m + 0.5 * (grid.rows - 1) * grid.spacing_m, 0.0);
-    card.X_WT.translation() = options.scene.cell.pose_station.pose_position_W - card.X_WT.linear() * middle_T;
+    const PoseStationModel& station = options.scene.cell.pose_station;
+    const Eigen::Vector3d aim_W = station.pose_position_W + Eigen::Vector3d(0.0, 0.0, station.pose_camera_aim_height_m);
+    card.X_WT.translation() = aim_W - card.X_WT.linear() * middle_T;
   }
   return card;
 }
@@ -162,7 +164,8 @@ WorkcellView RenderWorkcellView(const WorkcellViewOptions& options) {
     laser = &sheet;
     result.X_WL = scan.X_WL;
   }
-  std::vector<PointLight> lights = pose ? SimPoseCameraLights(camera) : RingLight(camera);
+  std::vector<PointLight> lights =
+      pose ? SimPoseCameraLights(camera, options.scene.cell.pose_station) : RingLight(camera);
   // The laser scan is taken with the ring light off (§5.3.2: the red stripe is thresholded in the red channel).
   if (laser != nullptr) lights.clear();
   result.image = renderer.Render(camera, lights, laser, options.render, &noise);

@@ -91,6 +91,7 @@ EvaluationSample SampleOf(const HeldPoseEvaluation& e, std::uint64_t seed, const
   s.ok = e.ok();
   s.reason = e.ok() ? "" : fmt::format("{}: {}", PoseStatusName(e.status), e.reason);
   for (const DetectedTarget& t : e.detection.targets) s.centroids_px[t.id] = t.centroid_px;
+  s.methods = e.methods;
   if (!e.ok()) return s;
   s.X_C_centre = CentreFrame(e.X_CO, centre_O);
   s.angles_rad = OffsetAngles(s.X_C_centre.linear());
@@ -126,8 +127,9 @@ HeldObject PerfectBlockInJaws(const GripperModel& gripper) {
   R_GO.col(1) = Eigen::Vector3d::UnitX();   // y_o (57 mm) across the jaws
   R_GO.col(2) = -Eigen::Vector3d::UnitZ();  // z_o up, against the approach
   held.X_GO.linear() = R_GO;
-  // The centre (0, 0, 20 mm in o) at z_G = −jaw_depth / 2.
-  held.X_GO.translation() = Eigen::Vector3d(0.0, 0.0, -0.5 * gripper.jaw_depth_m) - R_GO * ThesisBlockCentre();
+  // The underside level with the jaws' tips (z_G = 0), the block 40 mm up between them.
+  static_cast<void>(gripper);
+  held.X_GO.translation() = Eigen::Vector3d::Zero();
   held.jaw_opening_m = 0.057;
   return held;
 }
@@ -209,6 +211,25 @@ EvaluationExperiment RunEvaluationExperiment(const SceneOptions& scene, const Ev
   out.translation_error_p95_m = Percentile95(e_t);
   out.rotation_error_mean_rad = er.mean;
   out.rotation_error_p95_rad = Percentile95(e_r);
+  for (const PoseMethod m : {PoseMethod::kPosit, PoseMethod::kPositRefined, PoseMethod::kPnpIterative,
+                             PoseMethod::kPnpSqpnp}) {
+    std::vector<double> mt, mr;
+    for (const EvaluationSample& s : out.samples) {
+      for (const PoseMethodResult& r : s.methods) {
+        if (r.method != m || r.status != PoseStatus::kOk) continue;
+        mt.push_back(r.translation_error_m);
+        mr.push_back(r.rotation_error_rad);
+      }
+    }
+    MethodErrorStats stats;
+    stats.method = m;
+    stats.poses = static_cast<int>(mt.size());
+    stats.translation_mean_m = Stats(mt).mean;
+    stats.translation_p95_m = Percentile95(mt);
+    stats.rotation_mean_rad = Stats(mr).mean;
+    stats.rotation_p95_rad = Percentile95(mr);
+    out.methods.push_back(stats);
+  }
   const ThesisTable& thesis = options.test == EvaluationTest::kStationary ? kTable9_2
                               : options.test == EvaluationTest::kRobot    ? kTable9_3
                               : out.surface == TableSurface::kFlatTable   ? kTable9_4
@@ -256,6 +277,15 @@ std::string EvaluationExperimentTable(const EvaluationExperiment& e) {
       text += fmt::format("| {} | {} | {} | {} | {} |\n", r.variable, r.unit, number(r.mean), number(r.stddev),
                           r.samples);
     }
+  }
+  text += "\nEach pose method on the same targets, against the simulator's truth (at the block's centre):\n\n"
+          "| method | poses | translation mean (mm) | p95 (mm) | rotation mean (deg) | p95 (deg) |\n"
+          "|---|---|---|---|---|---|\n";
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  for (const MethodErrorStats& m : e.methods) {
+    text += fmt::format("| {} | {} | {} | {} | {} | {} |\n", PoseMethodName(m.method), m.poses,
+                        number(1e3 * m.translation_mean_m), number(1e3 * m.translation_p95_m),
+                        number(kDeg * m.rotation_mean_rad), number(kDeg * m.rotation_p95_rad));
   }
   text += fmt::format(
       "\nEstimate against the simulator's truth: translation {:.3f} mm mean, {:.3f} mm p95; rotation {:.4f} rad mean, "

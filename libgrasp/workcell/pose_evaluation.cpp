@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "grasp/camera/calibration_procedure.hpp"
 #include "grasp/camera/dot_grid.hpp"
@@ -58,6 +60,7 @@ PoseCameraCalibration CalibrateSimPoseCamera(const SceneOptions& scene, const Po
   view.render = options.render;
   view.noise_seed = options.calibration_seed;
   view.pose_card_tilt_rad = options.card_tilt_rad;
+  view.grid = options.grid;
   const WorkcellView shot = RenderWorkcellView(view);
   const GridDetection detection = DetectDotGrid(ImageToMat(shot.image), view.grid);
   if (!detection.ok()) {
@@ -67,15 +70,21 @@ PoseCameraCalibration CalibrateSimPoseCamera(const SceneOptions& scene, const Po
   TsaiCamera predicted = SimPoseCamera();
   predicted.SetPoseInWorld(PoseCameraPose(scene.cell.pose_station));
   const LabelResolution labels = ResolveGridLabels(detection, view.grid, *shot.X_WT, predicted);
+  // Coplanar Tsai needs the dots on z = 0: calibrate in the card's frame T, then carry the camera into w.
+  const Eigen::Isometry3d X_WT = *shot.X_WT;
+  std::vector<Correspondence> points_T;
+  for (const Correspondence& c : labels.correspondences) points_T.push_back({X_WT.inverse() * c.p_W, c.pixel});
   const TsaiCamera nominal = NominalCamera(predicted.sensor, predicted.f_m);
-  const CalibrationResult cal = CalibrateCoplanarTsai(labels.correspondences, nominal);
+  const CalibrationResult cal = CalibrateCoplanarTsai(points_T, nominal);
   PoseCameraCalibration out;
   out.camera = cal.camera;
+  out.camera.SetPoseInWorld(X_WT * cal.camera.X_WC());
   out.errors = cal.errors;
   out.dots = static_cast<int>(labels.correspondences.size());
-  const TsaiCamera& truth = shot.cameras.front();
-  out.centre_error_m = (cal.camera.X_WC().translation() - truth.X_WC().translation()).norm();
-  out.rotation_error_rad = RotationAngle(cal.camera.R_CW * truth.R_CW.transpose());
+  TsaiCamera truth = SimPoseCamera();  // the simulator's own, for the after-the-fact errors only
+  truth.SetPoseInWorld(PoseCameraPose(scene.cell.pose_station));
+  out.centre_error_m = (out.camera.X_WC().translation() - truth.X_WC().translation()).norm();
+  out.rotation_error_rad = RotationAngle(out.camera.R_CW * truth.R_CW.transpose());
   return out;
 }
 
@@ -120,6 +129,26 @@ HeldPoseEvaluation EvaluateHeldPose(const SimObject& object, const SceneOptions&
   out.blobs_rejected = static_cast<int>(out.detection.rejected.size());
   const std::vector<PointMatch> matches = MatchTargets(out.detection, *model, &out.unknown_ids);
   for (const PointMatch& m : matches) out.targets_found.push_back(m.id);
+  // X_GO from an estimate, and its errors at the object's centre against the truth.
+  const auto in_gripper = [&](const PoseEstimate& e) {
+    return Eigen::Isometry3d(out.X_WG_nominal.inverse() * calibration.camera.X_WC() * e.X_CO);
+  };
+  const auto errors = [&](const Eigen::Isometry3d& X_GO) {
+    return std::pair{(X_GO * model->centre_O - out.X_GO_true * model->centre_O).norm(),
+                     RotationAngle(out.X_GO_true.linear().transpose() * X_GO.linear())};
+  };
+  for (const PoseMethod m : {PoseMethod::kPosit, PoseMethod::kPositRefined, PoseMethod::kPnpIterative,
+                             PoseMethod::kPnpSqpnp}) {
+    const PoseEstimate e = EstimatePose(matches, calibration.camera, m, options.pose);
+    PoseMethodResult r;
+    r.method = m;
+    r.status = e.status;
+    if (e.ok()) {
+      std::tie(r.translation_error_m, r.rotation_error_rad) = errors(in_gripper(e));
+      r.reprojection_rms_px = e.reprojection_rms_px;
+    }
+    out.methods.push_back(r);
+  }
   const PoseEstimate estimate = EstimatePose(matches, calibration.camera, options.method, options.pose);
   out.status = estimate.status;
   out.reason = estimate.reason;
@@ -127,9 +156,8 @@ HeldPoseEvaluation EvaluateHeldPose(const SimObject& object, const SceneOptions&
   if (!estimate.ok()) return out;
   out.X_CO = estimate.X_CO;
   out.reprojection_rms_px = estimate.reprojection_rms_px;
-  out.X_GO = out.X_WG_nominal.inverse() * calibration.camera.X_WC() * estimate.X_CO;
-  out.translation_error_m = (out.X_GO * model->centre_O - out.X_GO_true * model->centre_O).norm();
-  out.rotation_error_rad = RotationAngle(out.X_GO_true.linear().transpose() * out.X_GO.linear());
+  out.X_GO = in_gripper(estimate);
+  std::tie(out.translation_error_m, out.rotation_error_rad) = errors(out.X_GO);
   return out;
 }
 

@@ -64,9 +64,9 @@ TEST(PoseCli, ThePoseOfARenderedPoseImageMatchesTheRenderersTruth) {
   ASSERT_EQ(RunCli({"targets", "--object", "block", "--out", (dir / "s.svg").string(), "--model-out", model.string()})
                 .exit_code,
             0);
-  // A 12 mm target at 0.70 m through f = 25 mm, 7.4 µm pixels: 58 px across.
+  // A 12 mm target at 0.60 m through f = 25 mm, 7.4 µm pixels: 68 px across.
   const auto r = RunCli({"pose", png.string(), "--calibration", camera.string(), "--targets", model.string(),
-                         "--expected-diameter-px", "58", "--debug", overlay.string()});
+                         "--expected-diameter-px", "68", "--debug", overlay.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["status"], "ok") << j.dump(1);

@@ -7,9 +7,9 @@
 // so that its top face (five targets) faces the camera 40° off and its +x end
 // face (two targets) 50° off.
 //
-// The targets are painted kBlockTargetPaint, not the renderer's default decal
-// red: that one renders at S ≈ 0.94 under the warm halogens, outside both
-// thesis threshold sets (docs/evaluation-detection.md, "Paint").
+// The targets carry the simulator's kThesisTargetPaint, not the renderer's
+// default decal red: that one renders at S ≈ 0.94 under the warm halogens,
+// outside both thesis threshold sets (docs/evaluation-detection.md, "Paint").
 #include <Eigen/Geometry>
 #include <numbers>
 #include <opencv2/core.hpp>
@@ -27,9 +27,9 @@
 
 namespace grasp::testing {
 
-/// A crimson whose rendered S under the pose lights is ≈ 0.58, H just below 360°: inside the S ranges of both
-/// Table 7-2 and Table 7-3, so their union covers every V from 25 (a target tilted 75°) up. [linear RGB]
-inline const Rgb kBlockTargetPaint{0.80, 0.36, 0.47};
+/// The block's paint (grasp/sim/render_scene_builder.hpp): its union of Tables 7-2 and 7-3 covers every V from 25
+/// (a target tilted 75°) up.
+inline const Rgb kBlockTargetPaint = kThesisTargetPaint;
 
 /// The pose camera at its station.
 inline TsaiCamera PoseStationCamera() {
@@ -66,7 +66,6 @@ inline BlockPoseImage RenderBlockPoseImage(std::uint64_t seed = 11) {
   out.X_WO = BlockPoseAtStation();
   const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
   RenderMesh mesh = ObjectRenderMesh(block, out.X_WO);
-  for (RingTarget& t : mesh.targets) t.colour = kBlockTargetPaint;
   RenderScene scene;
   scene.meshes.push_back(std::move(mesh));
   const Renderer renderer(std::move(scene));

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <numbers>
 
@@ -125,7 +127,8 @@ TEST(PoseOffset, FoldingUndoesTheBlocksHalfTurns) {
     // Small offsets are kept unchanged.
     EXPECT_TRUE(MaxAbsDiffWithin(FoldBoxSymmetry(o, p).matrix(), o.matrix(), 0.0)) << i;
     const PoseOffset reference = PoseOffsetInPerfectFrame(o, p);
-    for (const Eigen::Vector3d& axis : {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()}) {
+    for (const Eigen::Vector3d& axis : std::array<Eigen::Vector3d, 3>{Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                                                       Eigen::Vector3d::UnitZ()}) {
       const Eigen::Isometry3d turned = o * HalfTurn(axis);
       ASSERT_GT(PoseOffsetInPerfectFrame(turned, p).rotation_angle_rad, kPi / 2);
       const Eigen::Isometry3d folded = FoldBoxSymmetry(turned, p);

@@ -79,19 +79,28 @@ TEST(Views, LaserPlaneIsVerticalParallelToYwAndSeenByTheCamera) {
   EXPECT_NEAR((*px - PrincipalPoint(camera)).norm(), 0.0, kPrincipalTolPx);
 }
 
-TEST(Views, PoseCameraLooksAtThePosePositionFromTheSide) {
+TEST(Views, PoseCameraLooksUpAtTheMiddleOfTheJawsFromBelow) {
   const PoseStationModel options;
   TsaiCamera camera = SimPoseCamera();
   camera.SetPoseInWorld(PoseCameraPose(options));
-  EXPECT_NEAR((camera.X_WC().translation() - options.pose_position_W).norm(), 0.60, kPoseTol);
-  EXPECT_NEAR(camera.X_WC().linear().col(2).z(), 0.0, kPoseTol);  // horizontal
-  const auto px = camera.Project(options.pose_position_W);
+  const Eigen::Vector3d aim = options.pose_position_W + Eigen::Vector3d(0, 0, options.pose_camera_aim_height_m);
+  EXPECT_NEAR((camera.X_WC().translation() - aim).norm(), 0.60, kPoseTol);
+  // Along +y_w, rising by the elevation (30°): below the pose position, looking up.
+  const Eigen::Vector3d z_C = camera.X_WC().linear().col(2);
+  EXPECT_NEAR(z_C.z(), std::sin(options.pose_camera_elevation_rad), kPoseTol);
+  EXPECT_NEAR(z_C.x(), 0.0, kPoseTol);
+  EXPECT_GT(z_C.y(), 0.8);
+  EXPECT_LT(camera.X_WC().translation().z(), options.pose_position_W.z() - 0.25);
+  EXPECT_GT(camera.X_WC().translation().z(), 0.05);  // above the table top
+  const auto px = camera.Project(aim);
   ASSERT_TRUE(px.has_value());
   EXPECT_NEAR((*px - PrincipalPoint(camera)).norm(), 0.0, kPrincipalTolPx);
-  // Up in the world is up in the image (rows grow down z_w).
-  const auto above = camera.Project(options.pose_position_W + Eigen::Vector3d(0, 0, 0.01));
-  ASSERT_TRUE(above.has_value());
+  // Up in the world is up in the image (rows grow down z_w), and x_w is the image's x.
+  const auto above = camera.Project(aim + Eigen::Vector3d(0, 0, 0.01));
+  const auto right = camera.Project(aim + Eigen::Vector3d(0.01, 0, 0));
+  ASSERT_TRUE(above.has_value() && right.has_value());
   EXPECT_LT(above->y(), px->y() - 10.0);
+  EXPECT_GT(right->x(), px->x() + 10.0);
 }
 
 TEST(Views, BadInputNamesTheProblem) {

@@ -145,7 +145,7 @@ TEST(WorkcellView, PoseViewTurnsTheHeldBlockToThePoseCameraAtThePosePosition) {
   EXPECT_EQ(GreyAt(view, jaw_W), 120);
 }
 
-TEST(WorkcellView, DotGridForThePoseCameraFacesItCentredOnThePosePosition) {
+TEST(WorkcellView, DotGridForThePoseCameraFacesItTiltedCentredWhereItLooks) {
   WorkcellViewOptions options;
   options.target = WorkcellViewTarget::kDotGrid;
   options.view = {ViewKind::kPose};
@@ -158,9 +158,14 @@ TEST(WorkcellView, DotGridForThePoseCameraFacesItCentredOnThePosePosition) {
   const WorkcellView view = RenderWorkcellView(options);
   ASSERT_TRUE(view.X_WT.has_value());
   EXPECT_FALSE(view.X_WO || view.drop);
-  EXPECT_NEAR(view.X_WT->linear().col(2).dot(-Eigen::Vector3d::UnitY()), 1.0, 1e-12);
+  // The printed side faces the camera, turned pose_card_tilt_rad from square to its line of sight.
+  const Eigen::Vector3d to_camera = -PoseCameraPose().linear().col(2);
+  EXPECT_NEAR(std::acos(view.X_WT->linear().col(2).dot(to_camera)), std::abs(options.pose_card_tilt_rad), 1e-9);
+  EXPECT_NEAR(view.X_WT->linear().col(0).dot(Eigen::Vector3d::UnitX()), 1.0, 1e-12);
   const Eigen::Vector3d middle_W = *view.X_WT * DotPosition(options.grid, 3, 4);
-  EXPECT_LE((middle_W - PoseStationModel{}.pose_position_W).norm(), 1e-12);
+  const PoseStationModel station;
+  EXPECT_LE((middle_W - station.pose_position_W - Eigen::Vector3d(0, 0, station.pose_camera_aim_height_m)).norm(),
+            1e-12);
   ExpectSamePose(view.cameras.front().X_WC(), PoseCameraPose());
   EXPECT_EQ(GreyAt(view, middle_W), 255);  // the card: label 1, the scene's first thing after the table
   // The middle dot is dark on the white card, the card between dots light.

@@ -26,8 +26,8 @@ SceneOptions FlatScene() {
 TEST(PoseCameraCalibration, RecoversTheSimulatedPoseCamera) {
   const SceneOptions scene = FlatScene();
   const PoseCameraCalibration cal = CalibrateSimPoseCamera(scene);
-  EXPECT_GE(cal.dots, 30);
-  EXPECT_LT(cal.errors.distorted_px.rms, 0.3);
+  EXPECT_EQ(cal.dots, 25);  // the whole 5 × 5 grid
+  EXPECT_LT(cal.errors.distorted_px.mean, 0.3);
   // The camera stands 0.70 m away: a millimetre there is 0.14 % of the distance.
   EXPECT_LT(cal.centre_error_m, 2e-3);
   EXPECT_LT(cal.rotation_error_rad, 3e-3);

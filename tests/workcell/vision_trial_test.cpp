@@ -141,5 +141,22 @@ TEST_F(VisionTrial, TheModelComesFromTheCaptureFolderAlone) {
   fs::remove_all(folder);
 }
 
+// Regression: the vision model of the hex nut lying on the flat table (seed 16) once gave a hull whose
+// triangulation had a flipped sliver (its orientation decided per triangle, in roundoff), and the facet merging
+// stopped the process: "an edge has no twin". The orientation is now decided for the whole surface.
+TEST(VisionTrialRegression, TheHexNutOnTheFlatTableSeed16IsPlannedAndHeld) {
+  SceneOptions scene;
+  scene.cell.table.surface = TableSurface::kFlatTable;
+  const SimObject nut = MakeSimThesisObject(ThesisObject::kHexNut);
+  TrialOptions options;
+  options.model = TrialModel::kVision;
+  options.max_tumbles = 3;
+  options.calibration = std::make_shared<const ViewpointCalibration>(CalibrateSimCell(scene, VisionOptions{}));
+  const TrialRecord r = RunTrial(nut, scene, 16, options);
+  EXPECT_EQ(r.status, TrialStatus::kOk) << r.reason;
+  EXPECT_GT(r.hull_facets, 0u);
+  EXPECT_TRUE(r.held) << r.reason;
+}
+
 }  // namespace
 }  // namespace grasp

@@ -169,12 +169,15 @@ struct PoseStationModel {
   Eigen::Vector3d pose_position_W{-0.666, -0.020, 0.410};
   /// Distance of the pose camera from the pose position, looking along +y_w
   /// (ours: at 0.60 m a 12 mm ring target is ≈ 68 px across). [m]
-  double pose_camera_distance_m = 0.70;
+  double pose_camera_distance_m = 0.60;
   /// How far the pose camera's line of sight rises above the horizontal: the camera sits below the pose position
   /// and looks up at it, so that it sees the face of a held block towards it and the block's underside, two faces
-  /// of targets, as POSIT needs points in more than one plane (§7.5). Ours: 40° (Table 9-2's pose, θx = 0.595 rad,
-  /// shows the thesis's camera saw its block at about 34°). [rad]
-  double pose_camera_elevation_rad = 0.6108652381980153;
+  /// of targets, as POSIT needs points in more than one plane (§7.5). Ours: 35° (Table 9-2's pose, θx = 0.595 rad,
+  /// suggests the thesis's camera saw its block at about 34°). [rad]
+  double pose_camera_elevation_rad = 0.5235987755982988;
+  /// The point the pose camera looks at: this far above the pose position (the tip centre), the middle of the
+  /// jaws, where a held object is (ours: half the 60 mm jaw depth). [m]
+  double pose_camera_aim_height_m = 0.010;
 };
 
 /// The whole cell. A default-constructed one is the thesis's.

@@ -42,8 +42,13 @@ RenderScene MakeWorkcellRenderScene(const SceneOptions& scene, const WorkcellLoo
 RenderMesh ObjectRenderMesh(const SimObject& object, const Eigen::Isometry3d& X_WO, bool targets = true,
                             const WorkcellLook& look = {});
 
+/// The paint of the block's targets: a crimson whose rendered saturation under the pose camera's lights is ≈ 0.58,
+/// H just below 360°, inside the S ranges of both Table 7-2 and Table 7-3 (the renderer's default decal red renders
+/// at S ≈ 0.94, outside both: docs/evaluation-detection.md, "Paint"). [linear RGB]
+inline const Rgb kThesisTargetPaint{0.80, 0.36, 0.47};
+
 /// The repeatability block's ring-barcode targets, ThesisBlockTargets() (grasp/core/ring_targets.hpp: ids 16 … 29 on
-/// the two 85 × 57 mm faces and the two end faces), as decals in the block's frame o.
+/// the two 85 × 57 mm faces and the two end faces), as decals in the block's frame o, painted kThesisTargetPaint.
 std::vector<RingTarget> ThesisBlockRingTargets();
 
 /// The two jaw plates of the gripper at X_WG (grasp/sim/physics.hpp's frame G:
@@ -51,9 +56,11 @@ std::vector<RingTarget> ThesisBlockRingTargets();
 std::vector<RenderMesh> GripperJawMeshes(const Eigen::Isometry3d& X_WG, double opening_m,
                                          const GripperModel& gripper = {}, const WorkcellLook& look = {});
 
-/// The pose camera's two halogen lights (§3.1; positions ours): 0.25 m to the
-/// left of and 0.30 m above the camera, and 0.25 m to its right and 0.15 m below.
-std::vector<PointLight> SimPoseCameraLights(const TsaiCamera& pose_camera);
+/// The pose station's two halogen lights (§3.1, §7.2: "from both the top side and bottom"; positions ours): one
+/// 0.25 m to the left of and 0.30 m above the camera, one under the held object — 0.38 m below, 0.30 m towards the
+/// camera and 0.15 m to the right of the point the camera looks at (4 cm above the table, about as far from the
+/// object as the other) — so that the underside the camera looks up at is lit (with both lights beside the camera it was lit at 60° off its normal, its targets dark and broken).
+std::vector<PointLight> SimPoseCameraLights(const TsaiCamera& pose_camera, const PoseStationModel& station = {});
 
 /// The dot-grid card lying on the table, printed side up, its grid centred on
 /// (x_w, y_w) = centre_W and its rows along x_w: X_WT has z_T = z_w and the

@@ -21,7 +21,8 @@
 // camera of (4-3) with our 6 mm lens would not see the stripe).
 //
 // Pose camera (§3.1, §7.3): fixed beside the robot controller, looking
-// along +y_w and up by pose_camera_elevation_rad (40°) at the pose position (Table 5-1's tip centre
+// along +y_w and up by pose_camera_elevation_rad (35°) at the middle of the
+// jaws, pose_camera_aim_height_m (30 mm) above the pose position (Table 5-1's tip centre
 // (666, 20, 410) mm in rb, i.e. (−0.666, −0.020, 0.410) m in w) from
 // pose_camera_distance_m — both facts of the cell's PoseStationModel
 // (grasp/core/workcell_model.hpp); rows run down z_w. At 0.60 m a 12 mm ring target
@@ -62,8 +63,9 @@ struct LaserScanPose {
 LaserScanPose LaserScanView(double x_plane_m, double y_centre_m, const ViewOptions& options = {},
                             double baseline_m = kSimLaserBaselineM);
 
-/// X_WP: the pose camera, looking along +y_w and up by station.pose_camera_elevation_rad at the cell's pose
-/// position (grasp/core/workcell_model.hpp) from station.pose_camera_distance_m.
+/// X_WP: the pose camera, looking along +y_w and up by station.pose_camera_elevation_rad at the point
+/// station.pose_camera_aim_height_m above the cell's pose position (grasp/core/workcell_model.hpp), from
+/// station.pose_camera_distance_m.
 Eigen::Isometry3d PoseCameraPose(const PoseStationModel& station = {});
 
 /// A viewpoint by name, as `grasp render --view` and the sim_camera backend take it.

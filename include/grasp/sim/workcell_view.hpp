@@ -77,8 +77,10 @@ struct WorkcellViewOptions {
   /// G; grasp/sim/physics.hpp PerturbGraspCommand's form). Identity: exactly at the pose position.
   Eigen::Isometry3d pose_hand_error = Eigen::Isometry3d::Identity();
   /// Pose view of the dot grid (target kDotGrid): the card turned about its x axis from square to the camera's
-  /// line of sight, so that coplanar calibration can separate f from T_z ((4-38) is degenerate face-on). [rad]
-  double pose_card_tilt_rad = 0.5;
+  /// line of sight, so that coplanar calibration can separate f from T_z ((4-38) is degenerate face-on); negative
+  /// turns its face up, towards the horizontal (−0.5 rad: the card stands nearly upright, the camera below sees it
+  /// 29° off its normal, and the halogens still light it). [rad]
+  double pose_card_tilt_rad = -0.5;
   /// Samples per axis, pixel noise and the rest; threads default to all cores.
   RenderOptions render;
   /// Seed of the pixel noise: one Rng for the frame (or the nine frames, in order). []

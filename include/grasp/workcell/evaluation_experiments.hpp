@@ -61,8 +61,9 @@ struct EvaluationExperimentOptions {
 };
 
 /// The block as a person puts it in the jaws (§7.3.1's perfect pose): its 57 mm width across the jaws (y_o along
-/// x_G), its length along y_G, upright (z_o = −z_G), its centre half the jaws' depth in from their tips, the jaws
-/// closed on it.
+/// x_G), its length along y_G, upright (z_o = −z_G), its underside level with the jaws' tips (o's origin, the
+/// underside's centre, at G's), the jaws closed on it. (`gripper` is kept for a cell whose jaws need another
+/// placement; the thesis block fits the default jaws.)
 HeldObject PerfectBlockInJaws(const GripperModel& gripper);
 
 /// One image's measurement (or one trial's).
@@ -81,6 +82,16 @@ struct EvaluationSample {
   /// The estimate's errors against the simulator's truth. [m], [rad]
   double translation_error_m = 0.0;
   double rotation_error_rad = 0.0;
+  /// Every pose method on the same targets (HeldPoseEvaluation::methods).
+  std::vector<PoseMethodResult> methods;
+};
+
+/// One method's errors against the simulator's truth over the samples it gave a pose for.
+struct MethodErrorStats {
+  PoseMethod method = PoseMethod::kPosit;
+  int poses = 0;
+  double translation_mean_m = 0.0, translation_p95_m = 0.0;
+  double rotation_mean_rad = 0.0, rotation_p95_rad = 0.0;
 };
 
 /// One row of a table: our mean and standard deviation beside the thesis's (NaN where the thesis has none).
@@ -106,7 +117,9 @@ struct EvaluationExperiment {
   double translation_error_mean_m = 0.0, translation_error_p95_m = 0.0;
   double rotation_error_mean_rad = 0.0, rotation_error_p95_rad = 0.0;
   int poses = 0;
-  /// The perfect pose as measured (grasp test). 
+  /// The same for every pose method, side by side.
+  std::vector<MethodErrorStats> methods;
+  /// The perfect pose as measured (grasp test).
   std::optional<Eigen::Isometry3d> X_C_perfect;
   PoseCameraCalibration calibration;
 };

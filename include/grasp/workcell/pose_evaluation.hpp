@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "grasp/camera/calibration.hpp"
+#include "grasp/camera/dot_grid.hpp"
 #include "grasp/camera/tsai_camera.hpp"
 #include "grasp/evaluation/pose_estimation.hpp"
 #include "grasp/evaluation/target_detection.hpp"
@@ -57,7 +58,16 @@ struct PoseEvaluationOptions {
     return r;
   }();
   /// The calibration card's tilt from square to the pose camera (WorkcellViewOptions::pose_card_tilt_rad). [rad]
-  double card_tilt_rad = 0.5;
+  double card_tilt_rad = -0.5;
+  /// The calibration card's grid and its detection. The halogens light the upright card less than the ring light
+  /// lights the card on the table: its dots render at R ≈ 60–80, under the table's min_red 80, so the red
+  /// thresholds are lowered (50, margin 25).
+  DotGridOptions grid = [] {
+    DotGridOptions g;
+    g.min_red = 50;
+    g.min_red_margin = 25;
+    return g;
+  }();
   /// Seed of the calibration image's pixel noise.
   std::uint64_t calibration_seed = 1;
 };
@@ -83,6 +93,16 @@ PoseCameraCalibration CalibrateSimPoseCamera(const SceneOptions& scene, const Po
 /// The target model of a simulated object, or nullopt when it carries no targets (only the thesis block does, §7.3).
 std::optional<TargetModel> SimObjectTargetModel(const SimObject& object);
 
+/// One pose method on the same matched targets (§7.5: POSIT and OpenCV side by side).
+struct PoseMethodResult {
+  PoseMethod method = PoseMethod::kPosit;
+  PoseStatus status = PoseStatus::kTooFewPoints;
+  /// Against the simulator's truth, at the object's centre; 0 without a pose. [m], [rad], [px]
+  double translation_error_m = 0.0;
+  double rotation_error_rad = 0.0;
+  double reprojection_rms_px = 0.0;
+};
+
 struct HeldPoseEvaluation {
   /// ok, or why no pose: PoseStatusName of the estimate ("too_few_points", …).
   PoseStatus status = PoseStatus::kTooFewPoints;
@@ -102,6 +122,8 @@ struct HeldPoseEvaluation {
   Eigen::Isometry3d X_GO_true = Eigen::Isometry3d::Identity();
   double translation_error_m = 0.0;
   double rotation_error_rad = 0.0;
+  /// Every method of PoseMethod on the same matched targets, `method` among them (cheap: microseconds each).
+  std::vector<PoseMethodResult> methods;
   /// The hand's true pose when the image was taken (with the arm's error) and where it was sent.
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d X_WG_nominal = Eigen::Isometry3d::Identity();
