@@ -302,8 +302,7 @@ const char* PoseMethodName(PoseMethod method) {
 }
 
 PoseMethod PoseMethodFromName(const std::string& name) {
-  for (const PoseMethod m :
-       {PoseMethod::kPosit, PoseMethod::kPositRefined, PoseMethod::kPnpIterative, PoseMethod::kPnpSqpnp}) {
+  for (const PoseMethod m : kAllPoseMethods) {
     if (name == PoseMethodName(m)) return m;
   }
   throw InvalidArgumentError(

@@ -91,11 +91,15 @@ void ValidateTargetModel(const TargetModel& model, const std::string& what) {
 }
 
 TargetModel LoadTargetModel(const std::filesystem::path& path) {
-  const std::string text = ReadFileBytes(path, "target model");
-  const std::string file = path.string();
+  TargetModel model = TargetModelFromText(ReadFileBytes(path, "target model"), path.string());
+  if (model.object.empty()) model.object = path.stem().string();
+  return model;
+}
+
+TargetModel TargetModelFromText(const std::string& text, const std::string& source) {
+  const std::string& file = source;
   std::istringstream in(text);
   TargetModel model;
-  model.object = path.stem().string();
   double radius = 0.006;
   int rings = 5;
   bool header = false;

@@ -211,8 +211,7 @@ EvaluationExperiment RunEvaluationExperiment(const SceneOptions& scene, const Ev
   out.translation_error_p95_m = Percentile95(e_t);
   out.rotation_error_mean_rad = er.mean;
   out.rotation_error_p95_rad = Percentile95(e_r);
-  for (const PoseMethod m : {PoseMethod::kPosit, PoseMethod::kPositRefined, PoseMethod::kPnpIterative,
-                             PoseMethod::kPnpSqpnp}) {
+  for (const PoseMethod m : kAllPoseMethods) {
     std::vector<double> mt, mr;
     for (const EvaluationSample& s : out.samples) {
       for (const PoseMethodResult& r : s.methods) {

@@ -137,9 +137,10 @@ HeldPoseEvaluation EvaluateHeldPose(const SimObject& object, const SceneOptions&
     return std::pair{(X_GO * model->centre_O - out.X_GO_true * model->centre_O).norm(),
                      RotationAngle(out.X_GO_true.linear().transpose() * X_GO.linear())};
   };
-  for (const PoseMethod m : {PoseMethod::kPosit, PoseMethod::kPositRefined, PoseMethod::kPnpIterative,
-                             PoseMethod::kPnpSqpnp}) {
-    const PoseEstimate e = EstimatePose(matches, calibration.camera, m, options.pose);
+  // Every method on the same targets (microseconds each); the chosen one is the record's estimate.
+  PoseEstimate estimate;
+  for (const PoseMethod m : kAllPoseMethods) {
+    PoseEstimate e = EstimatePose(matches, calibration.camera, m, options.pose);
     PoseMethodResult r;
     r.method = m;
     r.status = e.status;
@@ -148,8 +149,8 @@ HeldPoseEvaluation EvaluateHeldPose(const SimObject& object, const SceneOptions&
       r.reprojection_rms_px = e.reprojection_rms_px;
     }
     out.methods.push_back(r);
+    if (m == options.method) estimate = std::move(e);
   }
-  const PoseEstimate estimate = EstimatePose(matches, calibration.camera, options.method, options.pose);
   out.status = estimate.status;
   out.reason = estimate.reason;
   out.image = std::move(shot.image);

@@ -26,8 +26,7 @@ using testing::ProjectTargets;
 using testing::RandomTwoFacePose;
 using testing::ThrowsWithMessage;
 
-constexpr std::array<PoseMethod, 4> kMethods{PoseMethod::kPosit, PoseMethod::kPositRefined, PoseMethod::kPnpIterative,
-                                             PoseMethod::kPnpSqpnp};
+constexpr const std::array<PoseMethod, 4>& kMethods = kAllPoseMethods;
 
 std::vector<PointMatch> Exact(const TsaiCamera& camera, const Eigen::Isometry3d& X_CO, const std::vector<int>& ids) {
   const auto matches = ProjectTargets(camera, X_CO, ids);

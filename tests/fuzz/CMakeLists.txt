@@ -56,6 +56,17 @@ if(GRASP_BUILD_CAMERA)
   grasp_add_fuzz_target(NAME sensor_yaml SRCS fuzz_sensor_yaml.cpp LIBS ${GRASP_FUZZ_CAMERA} grasp::core)
   grasp_add_fuzz_target(NAME points_txt SRCS fuzz_points_txt.cpp LIBS ${GRASP_FUZZ_CAMERA} grasp::core)
   grasp_add_fuzz_target(NAME image_png SRCS fuzz_image_png.cpp LIBS ${GRASP_FUZZ_CAMERA} grasp::core)
+  # The target-model reader (libgrasp/evaluation/target_model.cpp) needs only core: under the fuzzer it is
+  # compiled alone, not with the detection and pose sources.
+  if(GRASP_FUZZ)
+    add_library(grasp_fuzz_target_model STATIC "${PROJECT_SOURCE_DIR}/libgrasp/evaluation/target_model.cpp")
+    target_include_directories(grasp_fuzz_target_model PUBLIC "${PROJECT_SOURCE_DIR}/include")
+    target_link_libraries(grasp_fuzz_target_model PUBLIC grasp::core Eigen3::Eigen PRIVATE fmt::fmt)
+    set(GRASP_FUZZ_TARGET_MODEL grasp_fuzz_target_model)
+  else()
+    set(GRASP_FUZZ_TARGET_MODEL grasp::evaluation)
+  endif()
+  grasp_add_fuzz_target(NAME target_model_txt SRCS fuzz_target_model_txt.cpp LIBS ${GRASP_FUZZ_TARGET_MODEL} grasp::core)
 endif()
 
 # grasp JSON (`grasp sim grasp --grasp FILE`): the CLI's own reader, compiled

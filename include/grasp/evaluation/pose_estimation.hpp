@@ -29,6 +29,7 @@
 //   if (pose.ok) { Eigen::Isometry3d X_WO = pose_camera.X_WC() * pose.X_CO; }
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -62,6 +63,9 @@ enum class PoseMethod {
 const char* PoseMethodName(PoseMethod method);
 /// The method of a name above; throws InvalidArgumentError listing the names.
 PoseMethod PoseMethodFromName(const std::string& name);
+/// Every method, in the order above (to run them side by side on the same targets).
+inline constexpr std::array<PoseMethod, 4> kAllPoseMethods = {PoseMethod::kPosit, PoseMethod::kPositRefined,
+                                                              PoseMethod::kPnpIterative, PoseMethod::kPnpSqpnp};
 
 struct PoseOptions {
   /// POSIT stops when no image point moves more than this between iterations (normalised units, ≈ px / f_px). []

@@ -45,9 +45,11 @@ TargetModel TargetModelForObject(const std::string& name);
 /// unit normal within 1e-6, 0 < radius < 1 m, IsValidRingTargetId) and ids are unique, and centre_O is finite.
 void ValidateTargetModel(const TargetModel& model, const std::string& what = "target model");
 
-/// Reads a model file (the format above). Throws FileError (unreadable) or InvalidArgumentError naming the file,
-/// line and what was expected.
+/// Reads a model file (the format above); an unnamed model takes the file's stem as its name. Throws FileError
+/// (unreadable) or InvalidArgumentError naming the file, line and what was expected.
 TargetModel LoadTargetModel(const std::filesystem::path& path);
+/// The model of a file's text; `source` names it in messages ("source:line: …"). Throws InvalidArgumentError.
+TargetModel TargetModelFromText(const std::string& text, const std::string& source);
 /// The file text of a model (round-trips through LoadTargetModel to 1e-9 m).
 std::string TargetModelText(const TargetModel& model);
 /// Writes TargetModelText; refuses to replace an existing file unless `overwrite` (FileError).
