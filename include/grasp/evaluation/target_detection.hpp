@@ -78,11 +78,15 @@ void ValidateTargetDetectionOptions(const TargetDetectionOptions& options);
 /// The "targets" option group (grasp/core/options.hpp).
 OptionGroup DescribeTargetDetectionOptions(TargetDetectionOptions& options);
 
-/// The thesis's frontal target diameter in its pose images, from its 280 px upper boundary limit: 280 / π. [px]
+/// The reference diameter the §7.6.2.2 limits are scaled from: 280 / π, the frontal diameter whose circumference is
+/// the thesis's upper limit. (The tracer counts boundary pixels, about 2.8 · d face-on and 2 · d edge-on, not π · d:
+/// with this reference a face-on target's count sits at 0.89 of the scaled upper limit and the scaled lower limit
+/// stays below the count of a target tilted 75°, so the lower limit no longer marks a tilt; the reading does,
+/// docs/evaluation-detection.md.) [px]
 inline constexpr double kThesisTargetDiameterPx = 89.1;
 /// `options` with the §7.6.2.2 limits (boundary lengths and extent) scaled by
 /// k = frontal_diameter_px / kThesisTargetDiameterPx, for a camera that sees a target face-on frontal_diameter_px
-/// across (2 R f / (d · pixel size)). The lower limit then keeps its meaning: a target tilted up to about 72°.
+/// across (2 R f / (d · pixel size)).
 /// The morphology element scales too: its side becomes the largest odd integer ≤ k · morphology_size_px (at least 1),
 /// since an open erases ring segments narrower than the element (our 68 px targets: 3 × 3 → 1, no morphology;
 /// docs/evaluation-detection.md). Throws InvalidArgumentError unless frontal_diameter_px is finite and > 0.
