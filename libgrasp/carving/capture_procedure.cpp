@@ -358,7 +358,9 @@ std::optional<ObjectLocation> LocateObject(const Image& image, const TsaiCamera&
   if (!p_W) return std::nullopt;
   ObjectLocation location;
   location.centre_W = p_W->head<2>();
-  location.whole = silhouette.status != SilhouetteStatus::kTouchesBorder;
+  // The largest blob's own border contact: a view of several blobs (a can's dark flank splitting it) may
+  // be cut off as well, and moving back is what helps then.
+  location.whole = !silhouette.boundary.touches_border;
   location.reason = fmt::format("{}: {}", SilhouetteStatusName(silhouette.status), silhouette.reason);
   location.extent = Eigen::Vector2d(static_cast<double>(silhouette.boundary.box.width) / image.width,
                                     static_cast<double>(silhouette.boundary.box.height) / image.height);
@@ -384,6 +386,7 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
   CaptureOptions views_here = options;  // options.views moved back when the object is too big
   std::size_t next_in_pattern = 1;
   bool seen_once = false;
+  bool cut_off_before = false;
   int zoom_steps = 0;
   for (int search = 0;; ++search) {
     out.search_W.push_back(centre);
@@ -405,10 +408,17 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
     seen_once = true;
     const bool centred = (found->centre_W - centre).norm() < 0.005;
     centre = found->centre_W;
-    // Too big for the view: cut off although centred on, or filling more than kMaxExtent. A box cut
-    // off by the border is smaller than the object, so a cut-off object moves back by at least 1.25×.
+    // Too big for the view: filling more than kMaxExtent, or cut off by the border although centred
+    // on, cut off a second time, or cut off while what is seen already spans half the image. The
+    // centroid of a cut-off silhouette lies inside the visible part, so re-centring alone approaches a
+    // big object's centre only by a fraction of the hidden part per image (a box lying across the view
+    // moved 7 mm a look and was still cut off when the looks ran out): it moves back while it re-centres.
+    // A box cut off by the border is smaller than the object, so a cut-off object moves back ≥ 1.25×.
     const double fill = found->extent.maxCoeff() / kMaxExtent;
-    const bool too_big = (!found->whole && centred) || fill > 1.0;
+    const bool cut_off_again = !found->whole && cut_off_before;
+    cut_off_before = !found->whole;
+    const bool too_big =
+        (!found->whole && (centred || cut_off_again || found->extent.maxCoeff() >= 0.5)) || fill > 1.0;
     if (too_big && out.view_scale < options.max_view_scale) {
       const double step = found->whole ? std::max(fill, 1.05) : std::max(fill, 1.25);
       out.view_scale = std::min(out.view_scale * step, options.max_view_scale);

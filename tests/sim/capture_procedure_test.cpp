@@ -307,6 +307,39 @@ TEST(CaptureProcedure, AnObjectTooBigForTheViewIsSeenFromFarther) {
   EXPECT_NE(no_model.failure.find("touches_border"), std::string::npos) << no_model.failure;
 }
 
+// A box as big as the YCB sugar box (176 × 94 × 35 mm) lying far off the overhead view's centre (where
+// seed 2 drops it): the first image cuts it off, and the centroid of a cut-off silhouette is inside the
+// visible part, so re-centring alone moved 7 mm a look and the three looks ran out with the box still cut
+// off (no_model in 13 of 25 sugar-box trials). Moving back while re-centring gives the nine views whole.
+TEST(CaptureProcedure, ABigObjectFarOffCentreIsMovedBackWhileReCentring) {
+  SceneOptions scene;
+  scene.cell.table.surface = TableSurface::kFlatTable;
+  RenderScene render = MakeWorkcellRenderScene(scene);
+  const Eigen::AlignedBox3d box_O(Eigen::Vector3d(-0.088, -0.047, -0.0175), Eigen::Vector3d(0.088, 0.047, 0.0175));
+  const SimObject box = MakeSimObject("sugar_box_sized", MakeBoxMesh(box_O), {MakeBoxMesh(box_O)}, 0.5);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.linear() = Eigen::AngleAxisd(2.07, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X_WO.translation() = Eigen::Vector3d(-0.43, 0.12, 0.0175);  // without moving back: view scale 1.10, cut off
+  render.meshes.push_back(ObjectRenderMesh(box, X_WO, false));
+  ManualClock clock;
+  SimRigOptions rig_options = PerfectRig();
+  rig_options.camera.render.samples_per_axis = 1;
+  SimRig rig(std::make_shared<const Renderer>(std::move(render)), rig_options, clock);
+  const ViewpointCalibration cal = TrueViewCalibration(rig);
+  ModelOptions model;
+  model.use_laser = false;
+
+  CaptureReport report;
+  const Capture capture = RunCapture(rig.Arm(), rig.Camera(), nullptr, cal, rig.X_WB(), rig.X_FC(), {}, model, &report);
+  EXPECT_GT(report.view_scale, 1.2);
+  EXPECT_LE(report.search_W.size(), 7u);
+  ASSERT_EQ(capture.views.size(), 9u);
+  const ModelResult built = BuildModel(capture, model);
+  ASSERT_TRUE(built.ok()) << built.failure;
+  for (const auto& view : built.views) EXPECT_EQ(view.status, SilhouetteStatus::kOk) << view.name << ": " << view.reason;
+  EXPECT_LT((capture.centre_W - X_WO.translation().head<2>()).norm(), 0.02);
+}
+
 /// A camera that keeps every image it passes on, in order, as PNG files — what a replay camera serves back.
 class RecordingCamera final : public Camera {
  public:

@@ -251,10 +251,11 @@ struct CaptureReport {
 /// it and looking again, at most `max_search` times, while the object touches
 /// the image border or is off centre; when nothing is seen at all, the
 /// overhead positions 0.2 m to either side in y_w and 0.15 m in x_w are
-/// looked at in turn). An object that still touches the border when centred
-/// is too big for the view: the viewpoints move back (ScaledViews) until its
-/// box fills at most 80 % of the image, up to `options.max_view_scale`
-/// (each step at least 1.25×, one more image each). Then CaptureViews centred on
+/// looked at in turn). An object that touches the border when centred on, in
+/// two images in a row, or while its visible part spans half the image, is
+/// too big for the view: the viewpoints move back (ScaledViews, re-centring
+/// at the same time) until its box fills at most 80 % of the image, up to
+/// `options.max_view_scale` (each step at least 1.25×, one more image each). Then CaptureViews centred on
 /// it at that scale; with a laser, the
 /// silhouette model (BuildModel without laser) gives the scan's X_w range
 /// and ScanLaser scans it (stripe centred on the object's y). Throws
