@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# The main job: set up (install missing packages, build Release), then run the
-# thesis procedure (§8.5.3) in the simulated workcell: five seeded drops of the
-# rectangular block onto the playfield, each captured by the simulated camera
-# and laser and modelled from those images alone (ch. 5, the vision model), planned
-# and executed, one JSON line per trial and a summary line at the end.
+# The main job: set up (install missing packages, build Release), then run a
+# short experiment of the thesis's kind (§8.5.3, data/experiments/quick.yaml)
+# in the simulated workcell: every thesis object dropped twice onto the
+# playfield, each drop captured by the simulated camera and laser and modelled
+# from those images alone (ch. 5, the vision model), planned, executed, and
+# the held block's pose measured (ch. 7); a progress line, then the table.
+# The records (one JSON line per trial) are in the run folder it names;
+# `grasp experiment data/experiments/table_9_6.yaml --output DIR` is the whole
+# of Table 9-6 (docs/experiments.md).
 #   scripts/run.sh           the simulated workcell
 #   scripts/run.sh CLOUD     plan a grasp for a cloud file instead (e.g. the
 #                            bundled data/clouds/block_tilted_noisy.ply)
@@ -14,4 +18,7 @@ scripts/setup.sh build/release -DCMAKE_BUILD_TYPE=Release
 if [ $# -ge 1 ]; then
   exec build/release/apps/grasp/grasp plan "$1" --top 1
 fi
-exec build/release/apps/grasp/grasp sim trial --object block --seeds 1..5 --model vision
+run=build/runs/quick-$(date +%Y%m%d-%H%M%S)
+mkdir -p build/runs
+build/release/apps/grasp/grasp experiment data/experiments/quick.yaml --output "$run"
+echo "records: $run/trials.jsonl (re-run any trial alone with its \"rerun\" command)"

@@ -21,6 +21,7 @@
 // Then the rest.
 #include "cli_common.hpp"
 #include "grasp_json.hpp"
+#include "trial_records.hpp"
 #include "sim_args.hpp"
 #include "grasp/core/cloud_io.hpp"
 #include "grasp/core/error.hpp"
@@ -32,139 +33,6 @@
 
 namespace grasp::cli {
 namespace {
-
-nlohmann::json DropJson(const DropResult& drop) {
-  return {{"X_WO", ToJson(drop.X_WO)},
-          {"X_WO_initial", ToJson(drop.X_WO_initial)},
-          {"tilt_rad", drop.tilt_rad},
-          {"z_axis_tilt_rad", drop.z_axis_tilt_rad},
-          {"settled", drop.settled},
-          {"status", DropStatusName(drop.status)},
-          {"sim_time_s", drop.sim_time_s}};
-}
-
-nlohmann::json ExecutionJson(const ExecutionResult& run) {
-  nlohmann::json contacts = nlohmann::json::array();
-  for (const auto& c : run.contacts) {
-    contacts.push_back({{"phase", c.phase},
-                        {"gripper_geom", c.gripper_geom},
-                        {"surface_geom", c.surface_geom},
-                        {"first_time_s", c.first_time_s},
-                        {"max_normal_force_n", c.max_normal_force_n}});
-  }
-  return {{"held", run.held},
-          {"reason", run.held ? nlohmann::json(nullptr) : nlohmann::json(ExecutionOutcomeName(run.reason))},
-          {"lift_m", run.lift_m},
-          {"X_GO", ToJson(run.X_GO)},
-          {"slip_m", run.slip_m},
-          {"slip_angle_rad", run.slip_angle_rad},
-          {"jaw_opening_m", run.jaw_opening_m},
-          {"sim_time_s", run.sim_time_s},
-          {"contacts", contacts}};
-}
-
-nlohmann::json VisionJson(const TrialRecord& r) {
-  if (!r.vision) return nullptr;
-  return {{"views_used", r.vision->views_used},
-          {"views_skipped", r.vision->views_skipped},
-          {"laser_frames", r.vision->laser_frames},
-          {"model_points", r.vision->model_points},
-          {"view_scale", r.vision->view_scale},
-          {"rig_repeatability",
-           {{"position_stddev_m", r.vision->rig_repeatability.position_stddev_m},
-            {"rotation_stddev_rad", r.vision->rig_repeatability.rotation_stddev_rad}}},
-          {"failure", r.vision->failure.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.vision->failure)}};
-}
-
-nlohmann::json ModelAccuracyJson(const std::optional<ModelAccuracy>& accuracy) {
-  if (!accuracy) return nullptr;
-  auto stats = [](const DistanceStats& d) { return nlohmann::json{{"mean", d.mean_m}, {"p95", d.p95_m}, {"max", d.max_m}}; };
-  return {{"volume_ratio", accuracy->volume_ratio},
-          {"model_to_surface_m", stats(accuracy->model_to_surface)},
-          {"surface_to_model_m", stats(accuracy->surface_to_model)}};
-}
-
-nlohmann::json PoseEstimateJson(const std::optional<HeldPoseEvaluation>& pose) {
-  if (!pose) return nullptr;
-  const bool ok = pose->ok();
-  nlohmann::json methods = nlohmann::json::object();
-  for (const PoseMethodResult& m : pose->methods) {
-    const bool has = m.status == PoseStatus::kOk;
-    methods[PoseMethodName(m.method)] = {
-        {"status", PoseStatusName(m.status)},
-        {"translation_error_m", has ? nlohmann::json(m.translation_error_m) : nlohmann::json(nullptr)},
-        {"rotation_error_rad", has ? nlohmann::json(m.rotation_error_rad) : nlohmann::json(nullptr)},
-        {"reprojection_rms_px", has ? nlohmann::json(m.reprojection_rms_px) : nlohmann::json(nullptr)}};
-  }
-  return {{"status", PoseStatusName(pose->status)},
-          {"reason", ok ? nlohmann::json(nullptr) : nlohmann::json(pose->reason)},
-          {"method", PoseMethodName(pose->method)},
-          {"targets_found", pose->targets_found},
-          {"blobs_rejected", pose->blobs_rejected},
-          {"unknown_ids", pose->unknown_ids},
-          {"X_GO", ok ? ToJson(pose->X_GO) : nlohmann::json(nullptr)},
-          {"X_GO_true", ToJson(pose->X_GO_true)},
-          {"reprojection_rms_px", ok ? nlohmann::json(pose->reprojection_rms_px) : nlohmann::json(nullptr)},
-          {"translation_error_m", ok ? nlohmann::json(pose->translation_error_m) : nlohmann::json(nullptr)},
-          {"rotation_error_rad", ok ? nlohmann::json(pose->rotation_error_rad) : nlohmann::json(nullptr)},
-          {"methods", methods}};
-}
-
-nlohmann::json TrialJson(const TrialRecord& r) {
-  const bool thesis = r.planner == TrialPlanner::kThesis;
-  nlohmann::json rejected = nlohmann::json::object();
-  for (const Constraint c : PlannerConstraints(thesis ? PlannerKind::kThesis : PlannerKind::kAntipodal)) {
-    rejected[ConstraintName(c)] = r.rejected[static_cast<std::size_t>(c)];
-  }
-  nlohmann::json alternatives = nlohmann::json::array();
-  for (const auto& g : r.alternatives) alternatives.push_back(GraspJson(g, thesis));
-  nlohmann::json execution = nullptr;
-  if (r.execution) {
-    execution = ExecutionJson(*r.execution);
-    execution.erase("held");
-    execution.erase("reason");
-  }
-  return {
-      {"seed", r.seed},
-      {"object", r.object},
-      {"surface", TableSurfaceName(r.surface)},
-      {"model", TrialModelName(r.model)},
-      {"vision", VisionJson(r)},
-      {"model_accuracy", ModelAccuracyJson(r.model_accuracy)},
-      {"silhouette_accuracy", ModelAccuracyJson(r.silhouette_accuracy)},
-      {"planner", TrialPlannerName(r.planner)},
-      {"planner_support", r.planner_support},
-      {"repeatability",
-       {{"position_stddev_m", r.repeatability.position_stddev_m},
-        {"rotation_stddev_rad", r.repeatability.rotation_stddev_rad}}},
-      {"X_WG_executed", r.X_WG_executed ? ToJson(*r.X_WG_executed) : nlohmann::json(nullptr)},
-      {"X_WO", ToJson(r.drop.X_WO)},
-      {"tilt_rad", r.drop.tilt_rad},
-      {"settled", r.drop.settled},
-      {"drop_status", DropStatusName(r.drop.status)},
-      {"attempts", r.attempts},
-      {"cloud_points", r.cloud_points},
-      {"hull_facets", r.hull_facets},
-      {"status", TrialStatusName(r.status)},
-      {"held", r.held},
-      {"reason", r.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.reason)},
-      {"grasp", r.grasp ? GraspJson(*r.grasp, thesis) : nlohmann::json(nullptr)},
-      {"alternatives", alternatives},
-      {"plan",
-       {{"summary", r.plan_summary}, {"candidates", r.candidates}, {"feasible", r.feasible}, {"rejected", rejected}}},
-      {"execution", execution},
-      {"pose_estimate", PoseEstimateJson(r.pose_estimate)},
-      {"timing_s",
-       {{"drop", r.timing.drop_s},
-        {"capture", r.timing.capture_s},
-        {"cloud", r.timing.cloud_s},
-        {"hull", r.timing.hull_s},
-        {"plan", r.timing.plan_s},
-        {"execute", r.timing.execute_s},
-        {"evaluate", r.timing.evaluate_s},
-        {"total", r.timing.total_s}}},
-  };
-}
 
 // ---- grasp sim drop ----
 
@@ -350,6 +218,7 @@ struct TrialArgs {
   double camera_rotation_stddev_rad = kArmRepeatability.rotation_stddev_rad;
   std::string evaluate_pose = "on";
   std::string pose_method = PoseMethodName(PoseEvaluationOptions{}.method);
+  double pixel_noise_stddev = kSimPixelNoiseStddev;
   BumpArgs bumps;
   bool quiet = false;
 };
@@ -366,32 +235,20 @@ int RunTrials(const TrialArgs& args) {
   // trial's planner plans for those same jaws (PlannerOptionsFor).
   SceneOptions scene = MakeScene(args.object, config.planner.gripper);
   ApplyBumpArgs(args.bumps, scene);
-  TrialOptions options;
-  options.planner = TrialPlannerFromName(args.planner);
-  options.model = TrialModelFromName(args.model);
-  options.hull = config.hull;
-  options.planner_options = config.planner;
-  options.antipodal = config.antipodal;
-  options.max_tumbles = args.max_tumbles;
-  options.planner_knows_support = args.planner_support == "on";
-  options.repeatability = {args.position_stddev_m, args.rotation_stddev_rad};
-  if (args.repeatability == "off") options.repeatability = {0.0, 0.0};
-  // The same robot carries the camera: the same position error per move, and the arm's own rotation
-  // error (kArmRepeatability: the grasp's larger one includes the object turning in the jaws).
-  options.vision.rig.repeatability = {options.repeatability.position_stddev_m, args.camera_rotation_stddev_rad};
-  if (args.repeatability == "off") options.vision.rig.repeatability = {0.0, 0.0};
-  options.evaluate_pose = args.evaluate_pose == "on";
-  options.pose_evaluation.method = PoseMethodFromName(args.pose_method);
+  TrialSettings settings;
+  settings.planner = TrialPlannerFromName(args.planner);
+  settings.model = TrialModelFromName(args.model);
+  settings.max_tumbles = args.max_tumbles;
+  settings.planner_knows_support = args.planner_support == "on";
+  settings.repeatability = args.repeatability == "on";
+  settings.grasp_error = {args.position_stddev_m, args.rotation_stddev_rad};
+  settings.camera_rotation_stddev_rad = args.camera_rotation_stddev_rad;
+  settings.evaluate_pose = args.evaluate_pose == "on";
+  settings.pose_method = PoseMethodFromName(args.pose_method);
+  settings.pixel_noise_stddev = args.pixel_noise_stddev;
+  TrialOptions options = MakeTrialOptions(settings, config);
   PhysicsWorld world(object, scene);
-  if (options.evaluate_pose && SimObjectTargetModel(object)) {
-    // §4.4 step 4 once for the cell: every held grasp's pose image is measured through this calibration.
-    options.pose_camera =
-        std::make_shared<const PoseCameraCalibration>(CalibrateSimPoseCamera(scene, options.pose_evaluation));
-  }
-  if (options.model == TrialModel::kVision) {
-    // §4.4 once for the cell, as on the robot: every trial's capture uses these calibrations.
-    options.calibration = std::make_shared<const ViewpointCalibration>(CalibrateSimCell(scene, options.vision));
-  }
+  CalibrateCellForTrials(scene, object, options);
 
   std::ostream& jsonl = file ? file->stream() : std::cout;
   const std::uint64_t count = last - first + 1;
@@ -406,10 +263,7 @@ int RunTrials(const TrialArgs& args) {
                                   seed - first + 1));
     }
     if (!args.quiet) {
-      const std::string outcome = record.status == TrialStatus::kNoGrasp ? "no_grasp (" + record.reason + ")"
-                                  : record.held                          ? std::string("held")
-                                                                         : "failed (" + record.reason + ")";
-      std::cerr << fmt::format("trial {}/{} (seed {}): {}\n", seed - first + 1, count, seed, outcome);
+      std::cerr << fmt::format("trial {}/{} (seed {}): {}\n", seed - first + 1, count, seed, TrialOutcomeText(record));
     }
     if (seed == last) break;
   }
@@ -615,6 +469,12 @@ Command SimCommand() {
                              "posit | posit_refined | pnp_iterative | pnp_sqpnp (§7.5)")
                 ->capture_default_str()
                 ->check(CLI::IsMember({"posit", "posit_refined", "pnp_iterative", "pnp_sqpnp"}));
+            trial
+                ->add_option("--pixel-noise-stddev", trial_args->pixel_noise_stddev,
+                             "the simulated cameras' pixel noise, 1 sigma (the eye-in-hand and the pose camera, "
+                             "their calibration images included) [grey levels]")
+                ->capture_default_str()
+                ->check(FiniteNumber(0.0, 50.0, "grey levels"));
             AddBumpOptions(*trial, trial_args->bumps);
             trial->add_option("--output", trial_args->output, "write the JSONL here (summary line on stdout)");
             trial->add_flag("--quiet", trial_args->quiet, "no progress lines on stderr");

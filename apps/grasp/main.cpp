@@ -22,6 +22,7 @@ Command PoseCommand();
 Command SimCommand();
 Command RenderCommand();
 Command CaptureCommand();
+Command ExperimentCommand();
 #endif
 }  // namespace grasp::cli
 
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
       SimCommand(),
       RenderCommand(),
       CaptureCommand(),
+      ExperimentCommand(),
 #endif
   };
 

@@ -11,6 +11,7 @@ grasp_add_library(NAME core
     ply_format.cpp
     point_cloud.cpp
     random.cpp
+    record_log.cpp
     resting_pose.cpp
     ring_targets.cpp
     surface_sampling.cpp

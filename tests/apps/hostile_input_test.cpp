@@ -356,6 +356,22 @@ std::vector<HostileCase> Cases() {
                    "cal.yaml.format: expected grasp-viewpoint-calibration"});
   cases.push_back({"CaptureWorkcellAndObjectTogether", workcell,
                    {"capture", "--workcell", "cell.yaml", "--object", "cube", "--output", "cap"}, "--object"});
+  const auto experiment = [](const fs::path& dir) {
+    WriteText(dir / "exp.yaml", "model: oracle\nruns:\n  - {object: cube, trials: 2}\n");
+  };
+  cases.push_back({"ExperimentFileMissing", [](const fs::path&) {}, {"experiment", "nope.yaml", "--output", "run"}, "nope.yaml"});
+  cases.push_back({"ExperimentFileIsAFolder", [](const fs::path& dir) { fs::create_directory(dir / "exp.yaml"); },
+                   {"experiment", "exp.yaml", "--output", "run"}, "exp.yaml"});
+  cases.push_back({"ExperimentTrialsNaN",
+                   [](const fs::path& dir) { WriteText(dir / "exp.yaml", "runs:\n  - {object: cube, trials: .nan}\n"); },
+                   {"experiment", "exp.yaml", "--output", "run"}, "runs[0].trials = '.nan'"});
+  cases.push_back({"ExperimentUnknownObject",
+                   [](const fs::path& dir) { WriteText(dir / "exp.yaml", "runs:\n  - {object: sphere, trials: 1}\n"); },
+                   {"experiment", "exp.yaml", "--output", "run"}, "runs[0] (sphere)"});
+  cases.push_back({"ExperimentOutputIsTheFile", experiment, {"experiment", "exp.yaml", "--output", "exp.yaml"}, "exp.yaml"});
+  cases.push_back({"ExperimentMergeOfAFolderThatIsNoRun",
+                   [](const fs::path& dir) { fs::create_directory(dir / "empty"); },
+                   {"experiment", "merge", "empty", "--output", "merged"}, "empty/experiment.yaml"});
 #endif
   return cases;
 }

@@ -6,6 +6,7 @@ grasp_add_test(NAME test_core
     mesh_test.cpp
     options_test.cpp
     random_test.cpp
+    record_log_test.cpp
     surface_sampling_test.cpp
     thesis_objects_test.cpp
     workcell_model_test.cpp

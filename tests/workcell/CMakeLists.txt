@@ -2,6 +2,8 @@
 # `grasp sim` CLI contract (runs the built binary).
 grasp_add_test(NAME test_workcell
   SRCS
+    experiment_cli_test.cpp
+    experiment_spec_test.cpp
     one_cell_test.cpp
     pose_evaluation_test.cpp
     oracle_trial_test.cpp
