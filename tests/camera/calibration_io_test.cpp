@@ -3,6 +3,8 @@
 #include "grasp/camera/calibration_io.hpp"
 
 #include <gmock/gmock.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -60,7 +62,7 @@ TEST(CalibrationFile, ViewpointSetRoundTripsWithErrors) {
   b.errors.undistorted_px = {0.3, 0.15, 0.8};
   b.errors.object_space_m = {1e-4, 5e-5, 3e-4};
   b.errors.points = 25;
-  const auto path = std::filesystem::temp_directory_path() / "grasp_calibration_io_test.yaml";
+  const auto path = std::filesystem::temp_directory_path() / ("grasp_calibration_io_test." + std::to_string(::getpid()) + ".yaml");
   SaveCalibrationFile(path, {a, b});
   const auto back = LoadCalibrationFile(path);
   ASSERT_EQ(back.size(), 2u);

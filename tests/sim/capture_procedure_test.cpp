@@ -1,6 +1,8 @@
 // The capture procedure (grasp/carving/capture_procedure.hpp) driving the
 // simulated rig (grasp/sim/sim_rig.hpp): §4.4 calibration in the loop from
 // rendered dot-grid images, the nine views, the laser scan.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -382,7 +384,8 @@ TEST(CaptureProcedure, RunsUnchangedOnTheReferenceBackends) {
   cal.laser->camera_P = laser_camera;
   cal.X_WL_calibration = LaserPlanePose(-0.545, 0.0);
 
-  const fs::path folder = fs::temp_directory_path() / "grasp_capture_procedure_replay";
+  // Per process: two builds' suites (Release, ASan) may run on one machine at once.
+  const fs::path folder = fs::temp_directory_path() / ("grasp_capture_procedure_replay." + std::to_string(::getpid()));
   fs::remove_all(folder);
   fs::create_directories(folder);
   RecordingCamera recorder(rig.Camera(), folder);

@@ -2,6 +2,8 @@
 // capture → model → plan → execute loop in the simulated cell, its model
 // accuracy, its determinism, and the capture folder as the only thing the
 // modelling reads.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -122,7 +124,7 @@ TEST_F(VisionTrial, TheModelComesFromTheCaptureFolderAlone) {
   const DropResult drop = world.Drop(rng);
   const VisionOptions vision;
   const SimCaptureResult captured = CaptureInSim(*object_, drop.X_WO, scene_, vision, *calibration_, CaptureSeed(3));
-  const fs::path folder = fs::temp_directory_path() / "grasp_vision_trial_test_capture";
+  const fs::path folder = fs::temp_directory_path() / ("grasp_vision_trial_test_capture." + std::to_string(::getpid()));
   fs::remove_all(folder);
   SaveCapture(folder, captured.capture);
   // Only the documented files: nothing of the simulator's truth.
