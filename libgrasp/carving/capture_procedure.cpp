@@ -382,6 +382,7 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
   // height away) are looked at first.
   const std::vector<Eigen::Vector2d> pattern = {{0.0, 0.0}, {0.0, 0.2}, {0.0, -0.2}, {0.15, 0.0}, {-0.15, 0.0}};
   constexpr double kMaxExtent = 0.8;  // the largest share of the image width or height the object may fill
+  constexpr double kCutOffExtent = 0.7;  // a cut-off object seen across this share is too big
   Eigen::Vector2d centre = calibration.centre_W;
   CaptureOptions views_here = options;  // options.views moved back when the object is too big
   std::size_t next_in_pattern = 1;
@@ -409,7 +410,8 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
     const bool centred = (found->centre_W - centre).norm() < 0.005;
     centre = found->centre_W;
     // Too big for the view: filling more than kMaxExtent, or cut off by the border although centred
-    // on, cut off a second time, or cut off while what is seen already spans half the image. The
+    // on, cut off a second time, or cut off while what is seen already spans kCutOffExtent of the image
+    // (the rectangular block, 85 mm long, spans up to 0.56 of Table 5-1's view: it is not moved back). The
     // centroid of a cut-off silhouette lies inside the visible part, so re-centring alone approaches a
     // big object's centre only by a fraction of the hidden part per image (a box lying across the view
     // moved 7 mm a look and was still cut off when the looks ran out): it moves back while it re-centres.
@@ -418,7 +420,7 @@ Capture RunCapture(Arm& arm, Camera& camera, Laser* laser, const ViewpointCalibr
     const bool cut_off_again = !found->whole && cut_off_before;
     cut_off_before = !found->whole;
     const bool too_big =
-        (!found->whole && (centred || cut_off_again || found->extent.maxCoeff() >= 0.5)) || fill > 1.0;
+        (!found->whole && (centred || cut_off_again || found->extent.maxCoeff() >= kCutOffExtent)) || fill > 1.0;
     if (too_big && out.view_scale < options.max_view_scale) {
       const double step = found->whole ? std::max(fill, 1.05) : std::max(fill, 1.25);
       out.view_scale = std::min(out.view_scale * step, options.max_view_scale);

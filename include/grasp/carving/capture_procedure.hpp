@@ -252,7 +252,7 @@ struct CaptureReport {
 /// the image border or is off centre; when nothing is seen at all, the
 /// overhead positions 0.2 m to either side in y_w and 0.15 m in x_w are
 /// looked at in turn). An object that touches the border when centred on, in
-/// two images in a row, or while its visible part spans half the image, is
+/// two images in a row, or while its visible part spans 70 % of the image, is
 /// too big for the view: the viewpoints move back (ScaledViews, re-centring
 /// at the same time) until its box fills at most 80 % of the image, up to
 /// `options.max_view_scale` (each step at least 1.25×, one more image each). Then CaptureViews centred on
