@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 #include <vector>
 
 #include <fmt/format.h>
@@ -16,50 +15,86 @@
 namespace grasp {
 namespace {
 
-/// A uniform grid of points for nearest-neighbour queries.
-class PointGridIndex {
+/// A k-d tree over points for exact nearest-neighbour queries: median splits along the widest axis down to
+/// buckets of kLeaf points; a query descends the near side first and visits a far side only while the
+/// splitting plane is closer than the best distance found. Far queries (a silhouette model's points
+/// inside a bowl, centimetres from any surface sample) cost about as much as near ones. (A uniform
+/// grid before it searched (2r + 1)³ cells per ring and every point beyond 6 cm: 45 s of a 55 s bowl trial.)
+class KdTree {
  public:
-  /// Rings searched before a query falls back to every point (a point 6 cm away at 4 mm cells).
-  static constexpr int kMaxRings = 15;
-
-  PointGridIndex(const Eigen::Matrix3Xd& points, double cell_m) : points_(points), cell_(cell_m) {
-    for (Eigen::Index i = 0; i < points.cols(); ++i) cells_[Key(Cell(points.col(i)))].push_back(i);
+  explicit KdTree(const Eigen::Matrix3Xd& points) : points_(points), order_(static_cast<std::size_t>(points.cols())) {
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<Eigen::Index>(i);
+    nodes_.reserve(2 * order_.size() / kLeaf + 2);
+    Build(0, order_.size());
   }
 
   [[nodiscard]] double Nearest(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3i c = Cell(p);
     double best = std::numeric_limits<double>::infinity();
-    for (int ring = 0; ring <= kMaxRings; ++ring) {
-      // Every point within ring·cell of p lies in the rings searched so far.
-      for (int dx = -ring; dx <= ring; ++dx) {
-        for (int dy = -ring; dy <= ring; ++dy) {
-          for (int dz = -ring; dz <= ring; ++dz) {
-            if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != ring) continue;
-            const auto it = cells_.find(Key(c + Eigen::Vector3i(dx, dy, dz)));
-            if (it == cells_.end()) continue;
-            for (const Eigen::Index i : it->second) best = std::min(best, (points_.col(i) - p).squaredNorm());
-          }
-        }
-      }
-      if (std::isfinite(best) && std::sqrt(best) <= ring * cell_) return std::sqrt(best);
-    }
-    // Far from every point: all of them, once.
-    return std::sqrt((points_.colwise() - p).colwise().squaredNorm().minCoeff());
+    Eigen::Vector3d offsets = Eigen::Vector3d::Zero();
+    Search(0, p, 0.0, offsets, best);
+    return std::sqrt(best);
   }
 
  private:
-  [[nodiscard]] Eigen::Vector3i Cell(const Eigen::Vector3d& p) const {
-    return (p / cell_).array().floor().cast<int>();
+  static constexpr std::size_t kLeaf = 16;
+  struct Node {
+    std::size_t begin = 0, end = 0;  // the points of a leaf: order_[begin, end)
+    int axis = -1;                   // -1: a leaf
+    double split = 0.0;
+    std::size_t left = 0, right = 0;
+  };
+
+  std::size_t Build(std::size_t begin, std::size_t end) {
+    const std::size_t id = nodes_.size();
+    nodes_.push_back({begin, end});
+    if (end - begin <= kLeaf) return id;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (std::size_t i = begin; i < end; ++i) {
+      lo = lo.cwiseMin(points_.col(order_[i]));
+      hi = hi.cwiseMax(points_.col(order_[i]));
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const std::size_t mid = begin + (end - begin) / 2;
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(begin), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+                     order_.begin() + static_cast<std::ptrdiff_t>(end),
+                     [&](Eigen::Index a, Eigen::Index b) { return points_(axis, a) < points_(axis, b); });
+    const double split = points_(axis, order_[mid]);
+    const std::size_t left = Build(begin, mid);
+    const std::size_t right = Build(mid, end);
+    nodes_[id].axis = axis;
+    nodes_[id].split = split;
+    nodes_[id].left = left;
+    nodes_[id].right = right;
+    return id;
   }
-  static std::int64_t Key(const Eigen::Vector3i& c) {
-    return (static_cast<std::int64_t>(c.x()) * 73856093) ^ (static_cast<std::int64_t>(c.y()) * 19349663) ^
-           (static_cast<std::int64_t>(c.z()) * 83492791);
+
+  // `cell_d2` is the squared distance from p to the node's cell (a box), kept incrementally from
+  // `offsets`, p's signed distance to the cell along each axis (Arya & Mount's incremental distance): a
+  // far side is visited only while its cell is nearer than the best point, which keeps far queries cheap.
+  void Search(std::size_t id, const Eigen::Vector3d& p, double cell_d2, Eigen::Vector3d& offsets, double& best) const {
+    const Node& node = nodes_[id];
+    if (node.axis < 0) {
+      for (std::size_t i = node.begin; i < node.end; ++i) best = std::min(best, (points_.col(order_[i]) - p).squaredNorm());
+      return;
+    }
+    // Points left of the split have coordinate ≤ split, right ones ≥ split.
+    const double offset = p[node.axis] - node.split;
+    const std::size_t near = offset < 0.0 ? node.left : node.right;
+    const std::size_t far = offset < 0.0 ? node.right : node.left;
+    Search(near, p, cell_d2, offsets, best);
+    const double old = offsets[node.axis];
+    const double far_d2 = cell_d2 - old * old + offset * offset;
+    if (far_d2 < best) {
+      offsets[node.axis] = offset;
+      Search(far, p, far_d2, offsets, best);
+      offsets[node.axis] = old;
+    }
   }
 
   const Eigen::Matrix3Xd& points_;
-  double cell_;
-  // Hash collisions only merge buckets: every candidate's distance is computed exactly.
-  std::unordered_map<std::int64_t, std::vector<Eigen::Index>> cells_;
+  std::vector<Eigen::Index> order_;
+  std::vector<Node> nodes_;
 };
 
 DistanceStats Stats(std::vector<double> d) {
@@ -87,10 +122,7 @@ Eigen::Matrix3Xd Kept(const Eigen::Matrix3Xd& points, const ModelAccuracyOptions
 
 DistanceStats NearestDistances(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to) {
   if (to.cols() == 0) throw InvalidArgumentError("NearestDistances: no points to measure to");
-  // 4 mm cells: some tens of surface samples each at the densities used here, and a query 3 cm from
-  // the surface (a silhouette model's hat) searches 8 rings (17³ cells), not hundreds.
-  constexpr double cell = 0.004;
-  const PointGridIndex index(to, cell);
+  const KdTree index(to);
   std::vector<double> d(static_cast<std::size_t>(from.cols()));
   for (Eigen::Index i = 0; i < from.cols(); ++i) d[static_cast<std::size_t>(i)] = index.Nearest(from.col(i));
   return Stats(std::move(d));

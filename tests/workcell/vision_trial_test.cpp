@@ -65,6 +65,33 @@ TEST(NearestDistances, AgreeWithBruteForce) {
   EXPECT_NEAR(s.mean_m, sum / 200.0, 1e-15);
 }
 
+// Many points, repeated ones, a flat patch (one axis without extent) and queries up to 0.5 m away: the
+// k-d tree's answer is the brute-force one, to the bit.
+TEST(NearestDistances, AgreeWithBruteForceOnManyRepeatedAndFarPoints) {
+  Rng rng(11);
+  Eigen::Matrix3Xd to(3, 6000), from(3, 400);
+  for (Eigen::Index i = 0; i < to.cols(); ++i) {
+    if (i % 3 == 0) {
+      to.col(i) = Eigen::Vector3d(rng.Uniform(-0.05, 0.05), rng.Uniform(-0.05, 0.05), 0.0);  // flat patch
+    } else if (i % 3 == 1) {
+      to.col(i) = to.col(i - 1);  // the same point twice
+    } else {
+      to.col(i) = 0.08 * rng.UnitVector() + Eigen::Vector3d(0.0, 0.0, 0.1);
+    }
+  }
+  for (Eigen::Index i = 0; i < from.cols(); ++i) from.col(i) = rng.Uniform(0.0, 0.5) * rng.UnitVector();
+  std::vector<double> expected;
+  for (Eigen::Index i = 0; i < from.cols(); ++i) expected.push_back((to.colwise() - from.col(i)).colwise().norm().minCoeff());
+  double sum = 0.0;
+  for (const double d : expected) sum += d;
+  const DistanceStats s = NearestDistances(from, to);
+  EXPECT_EQ(s.count, 400u);
+  EXPECT_DOUBLE_EQ(s.max_m, *std::max_element(expected.begin(), expected.end()));
+  EXPECT_NEAR(s.mean_m, sum / 400.0, 1e-15);
+  std::sort(expected.begin(), expected.end());
+  EXPECT_DOUBLE_EQ(s.p95_m, expected[static_cast<std::size_t>(std::floor(0.95 * 399))]);
+}
+
 class VisionTrial : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
