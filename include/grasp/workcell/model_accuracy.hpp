@@ -59,7 +59,7 @@ ModelAccuracy MeasureModelAccuracy(const PointCloud& model_W, const PointCloud& 
                                    const ModelAccuracyOptions& options = {});
 
 /// The distances from every column of `from` to the nearest column of `to`
-/// (a uniform grid of `to`), as statistics. Throws InvalidArgumentError if `to` is empty.
+/// (exact: a k-d tree of `to`), as statistics. Throws InvalidArgumentError if `to` is empty.
 DistanceStats NearestDistances(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to);
 
 }  // namespace grasp
