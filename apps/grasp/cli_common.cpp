@@ -89,6 +89,7 @@ PlanningConfig LoadPlanningConfig(const std::string& path) {
   std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull)};
   for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
   groups.push_back(DescribeAntipodalOptions(config.antipodal));
+  groups.push_back(DescribeFlatFaceOptions(config.flat_face));
   LoadOptionsYamlFile(path, groups);
   ValidatePlannerOptions(config.planner);
   return config;
@@ -98,6 +99,7 @@ std::string PlanningConfigYaml(PlanningConfig config) {
   std::vector<OptionGroup> groups = {DescribeHullOptions(config.hull)};
   for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
   groups.push_back(DescribeAntipodalOptions(config.antipodal));
+  groups.push_back(DescribeFlatFaceOptions(config.flat_face));
   return SaveOptionsYamlString(groups);
 }
 

@@ -61,11 +61,12 @@ CLI::Validator SeedNumber();
 namespace grasp::cli {
 
 /// Options of the hull and planner stages, as one YAML file holds them
-/// (groups "hull", "gripper", "weights", "planner", "antipodal"; docs/cli.md).
+/// (groups "hull", "gripper", "weights", "planner", "antipodal", "flat_face"; docs/cli.md).
 struct PlanningConfig {
   HullOptions hull;
   PlannerOptions planner;
   AntipodalOptions antipodal;
+  FlatFaceOptions flat_face;
 };
 
 /// The hull the planners plan on: the §6.4.5 filter (PointsAboveSupport with

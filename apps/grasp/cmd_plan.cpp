@@ -1,4 +1,4 @@
-// grasp plan CLOUD [--config FILE.yaml] [--top N] [--output FILE] [--planner thesis|antipodal]
+// grasp plan CLOUD [--config FILE.yaml] [--top N] [--output FILE] [--planner thesis|antipodal|flat_face]
 // Point cloud → merged convex hull → ranked grasps, as one JSON object (docs/cli.md).
 #include <map>
 
@@ -43,10 +43,10 @@ int RunPlan(const PlanArgs& args) {
   const ConvexHull& hull = planning.hull;
   const double hull_s = SecondsSince(hull_start);
 
-  const bool thesis = args.planner == "thesis";
+  const PlannerKind kind = PlannerKindFromName(args.planner);
+  const bool thesis = kind == PlannerKind::kThesis;
   const auto plan_start = std::chrono::steady_clock::now();
-  const PlanResult result =
-      thesis ? PlanGrasps(hull, config.planner) : PlanAntipodalGrasps(hull, config.planner, config.antipodal);
+  const PlanResult result = PlanWith(kind, hull, config.planner, config.antipodal, config.flat_face);
   const double plan_s = SecondsSince(plan_start);
 
   nlohmann::json out;
@@ -65,7 +65,7 @@ int RunPlan(const PlanArgs& args) {
                               {"best_grip_val", c.best_grip_val ? nlohmann::json(*c.best_grip_val) : nlohmann::json(nullptr)}});
   }
   nlohmann::json rejected = nlohmann::json::object();
-  for (const Constraint c : PlannerConstraints(thesis ? PlannerKind::kThesis : PlannerKind::kAntipodal)) {
+  for (const Constraint c : PlannerConstraints(kind)) {
     rejected[ConstraintName(c)] = result.Rejected(c);
   }
   out["rejected"] = rejected;
@@ -89,11 +89,11 @@ Command PlanCommand() {
                            "unless --print-config)");
             sub.add_flag("--print-config", args->print_config,
                          "print the effective options (defaults + --config) as YAML and exit");
-            sub.add_option("--config", args->config, "YAML options (groups hull, gripper, weights, planner, antipodal; docs/cli.md)");
+            sub.add_option("--config", args->config, "YAML options (groups hull, gripper, weights, planner, antipodal, flat_face; docs/cli.md)");
             sub.add_option("--top", args->top, "how many of the best grasps to print")->check(CLI::Range(1, 1000000));
             sub.add_option("--output", args->output, "write the JSON here instead of stdout");
-            sub.add_option("--planner", args->planner, "thesis (facet/opposite point, §6.4) or antipodal (baseline)")
-                ->check(CLI::IsMember({"thesis", "antipodal"}));
+            sub.add_option("--planner", args->planner, "thesis (facet/opposite point, §6.4), antipodal or flat_face (Bone et al. 2008): the baselines")
+                ->check(CLI::IsMember({"thesis", "antipodal", "flat_face"}));
             return [args] { return RunPlan(*args); };
           }};
 }

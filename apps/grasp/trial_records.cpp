@@ -92,7 +92,7 @@ nlohmann::json ExecutionJson(const ExecutionResult& run) {
 nlohmann::json TrialJson(const TrialRecord& r) {
   const bool thesis = r.planner == TrialPlanner::kThesis;
   nlohmann::json rejected = nlohmann::json::object();
-  for (const Constraint c : PlannerConstraints(thesis ? PlannerKind::kThesis : PlannerKind::kAntipodal)) {
+  for (const Constraint c : PlannerConstraints(r.planner)) {
     rejected[ConstraintName(c)] = r.rejected[static_cast<std::size_t>(c)];
   }
   nlohmann::json alternatives = nlohmann::json::array();
@@ -152,6 +152,7 @@ TrialOptions MakeTrialOptions(const TrialSettings& s, const PlanningConfig& conf
   options.hull = config.hull;
   options.planner_options = config.planner;
   options.antipodal = config.antipodal;
+  options.flat_face = config.flat_face;
   options.max_tumbles = s.max_tumbles;
   options.planner_knows_support = s.planner_knows_support;
   options.repeatability = s.repeatability ? s.grasp_error : RepeatabilityOptions{0.0, 0.0};

@@ -186,27 +186,68 @@ const char* ConstraintName(Constraint constraint) {
     case Constraint::kTipHeight: return "tip_height";
     case Constraint::kSupportCollision: return "support_collision";
     case Constraint::kNoSecondContact: return "no_second_contact";
-    case Constraint::kFrictionCone:
-      return "friction_cone";
+    case Constraint::kFrictionCone: return "friction_cone";
+    case Constraint::kNotParallel: return "not_parallel";
+    case Constraint::kCommonArea:
+      return "common_area";
   }
   return "unknown";
 }
 
 bool IsObjectConstraint(Constraint constraint) {
   return static_cast<int>(constraint) <= static_cast<int>(Constraint::kOutsideFacet) ||
-         constraint == Constraint::kNoSecondContact || constraint == Constraint::kFrictionCone;
+         static_cast<int>(constraint) >= static_cast<int>(Constraint::kNoSecondContact);
+}
+
+const char* PlannerKindName(PlannerKind planner) {
+  switch (planner) {
+    case PlannerKind::kThesis: return "thesis";
+    case PlannerKind::kAntipodal: return "antipodal";
+    case PlannerKind::kFlatFace:
+      return "flat_face";
+  }
+  return "unknown";
+}
+
+PlannerKind PlannerKindFromName(const std::string& name) {
+  for (const PlannerKind kind : {PlannerKind::kThesis, PlannerKind::kAntipodal, PlannerKind::kFlatFace}) {
+    if (name == PlannerKindName(kind)) return kind;
+  }
+  throw InvalidArgumentError(fmt::format("planner '{}' is unknown; expected thesis, antipodal or flat_face", name));
 }
 
 std::vector<Constraint> PlannerConstraints(PlannerKind planner) {
+  // Each planner's own object constraints; the pose constraints (grasp_angle …
+  // support_collision) and, but for the thesis planner's facet_area, contact_band
+  // and outside_facet, the jaw separation are shared.
+  auto counts = [planner](Constraint c) {
+    switch (c) {
+      case Constraint::kFacetArea:
+      case Constraint::kContactBand:
+      case Constraint::kOutsideFacet: return planner == PlannerKind::kThesis;
+      case Constraint::kNoSecondContact:
+      case Constraint::kFrictionCone: return planner == PlannerKind::kAntipodal;
+      case Constraint::kNotParallel:
+      case Constraint::kCommonArea: return planner == PlannerKind::kFlatFace;
+      default: return true;
+    }
+  };
   std::vector<Constraint> list;
   for (std::size_t i = 0; i < kConstraintCount; ++i) {
-    const auto c = static_cast<Constraint>(i);
-    const bool antipodal_only = c == Constraint::kNoSecondContact || c == Constraint::kFrictionCone;
-    const bool thesis_only =
-        c == Constraint::kFacetArea || c == Constraint::kContactBand || c == Constraint::kOutsideFacet;
-    if (planner == PlannerKind::kThesis ? !antipodal_only : !thesis_only) list.push_back(c);
+    if (counts(static_cast<Constraint>(i))) list.push_back(static_cast<Constraint>(i));
   }
   return list;
+}
+
+PlanResult PlanWith(PlannerKind kind, const ConvexHull& hull, const PlannerOptions& options,
+                    const AntipodalOptions& antipodal, const FlatFaceOptions& flat_face,
+                    const Eigen::Matrix3Xd& normals) {
+  switch (kind) {
+    case PlannerKind::kThesis: return PlanGrasps(hull, options);
+    case PlannerKind::kAntipodal: return PlanAntipodalGrasps(hull, options, antipodal, normals);
+    case PlannerKind::kFlatFace: return PlanFlatFaceGrasps(hull, options, flat_face);
+  }
+  throw InvalidArgumentError(fmt::format("PlanWith: planner kind {} is unknown", static_cast<int>(kind)));
 }
 
 void ValidateHullForPlanning(const ConvexHull& hull, const char* who) {

@@ -72,6 +72,21 @@ void ValidateAntipodalOptions(const AntipodalOptions& options) {
   ValidateOptions(std::span<const OptionGroup>(&group, 1));
 }
 
+OptionGroup DescribeFlatFaceOptions(FlatFaceOptions& o) {
+  return OptionGroup{
+      "flat_face",
+      {NumberField("parallel_tolerance_rad", o.parallel_tolerance_rad, 0.0, std::numbers::pi / 2.0, "rad",
+                   "largest angle between one facet's normal and the other's reversed (ours: 10 deg)"),
+       NumberField("min_common_area_m2", o.min_common_area_m2, 0.0, 1.0, "m^2",
+                   "smallest common projected area of the two facets (ours: 250 mm^2, as §6.4.4.2)")}};
+}
+
+void ValidateFlatFaceOptions(const FlatFaceOptions& options) {
+  FlatFaceOptions copy = options;
+  const OptionGroup group = DescribeFlatFaceOptions(copy);
+  ValidateOptions(std::span<const OptionGroup>(&group, 1));
+}
+
 std::vector<int> PointsAboveSupport(const Eigen::Matrix3Xd& points_W, const PlannerOptions& options) {
   ValidatePlannerOptions(options);
   const SupportSurface table;  // the plane z_w = 0

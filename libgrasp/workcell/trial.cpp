@@ -56,15 +56,9 @@ std::string DominantConstraint(const PlanResult& plan) {
 
 }  // namespace
 
-const char* TrialPlannerName(TrialPlanner planner) {
-  return planner == TrialPlanner::kThesis ? "thesis" : "antipodal";
-}
+const char* TrialPlannerName(TrialPlanner planner) { return PlannerKindName(planner); }
 
-TrialPlanner TrialPlannerFromName(const std::string& name) {
-  if (name == "thesis") return TrialPlanner::kThesis;
-  if (name == "antipodal") return TrialPlanner::kAntipodal;
-  throw InvalidArgumentError(fmt::format("planner '{}' is unknown; expected thesis or antipodal", name));
-}
+TrialPlanner TrialPlannerFromName(const std::string& name) { return PlannerKindFromName(name); }
 
 const char* TrialModelName(TrialModel model) { return model == TrialModel::kOracle ? "oracle" : "vision"; }
 
@@ -206,9 +200,7 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
     record.hull_facets = hull.facets.size();
 
     t = WallClock::now();
-    plan = options.planner == TrialPlanner::kThesis
-               ? PlanGrasps(hull, planner_options)
-               : PlanAntipodalGrasps(hull, planner_options, options.antipodal, cloud_W.normals);
+    plan = PlanWith(options.planner, hull, planner_options, options.antipodal, options.flat_face, cloud_W.normals);
     record.timing.plan_s += SecondsSince(t);
     if (plan.status == PlanStatus::kOk && !plan.grasps.empty()) break;
   }

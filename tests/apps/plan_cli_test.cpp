@@ -115,6 +115,31 @@ TEST(PlanCli, AntipodalPlannerUsesTheSameContract) {
   EXPECT_GT(j["rejected"]["no_second_contact"].get<int>(), 0) << j["rejected"].dump();
 }
 
+TEST(PlanCli, FlatFacePlannerUsesTheSameContract) {
+  const auto r = RunCli({"plan", kBlockFlat, "--planner", "flat_face", "--top", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "ok") << j["summary"];
+  EXPECT_EQ(j["planner"], "flat_face");
+  ASSERT_FALSE(j["grasps"].empty());
+  // The flat block (85 x 57 x 40 mm, 70 mm jaws): across its 57 mm, as the thesis planner.
+  EXPECT_NEAR(j["grasps"][0]["width_m"].get<double>(), 0.057, 0.003);
+  EXPECT_TRUE(j["grasps"][0]["terms"].is_null());
+  for (const char* key : {"too_narrow", "too_wide", "not_parallel", "common_area", "grasp_angle", "tip_height"}) {
+    EXPECT_TRUE(j["rejected"].contains(key)) << key;
+  }
+  for (const char* key : {"facet_area", "no_second_contact"}) EXPECT_FALSE(j["rejected"].contains(key)) << key;
+  const std::size_t facets = j["hull"]["facets"].get<std::size_t>();
+  EXPECT_EQ(j["candidates"].get<std::size_t>(), facets * (facets - 1) / 2);
+  // Its options are a group of the options file, checked like the others.
+  const auto dir = ScratchDir();
+  const auto bad = dir / "flat_face.yaml";
+  std::ofstream(bad) << "flat_face:\n  parallel_tolerance_rad: 3\n";
+  const auto refused = RunCli({"plan", kBlockFlat, "--planner", "flat_face", "--config", bad.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("flat_face.parallel_tolerance_rad"), std::string::npos) << refused.err;
+}
+
 TEST(PlanCli, MovedOptionKeysNameTheirNewPlace) {
   const auto dir = ScratchDir();
   const auto old_hull = dir / "old_hull.yaml";
@@ -245,7 +270,7 @@ TEST(PlanCli, FourPointsOfATetrahedronArePlannedNotAborted) {
   const auto tetra = dir / "tetra.ply";
   std::ofstream(tetra) << "ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\nproperty double y\n"
                           "property double z\nend_header\n0 0 0.01\n0.03 0 0.01\n0 0.03 0.01\n0 0 0.04\n";
-  for (const char* planner : {"thesis", "antipodal"}) {
+  for (const char* planner : {"thesis", "antipodal", "flat_face"}) {
     const auto r = testing::RunCli({"plan", tetra.string(), "--planner", planner});
     ASSERT_EQ(r.exit_code, 0) << planner << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);

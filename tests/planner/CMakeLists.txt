@@ -3,6 +3,7 @@ grasp_add_test(NAME test_planner
     antipodal_test.cpp
     constraints_test.cpp
     contract_test.cpp
+    flat_face_test.cpp
     integration_test.cpp
     planner_test.cpp
     pose_test.cpp

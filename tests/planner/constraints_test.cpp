@@ -32,7 +32,8 @@ TEST(Constraints, NamesAreTheDocumentedOnes) {
   const char* expected[] = {
       "facet_area",  "too_narrow",           "too_wide",        "contact_band", "outside_facet",
       "grasp_angle", "modelling_error_band", "table_collision", "tip_height",   "support_collision",
-      "no_second_contact", "friction_cone"};  // the last two: the antipodal baseline's own
+      "no_second_contact", "friction_cone",  // the antipodal baseline's own
+      "not_parallel", "common_area"};        // the flat-face baseline's own
   static_assert(std::size(expected) == kConstraintCount);
   for (std::size_t c = 0; c < kConstraintCount; ++c) {
     EXPECT_STREQ(ConstraintName(static_cast<Constraint>(c)), expected[c]);

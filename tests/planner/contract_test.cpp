@@ -30,17 +30,18 @@ ConvexHull Block() { return testing::BoxHull(kBlock, testing::FlatPose()); }
 
 using Planner = std::function<PlanResult(const ConvexHull&)>;
 
-std::vector<std::pair<std::string, Planner>> BothPlanners() {
+std::vector<std::pair<std::string, Planner>> AllPlanners() {
   AntipodalOptions antipodal;
   antipodal.samples = 200;  // the contract, not the search, is under test
   return {{"thesis", [](const ConvexHull& hull) { return PlanGrasps(hull); }},
-          {"antipodal", [antipodal](const ConvexHull& hull) { return PlanAntipodalGrasps(hull, {}, antipodal); }}};
+          {"antipodal", [antipodal](const ConvexHull& hull) { return PlanAntipodalGrasps(hull, {}, antipodal); }},
+          {"flat_face", [](const ConvexHull& hull) { return PlanFlatFaceGrasps(hull); }}};
 }
 
-// Both planners throw InvalidArgumentError for the hull, and the message
+// Every planner throws InvalidArgumentError for the hull, and the message
 // names `field`.
 void ExpectBadHull(const ConvexHull& hull, const std::string& field) {
-  for (const auto& [name, plan] : BothPlanners()) {
+  for (const auto& [name, plan] : AllPlanners()) {
     try {
       (void)plan(hull);
       ADD_FAILURE() << name << ": expected InvalidArgumentError naming " << field;
@@ -52,8 +53,8 @@ void ExpectBadHull(const ConvexHull& hull, const std::string& field) {
   }
 }
 
-TEST(PlannerContract, AGoodHullPlansWithBoth) {
-  for (const auto& [name, plan] : BothPlanners()) {
+TEST(PlannerContract, AGoodHullPlansWithEach) {
+  for (const auto& [name, plan] : AllPlanners()) {
     const PlanResult result = plan(Block());
     EXPECT_EQ(result.status, PlanStatus::kOk) << name << ": " << result.Summary();
   }
@@ -88,7 +89,7 @@ TEST(PlannerContract, NormalNotUnit) {
   // Rounding of a computed normal (a few ulps) is fine.
   hull = Block();
   hull.facets[3].normal *= 1.0 + 4e-16;
-  for (const auto& [name, plan] : BothPlanners()) EXPECT_NO_THROW((void)plan(hull)) << name;
+  for (const auto& [name, plan] : AllPlanners()) EXPECT_NO_THROW((void)plan(hull)) << name;
 }
 
 TEST(PlannerContract, NonFinitePointsVerticesAndCentres) {
@@ -112,15 +113,45 @@ TEST(PlannerContract, NonFinitePointsVerticesAndCentres) {
   ExpectBadHull(hull, "][2] = -3");
 }
 
-TEST(PlannerContract, BadOptionsAreTheSameErrorTypeForBoth) {
+TEST(PlannerContract, BadOptionsAreTheSameErrorTypeForEach) {
   PlannerOptions options;
   options.min_facet_area_m2 = -1.0;
   EXPECT_THROW((void)PlanGrasps(Block(), options), InvalidArgumentError);
   EXPECT_THROW((void)PlanAntipodalGrasps(Block(), options), InvalidArgumentError);
+  EXPECT_THROW((void)PlanFlatFaceGrasps(Block(), options), InvalidArgumentError);
   options = PlannerOptions{};
   options.max_grasps = 0;
   EXPECT_THROW((void)PlanGrasps(Block(), options), InvalidArgumentError);
   EXPECT_THROW((void)PlanAntipodalGrasps(Block(), options), InvalidArgumentError);
+  EXPECT_THROW((void)PlanFlatFaceGrasps(Block(), options), InvalidArgumentError);
+  FlatFaceOptions flat_face;
+  flat_face.parallel_tolerance_rad = 2.0;  // beyond π/2
+  try {
+    (void)PlanFlatFaceGrasps(Block(), {}, flat_face);
+    ADD_FAILURE() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("flat_face.parallel_tolerance_rad = 2"), std::string::npos) << e.what();
+  }
+  flat_face = FlatFaceOptions{};
+  flat_face.min_common_area_m2 = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)PlanFlatFaceGrasps(Block(), {}, flat_face), InvalidArgumentError);
+}
+
+TEST(PlannerContract, PlannerNamesRoundTripAndPlanWithDispatches) {
+  for (const PlannerKind kind : {PlannerKind::kThesis, PlannerKind::kAntipodal, PlannerKind::kFlatFace}) {
+    EXPECT_EQ(PlannerKindFromName(PlannerKindName(kind)), kind);
+  }
+  try {
+    (void)PlannerKindFromName("bone");
+    ADD_FAILURE() << "expected InvalidArgumentError";
+  } catch (const InvalidArgumentError& e) {
+    EXPECT_STREQ(e.what(), "planner 'bone' is unknown; expected thesis, antipodal or flat_face");
+  }
+  const ConvexHull hull = Block();
+  EXPECT_EQ(PlanWith(PlannerKind::kThesis, hull, {}).candidates, PlanGrasps(hull).candidates);
+  EXPECT_EQ(PlanWith(PlannerKind::kAntipodal, hull, {}).candidates, PlanAntipodalGrasps(hull).candidates);
+  EXPECT_EQ(PlanWith(PlannerKind::kFlatFace, hull, {}).candidates, 15u);  // 6 facets: 6·5/2 pairs
+  EXPECT_NE(PlanGrasps(hull).candidates, 15u);
 }
 
 TEST(PlannerContract, RejectedIsTheCountPerConstraint) {
@@ -151,6 +182,11 @@ TEST(PlannerContract, EachPlannerListsItsOwnConstraints) {
   EXPECT_EQ(names(antipodal),
             "too_narrow too_wide grasp_angle modelling_error_band table_collision tip_height support_collision "
             "no_second_contact friction_cone");
+  EXPECT_EQ(names(PlannerConstraints(PlannerKind::kFlatFace)),
+            "too_narrow too_wide grasp_angle modelling_error_band table_collision tip_height support_collision "
+            "not_parallel common_area");
+  EXPECT_TRUE(IsObjectConstraint(Constraint::kNotParallel));
+  EXPECT_TRUE(IsObjectConstraint(Constraint::kCommonArea));
   EXPECT_TRUE(IsObjectConstraint(Constraint::kNoSecondContact));
   EXPECT_TRUE(IsObjectConstraint(Constraint::kFrictionCone));
   EXPECT_FALSE(IsObjectConstraint(Constraint::kTipHeight));

@@ -1,6 +1,8 @@
 #pragma once
-// The facet / opposite-point grasp planner of the thesis (§6.3–6.5), and the
-// antipodal baseline that most peers use, behind one result type.
+// The facet / opposite-point grasp planner of the thesis (§6.3–6.5), the
+// antipodal baseline that most peers use, and the flat-face planner of Bone et
+// al. 2008 that the thesis compares itself with (§2.2.1, §9.5), behind one
+// result type.
 //
 // Thesis planner, in the order PlanGrasps runs it:
 //  1. pre-planner data (§6.4.2): for every facet of the merged convex hull the
@@ -78,21 +80,32 @@ enum class Constraint {
   // The antipodal baseline's own object constraints (it has no facets):
   kNoSecondContact,     ///< "no_second_contact": the closing line from p1 along −n1 meets no cloud surface
   kFrictionCone,        ///< "friction_cone": the grasp axis lies outside a contact's friction cone (§6.3.1)
+  // The flat-face baseline's own object constraints (pairs of facets):
+  kNotParallel,         ///< "not_parallel": the facets' normals are further than parallel_tolerance_rad from opposite
+  kCommonArea,          ///< "common_area": their common projected area is below min_common_area_m2
 };
-inline constexpr std::size_t kConstraintCount = 12;
+inline constexpr std::size_t kConstraintCount = 14;
 /// The snake_case name used in JSON output and docs.
 const char* ConstraintName(Constraint constraint);
 /// True for the constraints that belong to the object, not its pose.
 bool IsObjectConstraint(Constraint constraint);
 
 enum class PlannerKind {
-  kThesis,     ///< PlanGrasps
-  kAntipodal,  ///< PlanAntipodalGrasps
+  kThesis,     ///< "thesis": PlanGrasps
+  kAntipodal,  ///< "antipodal": PlanAntipodalGrasps
+  kFlatFace,   ///< "flat_face": PlanFlatFaceGrasps
 };
+/// "thesis", "antipodal" or "flat_face".
+const char* PlannerKindName(PlannerKind planner);
+/// The planner of that name; throws InvalidArgumentError naming the value
+/// and the names expected otherwise.
+PlannerKind PlannerKindFromName(const std::string& name);
 /// The constraints a planner can count, in Constraint order: the thesis
 /// planner's first ten; the antipodal one's too_narrow, too_wide,
 /// no_second_contact, friction_cone and the pose constraints (grasp_angle …
-/// support_collision). The others are always 0 in its PlanResult.
+/// support_collision); the flat-face one's too_narrow, too_wide,
+/// not_parallel, common_area and the pose constraints. The others are always
+/// 0 in its PlanResult.
 std::vector<Constraint> PlannerConstraints(PlannerKind planner);
 
 /// The three weighted terms of grip_val (6-43), each before its weight.
@@ -216,6 +229,41 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options = {}
 PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& options = {},
                                const AntipodalOptions& antipodal = {},
                                const Eigen::Matrix3Xd& normals = Eigen::Matrix3Xd());
+
+/// The flat-face baseline after Bone et al. 2008 ([16], thesis §2.2.1), the
+/// planner the thesis compares its own with in §9.5: "nearly flat, nearly
+/// parallel surfaces with a common projected area above a certain threshold",
+/// the larger that area the better. The flat surfaces are the merged hull's
+/// facets (the same model the thesis planner gets). A candidate is an
+/// unordered pair of facets {i, j}; in the order checked:
+///  1. "not_parallel": angle(n_i, −n_j) above flat_face.parallel_tolerance_rad;
+///  2. "common_area": both polygons projected along the closing axis
+///     u = (n_i − n_j) / |n_i − n_j| onto a plane normal to it overlap by less
+///     than flat_face.min_common_area_m2 (an empty overlap counts here);
+///  3. "too_narrow" / "too_wide": the distance between the two facet planes
+///     along u through the centroid of the overlap, against the gripper's
+///     opening range;
+///  4. the thesis's pose constraints (grasp angle … support collision) with
+///     closing axis u and tip centre tc halfway between the planes on that
+///     line (the tip height is that of tc, as for the antipodal baseline).
+/// Best first by common area (ties: the lower facet indices). Each grasp:
+/// facet = the pair's larger facet (i), opposite_point = -1, normal = u
+/// (outward from facet i), p_facet / p_opposite = where the line meets the
+/// planes of i / j, width_m = |p_opposite − p_facet|, facet_area_m2 = the
+/// common area, grip_val = common area / hull.area, d_com_m = distance of the
+/// centre of mass from the line, terms and dist_centre_m 0. `classes` has one
+/// class per pair that passes 1–3 (count 1), so tumbling works as with the
+/// thesis planner. `candidates` = F(F − 1) / 2 for F facets. Throws
+/// InvalidArgumentError for invalid options (either struct) or an invalid
+/// hull (ValidateHullForPlanning).
+PlanResult PlanFlatFaceGrasps(const ConvexHull& hull, const PlannerOptions& options = {},
+                              const FlatFaceOptions& flat_face = {});
+
+/// The planner `kind` on `hull` with its own options (`antipodal` and
+/// `normals` for kAntipodal, `flat_face` for kFlatFace; the others ignored).
+PlanResult PlanWith(PlannerKind kind, const ConvexHull& hull, const PlannerOptions& options,
+                    const AntipodalOptions& antipodal = {}, const FlatFaceOptions& flat_face = {},
+                    const Eigen::Matrix3Xd& normals = Eigen::Matrix3Xd());
 
 /// Execution geometry (§6.5) for a grasp line with outward normal `normal`
 /// through tip centre `tip_centre`: approach vector (6-63), the θz fold and

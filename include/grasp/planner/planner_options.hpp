@@ -8,7 +8,8 @@
 // the thesis gives no number (minimum separation, finger width, contact-band
 // threshold, modelling-error band, the grip_val weights) the default is ours
 // and docs/planner.md says why. Every field is in SI units. The antipodal
-// baseline's own knobs are AntipodalOptions (YAML group "antipodal").
+// baseline's own knobs are AntipodalOptions (YAML group "antipodal"), the
+// Bone et al. flat-face baseline's FlatFaceOptions (group "flat_face").
 //
 // Thread safety: every function here is pure (no shared state) and may be
 // called concurrently.
@@ -141,6 +142,19 @@ struct AntipodalOptions {
   int seed = 1;
 };
 
+/// The flat-face baseline's own options (PlanFlatFaceGrasps, after Bone et al.
+/// 2008, thesis §2.2.1): which pairs of hull facets count as "nearly parallel"
+/// and how large their "common projected area" must be. Neither number is in
+/// the thesis; docs/planner.md says where these come from.
+struct FlatFaceOptions {
+  /// Largest angle between one facet's outward normal and the reverse of the
+  /// other's for the pair to count as nearly parallel (ours: 10°). [rad]
+  double parallel_tolerance_rad = 10.0 * std::numbers::pi / 180.0;
+  /// Smallest common projected area of the pair (ours: the thesis planner's
+  /// minimum facet area, 250 mm², §6.4.4.2). [m²]
+  double min_common_area_m2 = 250e-6;
+};
+
 /// The YAML groups "gripper", "weights" and "planner" of PlannerOptions (see
 /// grasp/core/options.hpp); the fields point into `options`. The keys that
 /// moved out of "planner" (friction_coefficient, antipodal_samples,
@@ -155,6 +169,14 @@ OptionGroup DescribeAntipodalOptions(AntipodalOptions& options);
 /// Throws InvalidArgumentError naming the first out-of-range field
 /// ("antipodal.samples = 0: expected a value in [1, 10000000]").
 void ValidateAntipodalOptions(const AntipodalOptions& options);
+
+/// The YAML group "flat_face" of FlatFaceOptions: parallel_tolerance_rad,
+/// min_common_area_m2.
+OptionGroup DescribeFlatFaceOptions(FlatFaceOptions& options);
+
+/// Throws InvalidArgumentError naming the first out-of-range field
+/// ("flat_face.parallel_tolerance_rad = 2: expected a value in [0, 1.5708]").
+void ValidateFlatFaceOptions(const FlatFaceOptions& options);
 
 /// Throws InvalidArgumentError naming the first out-of-range field, or a
 /// combination that cannot work (gripper.min_opening_m >= max_opening_m), or a

@@ -18,7 +18,7 @@
 //   format: grasp-experiment 1
 //   name: table_9_6
 //   model: vision              # vision | oracle
-//   planners: [thesis]         # thesis, antipodal
+//   planners: [thesis]         # thesis, antipodal, flat_face
 //   max_tumbles: 3             # §6.4.6 re-drops after a no-grasp pose
 //   seed_base: 1
 //   gripper_max_opening_m: 0   # 0: the cell's (70 mm, §10.2)

@@ -61,12 +61,11 @@
 
 namespace grasp {
 
-enum class TrialPlanner {
-  kThesis,     ///< "thesis": PlanGrasps (§6.4)
-  kAntipodal,  ///< "antipodal": PlanAntipodalGrasps (baseline)
-};
+/// The planner of a trial: "thesis" (PlanGrasps, §6.4), "antipodal"
+/// (PlanAntipodalGrasps) or "flat_face" (PlanFlatFaceGrasps, Bone et al. 2008).
+using TrialPlanner = PlannerKind;
 const char* TrialPlannerName(TrialPlanner planner);
-/// Throws InvalidArgumentError naming the value unless "thesis" or "antipodal".
+/// Throws InvalidArgumentError naming the value unless "thesis", "antipodal" or "flat_face".
 TrialPlanner TrialPlannerFromName(const std::string& name);
 
 /// What the planner plans on.
@@ -95,6 +94,8 @@ struct TrialOptions {
   PlannerOptions planner_options;
   /// The antipodal baseline's own options (planner = kAntipodal).
   AntipodalOptions antipodal;
+  /// The flat-face baseline's own options (planner = kFlatFace).
+  FlatFaceOptions flat_face;
   OracleCloudOptions cloud;
   DropOptions drop;
   ExecutionOptions execution;
