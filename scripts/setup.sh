@@ -6,13 +6,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # The verified Debian 12 dependency line (docs/dependencies.md), plus the
-# OpenCV sample images the camera tests compare against, and ccache.
+# OpenCV sample images the camera tests compare against, ccache, and the
+# one-node Slurm that tests/slurm/ starts (scripts/slurm/local_cluster.sh runs
+# its own daemons; the system's slurmctld and slurmd do not start without an
+# /etc/slurm/slurm.conf, and the system munged, where systemd starts it, is not used).
 packages=(
   g++ cmake ninja-build libgl-dev libopengl-dev
   libeigen3-dev libopencv-dev libcgal-dev libqhull-dev libmujoco-dev libembree-dev libtbb-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev
   libtinyobjloader-dev libgtest-dev libgmock-dev libbenchmark-dev
   opencv-doc ccache
+  slurmctld slurmd slurm-client munge
 )
 scripts/install_missing.sh setup "${packages[@]}"
 

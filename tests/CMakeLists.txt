@@ -1,4 +1,5 @@
 # One GoogleTest suite per module (tests/<module>/), the CLI tests (tests/apps/),
+# the Slurm scripts on a local cluster (tests/slurm/),
 # the install test (an outside project built against the installed package),
 # and the benchmarks (tests/bench/, built but not run as tests).
 include(GoogleTest)
@@ -19,6 +20,7 @@ endif()
 if(GRASP_BUILD_APPS)
   add_subdirectory(apps)
   add_subdirectory(install)
+  add_subdirectory(slurm)  # scripts/slurm/ on a one-node Slurm cluster started by the test
 endif()
 add_subdirectory(fuzz)  # replay of the fuzz corpora and regressions (docs/fuzzing.md)
 if(GRASP_BUILD_BENCHMARKS)
