@@ -30,6 +30,9 @@ fail() {
   exit 1
 }
 
+# slurm.conf's first line: what marks DIR as a folder this script made.
+conf_mark="# A private one-node cluster made by scripts/slurm/local_cluster.sh"
+
 # The daemons this script starts, in start order; each one's pid is in DIR/run/NAME.pid.
 daemons=(munged slurmctld slurmd)
 
@@ -110,6 +113,14 @@ do_start() {
     command -v "$cmd" >/dev/null ||
       fail "$cmd not found: install Slurm and munge with scripts/setup.sh (Debian: slurmctld slurmd slurm-client munge)"
   done
+  local timeout=${LOCAL_CLUSTER_TIMEOUT:-60}
+  [[ "$timeout" =~ ^[1-9][0-9]{0,4}$ ]] || fail "LOCAL_CLUSTER_TIMEOUT = '$timeout': expected whole seconds in [1, 99999]"
+  [ ! -e "$dir" ] || [ -d "$dir" ] || fail "$dir: exists and is not a folder"
+  # DIR's state, spool, log and run folders are made afresh: only in a folder
+  # that is empty or one of ours, never in a folder of other files.
+  if [ -n "$(ls -A "$dir" 2>/dev/null)" ] && ! head -n 1 "$dir/slurm.conf" 2>/dev/null | grep -q "^$conf_mark"; then
+    fail "$dir: not empty and not a local cluster's folder (give a new or empty folder)"
+  fi
   mkdir -p "$dir"
   dir=$(cd "$dir" && pwd)
   local name
@@ -140,7 +151,7 @@ do_start() {
     --pid-file="$dir/munged.pid" --log-file="$dir/log/munged.log" --seed-file="$dir/munged.seed"
 
   cat >"$dir/slurm.conf" <<EOF
-# A private one-node cluster made by scripts/slurm/local_cluster.sh: everything under $dir.
+$conf_mark: everything under $dir.
 ClusterName=grasp$$
 SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=$ctld_port
@@ -192,7 +203,7 @@ EOF
   start_daemon slurmctld "$(command -v slurmctld)" -D -i -f "$dir/slurm.conf"
   start_daemon slurmd "$(command -v slurmd)" -D -N "$host" -f "$dir/slurm.conf"
 
-  local timeout=${LOCAL_CLUSTER_TIMEOUT:-60} state=""
+  local state=""
   for ((i = 0; i < timeout * 5; i++)); do
     state=$(sinfo -h -n "$host" -o %T 2>/dev/null || true)
     [ "$state" = "idle" ] && break
