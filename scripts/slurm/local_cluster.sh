@@ -87,12 +87,14 @@ do_stop() {
   for ((k = ${#daemons[@]} - 1; k >= 0; k--)); do stop_daemon "${daemons[k]}"; done
 }
 
-# A TCP port nothing listens on (of a random few); Slurm binds it a moment later.
+# A TCP port nothing listens on (of a random few; /proc/net/tcp*, state 0A is
+# LISTEN); Slurm binds it a moment later.
 free_port() {
-  local port i
+  local port i listening
+  listening=$(awk 'FNR > 1 && $4 == "0A" {split($2, a, ":"); print a[2]}' /proc/net/tcp /proc/net/tcp6 2>/dev/null)
   for ((i = 0; i < 100; i++)); do
     port=$((20000 + RANDOM % 40000))
-    [ -z "$(ss -Htln "sport = :$port")" ] && { echo "$port"; return 0; }
+    grep -qx "$(printf '%04X' "$port")" <<<"$listening" || { echo "$port"; return 0; }
   done
   fail "no free TCP port found"
 }
@@ -109,7 +111,7 @@ start_daemon() {
 do_start() {
   local cmd
   export PATH="$PATH:/usr/sbin:/sbin"  # the daemons, for a user without sbin on PATH
-  for cmd in munged mungekey slurmctld slurmd sinfo sbatch squeue scancel ss; do
+  for cmd in munged mungekey slurmctld slurmd sinfo sbatch squeue scancel; do
     command -v "$cmd" >/dev/null ||
       fail "$cmd not found: install Slurm and munge with scripts/setup.sh (Debian: slurmctld slurmd slurm-client munge)"
   done
