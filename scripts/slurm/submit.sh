@@ -72,9 +72,19 @@ echo "submit.sh: array job $array_job (shards 1-$shards into $run_root/shard-K),
   "(into $run_root/merged once every shard succeeded); logs in $run_root/logs"
 
 $wait_for_merge || exit 0
-# No accounting needed: wait until the merge job leaves the queue, then ask its end state.
-while [ -n "$(squeue -h -j "$merge_job" -o %i 2>/dev/null)" ]; do sleep 2; done
-state=$(scontrol show job -o "$merge_job" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2 || true)
+# No accounting needed: scontrol knows a finished job for MinJobAge (300 s by
+# default); a minute of scontrol failing in a row ends the wait.
+state=""
+failures=0
+while :; do
+  state=$(scontrol show job -o "$merge_job" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | cut -d= -f2) || state=""
+  case "$state" in
+    "") failures=$((failures + 1)); [ "$failures" -lt 30 ] || break ;;
+    PENDING | RUNNING | CONFIGURING | COMPLETING | SUSPENDED | REQUEUED | RESIZING | SIGNALING | STAGE_OUT) failures=0 ;;
+    *) break ;;
+  esac
+  sleep 2
+done
 if [ "$state" = "COMPLETED" ] && [ -d "$run_root/merged" ]; then
   echo "submit.sh: merge job $merge_job completed: $run_root/merged"
   exit 0
