@@ -6,7 +6,9 @@
 #   sbatch --array=1-SHARDS scripts/slurm/experiment_array.sbatch EXPERIMENT RUN_ROOT SHARDS
 # SHARDS is given, not read from SLURM_ARRAY_TASK_COUNT, so that re-submitting a
 # few tasks (--array=3,7) still runs shards K/SHARDS. A task started again on
-# its folder resumes it: the trials recorded are kept, the rest run.
+# its folder resumes it: the trials recorded are kept, the rest run (its log
+# says "resuming ..."; no --quiet, which would hide that, and a batch job has
+# no terminal for the progress line anyway).
 # The grasp binary: $GRASP if set, else `grasp` on PATH.
 #SBATCH --job-name=grasp-experiment
 #SBATCH --ntasks=1
@@ -22,4 +24,4 @@ shards=$3
 shard=$SLURM_ARRAY_TASK_ID
 grasp=${GRASP:-grasp}
 echo "grasp-experiment: shard $shard/$shards of $experiment into $run_root/shard-$shard on $(hostname -s)" >&2
-exec "$grasp" experiment "$experiment" --output "$run_root/shard-$shard" --shard "$shard/$shards" --quiet
+exec "$grasp" experiment "$experiment" --output "$run_root/shard-$shard" --shard "$shard/$shards"

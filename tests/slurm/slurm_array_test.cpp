@@ -4,7 +4,8 @@
 // oracle experiment as a 2-shard job array and its merge job through
 // scripts/slurm/submit.sh, waits for them, and compares the merged records
 // with a single-process run of the same file, record for record without their
-// wall-clock timings (timing_s). The cluster is stopped whatever happens.
+// wall-clock timings (timing_s); then a shard cut short is resumed by the same
+// submission. The cluster is stopped whatever happens.
 // Slurm and munge missing is a failure (scripts/setup.sh installs them), not a skip.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -217,6 +218,33 @@ TEST(SlurmArray, TwoShardsAndTheMergeJobEqualTheSingleProcessRun) {
   EXPECT_EQ(ReadFile(root / "merged" / "trials.jsonl"), merged_before);
   const auto queue = RunShell("squeue -h -o %i", dir);
   EXPECT_EQ(queue.output, "") << "nothing was submitted again";
+
+  // A shard cut short (its last record gone, as if its task had been killed)
+  // and the merged run moved away: submitted again, shard 2 runs the trial it
+  // lacks, shard 1 has nothing to do, and the new merge is the same run.
+  fs::rename(root / "merged", root / "merged.first");
+  const std::string shard1_before = ReadFile(root / "shard-1" / "trials.jsonl");
+  std::vector<std::string> kept = Lines(ReadFile(root / "shard-2" / "trials.jsonl"));
+  kept.pop_back();
+  {
+    std::ofstream out(root / "shard-2" / "trials.jsonl", std::ios::trunc);
+    for (const std::string& line : kept) out << line << '\n';
+  }
+  ASSERT_EQ(Records(root / "shard-2").size(), kTrials / 2 - 1);
+  const auto resumed = RunShell(fmt::format("timeout {} {} --wait {} {} 2", GRASP_SLURM_WAIT_S, submit,
+                                            ShellQuote(experiment.string()), ShellQuote(root.string())),
+                                dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  std::smatch resumed_ids;
+  ASSERT_TRUE(std::regex_search(resumed.output, resumed_ids, std::regex("array job ([0-9]+) "))) << resumed.output;
+  const std::string shard2_log = ReadFile(root / "logs" / ("shard-2." + resumed_ids[1].str() + ".out"));
+  EXPECT_NE(shard2_log.find(fmt::format("resuming {} after {} of {} trials", (root / "shard-2").string(),
+                                        kTrials / 2 - 1, kTrials / 2)),
+            std::string::npos)
+      << shard2_log;
+  EXPECT_EQ(ReadFile(root / "shard-1" / "trials.jsonl"), shard1_before);
+  EXPECT_EQ(Records(root / "shard-2").size(), kTrials / 2);
+  EXPECT_EQ(Records(root / "merged"), reference);
 }
 
 }  // namespace
