@@ -9,6 +9,7 @@
 // Slurm and munge missing is a failure (scripts/setup.sh installs them), not a skip.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -20,6 +21,8 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <system_error>
+#include <utility>
 #include <vector>
 
 #include "../apps/cli_runner.hpp"
@@ -137,11 +140,7 @@ class ScratchFolder {
   ScratchFolder(const ScratchFolder&) = delete;
   ScratchFolder& operator=(const ScratchFolder&) = delete;
   ~ScratchFolder() {
-    if (::testing::Test::HasFailure()) {
-      std::cerr << "kept for a look: " << path_ << "\n";
-      return;
-    }
-    std::error_code ignored;
+    std::error_code ignored;  // a failure's daemon logs are printed by ~LocalCluster
     fs::remove_all(path_, ignored);
   }
   const fs::path& path() const { return path_; }
