@@ -36,10 +36,10 @@ conf_mark="# A private one-node cluster made by scripts/slurm/local_cluster.sh"
 # The daemons this script starts, in start order; each one's pid is in DIR/run/NAME.pid.
 daemons=(munged slurmctld slurmd)
 
-# The last lines of every daemon log, for an error message.
+# The last lines of every daemon's log and output (NAME.log, NAME.out), for an error message.
 log_tails() {
   local log
-  for log in "$dir"/log/*.log; do
+  for log in "$dir"/log/*; do
     [ -f "$log" ] || continue
     echo "--- $log (last 15 lines)" >&2
     tail -n 15 "$log" >&2
@@ -99,8 +99,8 @@ free_port() {
   fail "no free TCP port found"
 }
 
-# Starts NAME (its absolute path in $1's place) in the foreground in its own
-# session, output to DIR/log/NAME.out, and records its pid.
+# start_daemon NAME COMMAND...: runs COMMAND (the daemon in the foreground) in
+# its own session, stdout and stderr to DIR/log/NAME.out, its pid to DIR/run/NAME.pid.
 start_daemon() {
   local name=$1
   shift
@@ -197,7 +197,6 @@ EOF
   done
   if [ ! -S "$dir/munge.socket" ]; then
     log_tails
-    cat "$dir/log/munged.out" >&2
     do_stop
     fail "munged did not start (logs above)"
   fi
@@ -212,7 +211,6 @@ EOF
     for name in "${daemons[@]}"; do
       if ! running_pid "$name" >/dev/null; then
         log_tails
-        cat "$dir/log/$name.out" >&2
         do_stop
         fail "$name exited during start-up (logs above)"
       fi
