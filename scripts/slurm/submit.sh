@@ -65,7 +65,9 @@ array_job=${array_out%%;*}
 [[ "$array_job" =~ ^[0-9]+$ ]] || fail "sbatch gave no job id for the array: '$array_out'"
 # kill-on-invalid-dep: a failed shard cancels the merge instead of leaving it pending for ever.
 merge_out=$(sbatch --parsable --dependency="afterok:$array_job" --kill-on-invalid-dep=yes \
-  --output="$run_root/logs/merge.%j.out" "${sbatch_options[@]}" "$here/merge.sbatch" "$run_root" "$shards")
+  --output="$run_root/logs/merge.%j.out" "${sbatch_options[@]}" "$here/merge.sbatch" "$run_root" "$shards") ||
+  fail "the merge job was not submitted (sbatch's error above); array job $array_job runs the shards:" \
+    "merge them after it with: sbatch $here/merge.sbatch $run_root $shards"
 merge_job=${merge_out%%;*}
 [[ "$merge_job" =~ ^[0-9]+$ ]] || fail "sbatch gave no job id for the merge: '$merge_out'"
 echo "submit.sh: array job $array_job (shards 1-$shards into $run_root/shard-K), merge job $merge_job" \
