@@ -80,11 +80,13 @@ void ValidateTargetModel(const TargetModel& model, const std::string& what) {
     if (!(t.outer_radius_m > 0.0 && t.outer_radius_m < 1.0)) {
       throw InvalidArgumentError(fmt::format("{}: outer radius {} m; must be in (0, 1)", name, t.outer_radius_m));
     }
+    if (t.rings < 1 || t.rings > kMaxTargetRings) {  // before the id's range below, which shifts by it
+      throw InvalidArgumentError(fmt::format("{}: {} rings; must be in [1, {}]", name, t.rings, kMaxTargetRings));
+    }
     if (!IsValidRingTargetId(t.id, t.rings)) {
       throw InvalidArgumentError(fmt::format("{}: not a valid id for {} rings (the outer ring, bit {}, must be set: "
                                              "{} … {})",
-                                             name, t.rings, t.rings - 1, 1 << std::max(t.rings - 1, 0),
-                                             (1 << std::max(t.rings, 1)) - 1));
+                                             name, t.rings, t.rings - 1, 1 << (t.rings - 1), (1 << t.rings) - 1));
     }
     if (!ids.insert(t.id).second) throw InvalidArgumentError(name + ": id appears twice");
   }

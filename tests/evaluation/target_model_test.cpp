@@ -117,6 +117,10 @@ TEST(TargetModel, BadFilesAreRefusedNamingTheLine) {
   expect_bad("grasp-target-model 1\n0 0 zero 17\n", "'zero': not a number");
   expect_bad("grasp-target-model 1\n0 0 0 17.5\n", "id '17.5'");
   expect_bad("grasp-target-model 1\n0 0 0 15\n", "not a valid id for 5 rings");
+  // Fuzz regression (tests/fuzz/regressions/target_model_txt/): a ring count past
+  // the id's bit width was shifted by in the message (UBSan); now refused first.
+  expect_bad("grasp-target-model 1\nrings 51\n0 0 0 21\n", "51 rings; must be in [1, 16]");
+  expect_bad("grasp-target-model 1\nrings 0\n0 0 0 21\n", "0 rings; must be in [1, 16]");
   expect_bad("grasp-target-model 1\n0 0 0 17\n0 0 0.01 17\n", "id appears twice");
   expect_bad("grasp-target-model 1\n0 0 0 17\nrings 4\n", "must come before the first target");
   expect_bad("grasp-target-model 1\nradius 3\n0 0 0 17\n", "expected 'object NAME'");
