@@ -5,9 +5,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# The verified Debian 12 dependency line (docs/dependencies.md), plus the
-# OpenCV sample images the camera tests compare against, ccache, and the
-# one-node Slurm that tests/slurm/ starts (scripts/slurm/local_cluster.sh runs
+# The verified Debian 12 dependency line (../shared/design/DEPENDENCIES.md), plus the
+# OpenCV sample images the camera tests compare against, ccache, what `grasp
+# report` draws with (gnuplot-nox, libjs-three) and the headless browser its
+# test opens the page in (chromium), and the one-node Slurm that tests/slurm/ starts (scripts/slurm/local_cluster.sh runs
 # its own daemons; the system's slurmctld and slurmd do not start without an
 # /etc/slurm/slurm.conf, and the system munged, where systemd starts it, is not used).
 packages=(
@@ -16,6 +17,7 @@ packages=(
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev
   libtinyobjloader-dev libgtest-dev libgmock-dev libbenchmark-dev
   opencv-doc ccache
+  gnuplot-nox libjs-three chromium
   slurmctld slurmd slurm-client munge
 )
 scripts/install_missing.sh setup "${packages[@]}"

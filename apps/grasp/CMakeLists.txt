@@ -7,7 +7,7 @@ if(GRASP_BUILD_CAMERA)
   list(APPEND GRASP_APP_LIBS grasp::camera grasp::carving grasp::evaluation)
 endif()
 if(GRASP_BUILD_SIM)
-  list(APPEND GRASP_APP_SRCS cmd_sim.cpp cmd_render.cpp cmd_capture.cpp cmd_experiment.cpp grasp_json.cpp sim_args.cpp
+  list(APPEND GRASP_APP_SRCS cmd_sim.cpp cmd_render.cpp cmd_capture.cpp cmd_experiment.cpp cmd_report.cpp experiment_run.cpp report_html.cpp grasp_json.cpp sim_args.cpp
        trial_records.cpp)
   list(APPEND GRASP_APP_LIBS grasp::workcell grasp::sim grasp::render opencv_imgproc opencv_imgcodecs)
 endif()

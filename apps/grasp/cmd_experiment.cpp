@@ -26,6 +26,7 @@
 #include "grasp/sim/sim_object.hpp"
 // Then the rest.
 #include "cli_common.hpp"
+#include "experiment_run.hpp"
 #include "sim_args.hpp"
 #include "trial_records.hpp"
 #include "grasp/core/error.hpp"
@@ -38,11 +39,6 @@ namespace grasp::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr const char* kRunFormat = "grasp-experiment-run 1";
-constexpr const char* kSpecFile = "experiment.yaml";
-constexpr const char* kRunFile = "run.json";
-constexpr const char* kTrialsFile = "trials.jsonl";
 
 struct ExperimentArgs {
   std::string experiment;
@@ -58,123 +54,8 @@ struct MergeArgs {
   std::string output;
 };
 
-ObjectArgs RunObject(const ExperimentSpec& spec, const ExperimentRun& run) {
-  ObjectArgs object;
-  object.object = run.object;
-  object.ycb_dir = spec.ycb_dir;
-  object.mass_kg = run.mass_kg;
-  object.surface = TableSurfaceName(run.surface);
-  object.gripper_max_opening_m = spec.gripper_max_opening_m;
-  return object;
-}
-
-TrialSettings SettingsOf(const ExperimentSpec& spec, TrialPlanner planner) {
-  TrialSettings s;
-  s.planner = planner;
-  s.model = spec.model;
-  s.max_tumbles = spec.max_tumbles;
-  s.repeatability = spec.repeatability;
-  s.grasp_error = {spec.position_stddev_m, spec.rotation_stddev_rad};
-  s.evaluate_pose = spec.evaluate_pose;
-  s.pixel_noise_stddev = spec.pixel_noise_stddev;
-  return s;
-}
-
-std::string ShellWord(const std::string& word) {
-  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._/:+-=") ==
-                           std::string::npos) {
-    return word;
-  }
-  std::string quoted = "'";
-  for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-/// The `grasp sim trial` command that gives this trial's record again (timings aside).
-std::string RerunCommand(const ExperimentSpec& spec, const ExperimentTrial& trial) {
-  const ExperimentRun& run = spec.runs[trial.run];
-  std::string command = fmt::format("grasp sim trial --object {} --surface {} --seeds {} --model {} --planner {} --max-tumbles {}",
-                                    ShellWord(run.object), TableSurfaceName(run.surface), trial.seed,
-                                    TrialModelName(spec.model), TrialPlannerName(trial.planner), spec.max_tumbles);
-  if (run.object.rfind("ycb:", 0) == 0) command += " --ycb-dir " + ShellWord(spec.ycb_dir);
-  if (run.mass_kg > 0.0) command += fmt::format(" --mass-kg {}", run.mass_kg);
-  if (spec.gripper_max_opening_m > 0.0) command += fmt::format(" --gripper-max-opening-m {}", spec.gripper_max_opening_m);
-  if (spec.repeatability) {
-    command += fmt::format(" --position-stddev-m {} --rotation-stddev-rad {}", spec.position_stddev_m, spec.rotation_stddev_rad);
-  } else {
-    command += " --repeatability off";
-  }
-  command += fmt::format(" --pixel-noise-stddev {} --evaluate-pose {}", spec.pixel_noise_stddev, spec.evaluate_pose ? "on" : "off");
-  return command;
-}
-
-/// One object on one surface, made ready once for all its trials (the calibrations of §4.4 included).
-struct PreparedRun {
-  SimObject object;
-  SceneOptions scene;
-  std::unique_ptr<PhysicsWorld> world;
-  std::map<TrialPlanner, TrialOptions> options;
-};
-
-std::unique_ptr<PreparedRun> Prepare(const ExperimentSpec& spec, std::size_t index) {
-  const ExperimentRun& run = spec.runs[index];
-  const ObjectArgs args = RunObject(spec, run);
-  auto prepared = std::make_unique<PreparedRun>(PreparedRun{
-      WithErrorContext(fmt::format("runs[{}] ({})", index, run.object), [&] { return ResolveObject(args); }),
-      MakeScene(args),
-      nullptr,
-      {}});
-  prepared->world = std::make_unique<PhysicsWorld>(prepared->object, prepared->scene);
-  // The calibrations do not depend on the planner: made once, shared.
-  std::optional<TrialOptions> calibrated;
-  for (const TrialPlanner planner : spec.planners) {
-    TrialOptions options = MakeTrialOptions(SettingsOf(spec, planner), PlanningConfig{});
-    if (!calibrated) {
-      CalibrateCellForTrials(prepared->scene, prepared->object, options);
-      calibrated = options;
-    }
-    options.calibration = calibrated->calibration;
-    options.pose_camera = calibrated->pose_camera;
-    prepared->options.emplace(planner, std::move(options));
-  }
-  return prepared;
-}
-
 nlohmann::json RunJson(const ExperimentShard& shard, std::size_t trials_in_shard) {
   return {{"format", kRunFormat}, {"shard", fmt::format("{}/{}", shard.k, shard.n)}, {"trials_in_shard", trials_in_shard}};
-}
-
-nlohmann::json ReadJsonFile(const fs::path& path) {
-  FileReadLimits limits;
-  limits.max_bytes = kMaxTextFileBytes;
-  limits.text = true;
-  const std::string text = ReadFileBytes(path, "run", limits);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception&) {
-    throw FileError(fmt::format("{}: not JSON", path.string()));
-  }
-}
-
-/// The run folder's trial index of one record line, checked against the experiment: `where` names the line.
-std::uint64_t RecordIndex(const std::string& line, const std::vector<ExperimentTrial>& trials, const std::string& where) {
-  nlohmann::json record;
-  try {
-    record = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::exception&) {
-    throw FileError(fmt::format("{}: not a JSON record (a damaged line in the middle of the file?)", where));
-  }
-  if (!record.is_object() || !record.contains("trial") || !record["trial"].is_number_unsigned() ||
-      !record.contains("seed") || !record["seed"].is_number_unsigned() || !record.contains("planner") ||
-      !record["planner"].is_string()) {
-    throw FileError(fmt::format("{}: not a trial record (expected the keys trial, seed, planner)", where));
-  }
-  const auto index = record["trial"].get<std::uint64_t>();
-  if (index >= trials.size() || trials[index].seed != record["seed"].get<std::uint64_t>() ||
-      TrialPlannerName(trials[index].planner) != record["planner"].get<std::string>()) {
-    throw FileError(fmt::format("{}: trial {} is not a trial of this experiment (seed or planner differ)", where, index));
-  }
-  return index;
 }
 
 std::string Duration(double s) {
@@ -254,7 +135,7 @@ void OpenRunFolder(const fs::path& dir, const std::string& canonical, const Expe
           "--output {}: holds a run of another experiment ({} differs from this file and options); give a new folder",
           dir.string(), kSpecFile));
     }
-    const nlohmann::json run = ReadJsonFile(dir / kRunFile);
+    const nlohmann::json run = ReadRunJsonFile(dir / kRunFile);
     const std::string want = fmt::format("{}/{}", shard.k, shard.n);
     if (!run.is_object() || run.value("format", "") != kRunFormat || run.value("shard", "") != want) {
       throw InvalidArgumentError(fmt::format("--output {}: holds shard {} of this experiment, not --shard {}", dir.string(),
@@ -298,7 +179,7 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   }
   // Every object found before the run folder is made: a typo leaves nothing behind.
   for (std::size_t r = 0; r < spec.runs.size(); ++r) {
-    const ObjectArgs object = RunObject(spec, spec.runs[r]);
+    const ObjectArgs object = ExperimentRunObject(spec, spec.runs[r]);
     WithErrorContext(fmt::format("runs[{}] ({})", r, spec.runs[r].object), [&] {
       (void)ResolveObject(object);
       (void)MakeScene(object);
@@ -334,15 +215,12 @@ int RunExperimentCommand(const ExperimentArgs& args) {
     if (done.contains(trial.index)) continue;
     if (prepared_run != trial.run) {
       prepared.reset();  // one world at a time: the trials of a run are consecutive
-      prepared = Prepare(spec, trial.run);
+      prepared = PrepareExperimentRun(spec, trial.run);
       prepared_run = trial.run;
     }
     TrialRecord record = RunTrial(*prepared->world, prepared->object, trial.seed, prepared->options.at(trial.planner));
     record.surface = prepared->scene.cell.table.surface;
-    nlohmann::json json = TrialJson(record);
-    json["trial"] = trial.index;
-    json["experiment"] = spec.name;
-    json["rerun"] = RerunCommand(spec, trial);
+    const nlohmann::json json = ExperimentRecordJson(spec, trial, record);
     log.Append(json.dump());
     Count(tallies, trial.run, json);
     held += record.held ? 1 : 0;
@@ -371,40 +249,24 @@ int RunMerge(const MergeArgs& args) {
   ExperimentSpec spec;
   std::vector<ExperimentTrial> trials;
   std::map<std::uint64_t, std::pair<std::string, std::string>> records;  // index → line, its folder
-  FileReadLimits text_limits;
-  text_limits.max_bytes = kMaxTextFileBytes;
-  text_limits.text = true;
   for (const std::string& run : args.runs) {
     const fs::path dir(run);
     if (SameFile(dir, out)) throw InvalidArgumentError(fmt::format("--output {} is one of the runs merged", out.string()));
-    const std::string text = ReadFileBytes(dir / kSpecFile, "experiment", text_limits);
+    RunFolder folder = ReadRunFolder(dir);
     if (canonical.empty()) {
-      canonical = text;
-      spec = ExperimentFromYaml(text, (dir / kSpecFile).string());
-      trials = ExperimentTrials(spec);
-    } else if (text != canonical) {
+      canonical = folder.canonical;
+      spec = folder.spec;
+      trials = folder.trials;
+    } else if (folder.canonical != canonical) {
       throw InvalidArgumentError(fmt::format("{}: a run of another experiment than {} ({} differs)", run, args.runs.front(), kSpecFile));
     }
-    const nlohmann::json info = ReadJsonFile(dir / kRunFile);
-    if (!info.is_object() || info.value("format", "") != kRunFormat) {
-      throw FileError(fmt::format("{}: not a run of `grasp experiment` (format '{}')", (dir / kRunFile).string(), kRunFormat));
+    for (auto& [index, line] : folder.records) {
+      const auto [it, fresh] = records.emplace(index, std::make_pair(std::move(line), run));
+      if (!fresh) throw FileError(fmt::format("{}: trial {} is also in {}", (dir / kTrialsFile).string(), index, it->second.second));
     }
-    // Read, never repaired: a torn last record (a run still going, or killed) is left out, and said so.
-    FileReadLimits limits;
-    limits.max_bytes = std::uint64_t{1} << 32;
-    const fs::path log = dir / kTrialsFile;
-    const std::string bytes = fs::exists(log, ec) && fs::file_size(log, ec) > 0 ? ReadFileBytes(log, "trial log", limits) : "";
-    std::size_t start = 0, line_number = 0;
-    for (std::size_t end; (end = bytes.find('\n', start)) != std::string::npos; start = end + 1) {
-      const std::string line = bytes.substr(start, end - start);
-      const std::string where = fmt::format("{}:{}", log.string(), ++line_number);
-      const std::uint64_t index = RecordIndex(line, trials, where);
-      const auto [it, fresh] = records.emplace(index, std::make_pair(line, run));
-      if (!fresh) throw FileError(fmt::format("{}: trial {} is also in {}", where, index, it->second.second));
-    }
-    if (start < bytes.size()) {
-      std::cerr << fmt::format("grasp experiment merge: {}: a torn last record ({} bytes) left out\n", log.string(),
-                               bytes.size() - start);
+    if (folder.torn_bytes > 0) {
+      std::cerr << fmt::format("grasp experiment merge: {}: a torn last record ({} bytes) left out\n",
+                               (dir / kTrialsFile).string(), folder.torn_bytes);
     }
   }
   // A new folder, written under a temporary name and renamed when whole.

@@ -23,6 +23,7 @@ Command SimCommand();
 Command RenderCommand();
 Command CaptureCommand();
 Command ExperimentCommand();
+Command ReportCommand();
 #endif
 }  // namespace grasp::cli
 
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
       RenderCommand(),
       CaptureCommand(),
       ExperimentCommand(),
+      ReportCommand(),
 #endif
   };
 

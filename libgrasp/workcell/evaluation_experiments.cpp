@@ -134,6 +134,27 @@ HeldObject PerfectBlockInJaws(const GripperModel& gripper) {
   return held;
 }
 
+std::vector<EvaluationRow> GraspOffsetRows(const std::vector<PoseOffset>& offsets, TableSurface surface) {
+  std::vector<Eigen::Vector3d> t, a;
+  for (const PoseOffset& o : offsets) {
+    t.push_back(o.translation_m);
+    a.push_back(o.angles_rad);
+  }
+  return PoseRows(t, a, surface == TableSurface::kFlatTable ? kTable9_4 : kTable9_5, "offset p⁻¹·o ");
+}
+
+const char* GraspOffsetTableName(TableSurface surface) {
+  return surface == TableSurface::kFlatTable ? kTable9_4.name : kTable9_5.name;
+}
+
+PoseOffset HeldBlockOffset(const Eigen::Isometry3d& X_GO, const GripperModel& gripper) {
+  static const Eigen::Vector3d centre_O =
+      SimObjectTargetModel(MakeSimThesisObject(ThesisObject::kRectangularBlock))->centre_O;
+  const Eigen::Isometry3d p = CentreFrame(PerfectBlockInJaws(gripper).X_GO, centre_O);
+  const Eigen::Isometry3d o = FoldBoxSymmetry(CentreFrame(X_GO, centre_O), p);
+  return PoseOffsetInPerfectFrame(o, p);
+}
+
 EvaluationExperiment RunEvaluationExperiment(const SceneOptions& scene, const EvaluationExperimentOptions& options) {
   if (options.images < 1 || options.images > 100000) {
     throw InvalidArgumentError(fmt::format("experiment: images = {}; expected 1 … 100000", options.images));

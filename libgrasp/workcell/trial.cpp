@@ -1,5 +1,7 @@
 #include "grasp/workcell/trial.hpp"
 
+#include "grasp/workcell/trial_geometry.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <map>
@@ -54,6 +56,9 @@ std::string DominantConstraint(const PlanResult& plan) {
   return ConstraintName(static_cast<Constraint>(*best));
 }
 
+TrialRecord RunTrialImpl(PhysicsWorld& world, const SimObject& object, std::uint64_t seed, const TrialOptions& options,
+                         TrialGeometry* geometry);
+
 }  // namespace
 
 const char* TrialPlannerName(TrialPlanner planner) { return PlannerKindName(planner); }
@@ -86,6 +91,19 @@ OracleObservation DropAndObserve(PhysicsWorld& world, const SimObject& object, s
 
 TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed,
                            const TrialOptions& options) {
+  return RunTrialImpl(world, object, seed, options, nullptr);
+}
+
+TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t seed, const TrialOptions& options,
+                     TrialGeometry& geometry) {
+  geometry = TrialGeometry{};
+  return RunTrialImpl(world, object, seed, options, &geometry);
+}
+
+namespace {
+
+TrialRecord RunTrialImpl(PhysicsWorld& world, const SimObject& object, std::uint64_t seed, const TrialOptions& options,
+                         TrialGeometry* geometry) {
   ValidateTrialOptions(options);
   const auto start = WallClock::now();
   // The planner plans for the simulated cell's own jaws (and support): one description for both.
@@ -192,6 +210,10 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
       hull_ok = false;  // e.g. almost nothing above the minimum tip height: nothing to grasp
     }
     record.timing.hull_s += SecondsSince(t);
+    if (geometry != nullptr) {
+      geometry->cloud_W = cloud_W;
+      geometry->hull = hull_ok ? hull : ConvexHull{};
+    }
     if (!hull_ok) {
       plan = PlanResult{};
       record.hull_facets = 0;
@@ -249,6 +271,8 @@ TrialRecord RunTrial(PhysicsWorld& world, const SimObject& object, std::uint64_t
   record.timing.total_s = SecondsSince(start);
   return record;
 }
+
+}  // namespace
 
 TrialRecord RunTrial(const SimObject& object, const SceneOptions& scene, std::uint64_t seed,
                            const TrialOptions& options) {

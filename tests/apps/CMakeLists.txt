@@ -12,3 +12,12 @@ endif()
 grasp_add_test(NAME test_cli SRCS ${_cli_tests} LIBS nlohmann_json::nlohmann_json grasp::core Eigen3::Eigen fmt::fmt)
 target_compile_definitions(test_cli PRIVATE ${_cli_defs})
 add_dependencies(test_cli grasp_cli)
+
+# `grasp report` in a real browser (headless Chromium, Debian's chromium) and
+# its screenshot read with OpenCV.
+if(GRASP_BUILD_SIM)
+  grasp_add_test(NAME test_report SRCS report_cli_test.cpp
+    LIBS nlohmann_json::nlohmann_json fmt::fmt opencv_core opencv_imgcodecs)
+  target_compile_definitions(test_report PRIVATE GRASP_CLI_PATH="$<TARGET_FILE:grasp_cli>")
+  add_dependencies(test_report grasp_cli)
+endif()

@@ -15,6 +15,7 @@
 #include "grasp/sim/sim_object.hpp"
 #include "grasp/workcell/oracle_cloud.hpp"
 #include "grasp/workcell/trial.hpp"
+#include "grasp/workcell/trial_geometry.hpp"
 #include "test_objects.hpp"
 
 using grasp::testing::ExactlyEqual;
@@ -113,6 +114,37 @@ TEST(OracleTrial, SameSeedSameRecordBitForBit) {
     EXPECT_EQ(a.grasp->candidate.grip_val, b.grasp->candidate.grip_val);
     ASSERT_TRUE(a.execution && b.execution);
     EXPECT_TRUE(ExactlyEqual(a.execution->X_GO.matrix(), b.execution->X_GO.matrix()));
+  }
+}
+
+TEST(OracleTrial, GeometryIsWhatThePlannerPlannedOnAndChangesNothing) {
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  PhysicsWorld world(block, {});
+  TrialOptions options;
+  options.max_tumbles = 2;
+  for (const std::uint64_t seed : {std::uint64_t{7}, std::uint64_t{8}}) {
+    TrialGeometry geometry;
+    geometry.cloud_W.points = Eigen::Matrix3Xd::Zero(3, 5);  // overwritten, not appended to
+    const TrialRecord with = RunTrial(world, block, seed, options, geometry);
+    const TrialRecord without = RunTrial(world, block, seed, options);
+    EXPECT_TRUE(ExactlyEqual(with.drop.X_WO.matrix(), without.drop.X_WO.matrix()));
+    EXPECT_EQ(with.held, without.held);
+    EXPECT_EQ(with.rejected, without.rejected);
+    ASSERT_EQ(with.grasp.has_value(), without.grasp.has_value());
+    ASSERT_TRUE(with.execution && without.execution);
+    EXPECT_TRUE(ExactlyEqual(with.execution->X_GO.matrix(), without.execution->X_GO.matrix()));
+    // The cloud and hull of the last attempt: the record's counts, and the grasp's facet and contacts on them.
+    EXPECT_EQ(geometry.cloud_W.size(), with.cloud_points);
+    EXPECT_EQ(geometry.hull.facets.size(), with.hull_facets);
+    ASSERT_TRUE(with.grasp);
+    const GraspCandidate& c = with.grasp->candidate;
+    ASSERT_GE(c.facet, 0);
+    ASSERT_LT(static_cast<std::size_t>(c.facet), geometry.hull.facets.size());
+    const HullFacet& facet = geometry.hull.facets[static_cast<std::size_t>(c.facet)];
+    EXPECT_NEAR((facet.normal - c.normal).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(facet.normal.dot(c.p_facet) + facet.offset, 0.0, 1e-9);
+    ASSERT_GE(c.opposite_point, 0);
+    EXPECT_TRUE(ExactlyEqual(geometry.hull.points.col(c.opposite_point).eval(), c.p_opposite));
   }
 }
 

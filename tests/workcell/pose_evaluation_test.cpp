@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "grasp/core/error.hpp"
 #include "grasp/sim/views.hpp"
@@ -118,6 +119,42 @@ TEST(EvaluationExperiments, TheStationarySpreadIsSmallerThanTheRobotsAndTheTable
   const std::string table = EvaluationExperimentTable(still);
   EXPECT_THAT(table, ::testing::HasSubstr("| Z translation | mm |"));
   EXPECT_THAT(table, ::testing::HasSubstr("0.167"));
+}
+
+}  // namespace
+}  // namespace grasp
+
+namespace grasp {
+namespace {
+
+TEST(EvaluationExperiments, HeldBlockOffsetIsTheOffsetFromThePerfectPoseWithTheSymmetryFolded) {
+  const GripperModel gripper;
+  const Eigen::Isometry3d p = PerfectBlockInJaws(gripper).X_GO;
+  const Eigen::Vector3d centre_O =
+      SimObjectTargetModel(MakeSimThesisObject(ThesisObject::kRectangularBlock))->centre_O;
+  // The perfect pose itself, and the block turned a half-turn about its own centre (the same block, §7.7): no offset.
+  EXPECT_LT(HeldBlockOffset(p, gripper).translation_m.norm(), 1e-12);
+  Eigen::Isometry3d half_turn = p;
+  half_turn.linear() = p.linear() * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  half_turn.translation() = p * centre_O - half_turn.linear() * centre_O;  // about the centre
+  const PoseOffset folded = HeldBlockOffset(half_turn, gripper);
+  EXPECT_LT(folded.translation_m.norm(), 1e-12);
+  EXPECT_LT(folded.rotation_angle_rad, 1e-9);
+  // 3 mm along the perfect pose's own y and 0.05 rad about its z: read back in the perfect frame.
+  Eigen::Isometry3d moved = p;
+  moved.linear() = p.linear() * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  moved.translation() = p * centre_O + p.linear() * Eigen::Vector3d(0.0, 0.003, 0.0) - moved.linear() * centre_O;
+  const PoseOffset off = HeldBlockOffset(moved, gripper);
+  EXPECT_NEAR(off.translation_m.y(), 0.003, 1e-12);
+  EXPECT_NEAR(off.translation_m.x(), 0.0, 1e-12);
+  EXPECT_NEAR(off.angles_rad.z(), 0.05, 1e-12);
+  // Table 9-4's rows of that one offset beside the thesis's.
+  const std::vector<EvaluationRow> rows = GraspOffsetRows({off, off}, TableSurface::kFlatTable);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_NEAR(rows[1].mean, 3.0, 1e-9);  // mm
+  EXPECT_NEAR(rows[1].stddev, 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(rows[0].thesis_stddev, 0.571);
+  EXPECT_STREQ(GraspOffsetTableName(TableSurface::kPlayfield), "Table 9-5");
 }
 
 }  // namespace

@@ -127,6 +127,18 @@ struct EvaluationExperiment {
 /// Runs one experiment (see the overview) in `scene`'s cell; the grasp test drops the block onto scene's surface.
 EvaluationExperiment RunEvaluationExperiment(const SceneOptions& scene, const EvaluationExperimentOptions& options);
 
+/// Tables 9-4 (flat table) and 9-5 (playfield) of any set of held grasps: the six rows (translation in mm, angles
+/// in rad) of the offsets p⁻¹·o, beside the thesis's table for `surface`.
+std::vector<EvaluationRow> GraspOffsetRows(const std::vector<PoseOffset>& offsets, TableSurface surface);
+/// The thesis's name of that table: "Table 9-4" (flat table) or "Table 9-5".
+const char* GraspOffsetTableName(TableSurface surface);
+
+/// A held block's offset p⁻¹·o from the perfect pose (§7.3.1, PerfectBlockInJaws(gripper)), both poses those of
+/// the block's centre frame (§7.7) in the gripper frame, §7.7's symmetry folded. X_GO: the block's frame (its
+/// target model's frame, SimObjectTargetModel) in the gripper frame — a trial's pose estimate or the truth.
+/// Frame-free, so it equals the grasp test's offset up to that test's measuring of p through the camera.
+PoseOffset HeldBlockOffset(const Eigen::Isometry3d& X_GO, const GripperModel& gripper);
+
 /// The experiment's table(s) as Markdown: variable, ours (mean, std), the thesis's (mean, std), samples.
 std::string EvaluationExperimentTable(const EvaluationExperiment& experiment);
 
