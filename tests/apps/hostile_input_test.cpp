@@ -371,7 +371,9 @@ std::vector<HostileCase> Cases() {
   cases.push_back({"ExperimentOutputIsTheFile", experiment, {"experiment", "exp.yaml", "--output", "exp.yaml"}, "exp.yaml"});
   cases.push_back({"ExperimentMergeOfAFolderThatIsNoRun",
                    [](const fs::path& dir) { fs::create_directory(dir / "empty"); },
-                   {"experiment", "merge", "empty", "--output", "merged"}, "empty/experiment.yaml"});
+                   {"experiment", "merge", "empty", "--output", "merged"}, "empty: not a run folder"});
+  cases.push_back({"ReportOfAFolderThatIsNoRun", [](const fs::path& dir) { fs::create_directory(dir / "empty"); },
+                   {"report", "empty", "--output", "report"}, "empty: not a run folder"});
 #endif
   return cases;
 }
