@@ -412,7 +412,7 @@ std::string PlannersSection(const Report& r) {
     std::vector<std::string> cells = {RunLabel(r.folder.spec.runs[run])};
     for (const std::string& p : planners) {
       const Group& g = *GroupOf(r, run, p);
-      const auto it = g.times.find("hull+plan");
+      const auto it = g.times.find("plan");
       const std::vector<double> plan = it != g.times.end() ? it->second : std::vector<double>{};
       cells.push_back(fmt::format("{}/{} ({})", g.held, g.trials, Pct(g.held, g.trials)));
       cells.push_back(Num(1e3 * Summarize(plan).median, 2));
@@ -430,8 +430,8 @@ std::string PlannersSection(const Report& r) {
   table.Row(total, "total");
   return "<h2>Planners side by side</h2>\n" + table.Html() +
          "<p class=\"note\">thesis: §6.4; antipodal: the contact-pair baseline; flat_face: Bone et al. 2008 as the "
-         "thesis describes it (§2.2.1, docs/planner.md). Plan time: the hull and the planner (timing_s.hull + plan), "
-         "every attempt of a trial.</p>\n";
+         "thesis describes it (§2.2.1, docs/planner.md). Plan time: the planner alone (timing_s.plan, every attempt of "
+         "a trial); the hull they all plan on is the same and is in the timing section's hull + plan.</p>\n";
 }
 
 std::string FailuresSection(const Report& r) {
@@ -481,12 +481,18 @@ std::vector<const Group*> TimingGroups(const Report& r, std::string* label) {
   return nut.empty() ? all : nut;
 }
 
+/// The times of one stage over the groups' trials. Execute and evaluate count only the trials that did them (a
+/// no_grasp trial executes nothing; only a held object with targets is evaluated): their 0 is "not done".
 std::vector<double> Times(const std::vector<const Group*>& groups, const std::string& planner, const std::string& key) {
+  const bool only_done = key == "execute" || key == "evaluate";
   std::vector<double> v;
   for (const Group* g : groups) {
     if (g->planner != planner) continue;
     const auto it = g->times.find(key);
-    if (it != g->times.end()) v.insert(v.end(), it->second.begin(), it->second.end());
+    if (it == g->times.end()) continue;
+    for (const double t : it->second) {
+      if (!only_done || t > 0.0) v.push_back(t);
+    }
   }
   return v;
 }
@@ -503,7 +509,8 @@ std::string TimingSection(const Report& r, Figures& figures) {
   GnuplotFigure f97;
   f97.name = "figure_9_7";
   f97.height_px = 200 * static_cast<int>(std::max<std::size_t>(planners.size(), 1)) + 40;
-  f97.commands = fmt::format("set multiplot layout {},1\nset style fill solid 0.8 border -1\nset ylabel 'trials'\n",
+  f97.commands = fmt::format("set multiplot layout {},1\nset style fill solid 0.8 border -1\nset ylabel 'trials'\n"
+                             "set yrange [0:*]\n",
                              planners.size());
   for (const std::string& p : planners) {
     const std::vector<double> v = Times(groups, p, "hull+plan");
@@ -538,14 +545,16 @@ std::string TimingSection(const Report& r, Figures& figures) {
   html += t98.Html();
   html += "<p class=\"note\">The thesis timed a real robot: its capture (37.7 s of images, 117.9 s of laser scan) "
           "is the arm's motion; ours is rendering. Its capture and model rows add two of its variables (their "
-          "standard deviations cannot be added). Every attempt of a trial counts (tumbles included); no_grasp trials "
-          "have no execute or evaluate time.</p>\n";
+          "standard deviations cannot be added). Every attempt of a trial counts (tumbles included). Execute and "
+          "evaluate count the trials that did them: a no_grasp trial executes nothing, and only a held object with "
+          "ring targets (the block) is evaluated — the hex nut has none, the thesis's graspPoseTime is the block's.</p>\n";
   html += figures.Figure(f97, fmt::format("Like Figure 9-7: the planning time of every trial, {}, per planner.", label));
 
   GnuplotFigure f98;
   f98.name = "figure_9_8";
   f98.height_px = 520;
-  f98.commands = "set multiplot layout 2,3\nset style fill solid 0.8 border -1\nset xtics rotate by -35 font ',9'\n";
+  f98.commands = "set multiplot layout 2,3\nset style fill solid 0.8 border -1\nset xtics rotate by -35 font ',9'\n"
+                 "set yrange [0:*]\n";
   for (const char* key : {"capture", "cloud", "hull+plan", "execute", "evaluate", "drop"}) {
     const Histogram h = HistogramData(Times(groups, main_planner, key), "s");
     const std::string file = fmt::format("stage_{}.dat", key == std::string("hull+plan") ? "hull_plan" : key);
@@ -597,7 +606,8 @@ std::string RepeatabilitySection(const Report& r, Figures& figures) {
       GnuplotFigure figure;
       figure.name = fmt::format("figure_{}_{}", surface == TableSurface::kFlatTable ? "9_4" : "9_5", planner);
       figure.height_px = 520;
-      figure.commands = "set multiplot layout 2,3\nset style fill solid 0.8 border -1\nset xtics rotate by -35 font ',9'\n";
+      figure.commands = "set multiplot layout 2,3\nset style fill solid 0.8 border -1\nset xtics rotate by -35 font ',9'\n"
+                        "set yrange [0:*]\n";
       const char* names[] = {"X translation [mm]", "Y translation [mm]", "Z translation [mm]",
                              "θx rotation [rad]", "θy rotation [rad]", "θz rotation [rad]"};
       for (int k = 0; k < 6; ++k) {
