@@ -415,15 +415,21 @@ struct ResidualModel {
   }
 };
 
-// MINPACK-style functor with an AutoDiff Jacobian; P = number of parameters.
-template <int P>
+// One jet type for every parameter count (at most 10: the full single-view
+// layout and a multi-view block): a derivative vector of fixed capacity and
+// run-time size allocates nothing, and the residual model is instantiated for
+// it once rather than once per count (that instantiation was most of this
+// file's compile time: 110 s of a Release build, 345 s under the sanitizers).
+constexpr int kMaxLocalParameters = 10;
+using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxLocalParameters, 1>>;
+
+// MINPACK-style functor with an AutoDiff Jacobian over the layout's parameters.
 struct LmFunctor {
   using Scalar = double;
-  using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, P, 1>>;
   const ResidualModel* model;
 
   [[nodiscard]] int values() const { return model->Count(); }
-  [[nodiscard]] int inputs() const { return P; }
+  [[nodiscard]] int inputs() const { return model->layout.Size(); }
 
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& fvec) const {
     model->Evaluate<double>(x, fvec.data());
@@ -431,9 +437,10 @@ struct LmFunctor {
   }
 
   int df(const Eigen::VectorXd& x, Eigen::MatrixXd& fjac) const {
-    Eigen::Matrix<Jet, Eigen::Dynamic, 1> xj(P);
-    for (int i = 0; i < P; ++i) {
-      xj(i) = Jet(x(i), P, i);
+    const int p = inputs();
+    Eigen::Matrix<Jet, Eigen::Dynamic, 1> xj(p);
+    for (int i = 0; i < p; ++i) {
+      xj(i) = Jet(x(i), p, i);
     }
     std::vector<Jet> r(static_cast<std::size_t>(model->Count()));
     model->Evaluate<Jet>(xj, r.data());
@@ -472,10 +479,11 @@ const char* StatusText(Eigen::LevenbergMarquardtSpace::Status status) {
   }
 }
 
-template <int P>
 TsaiCamera RunLm(const ResidualModel& model, const CalibrationOptions& options, RefinementSummary* summary) {
-  LmFunctor<P> functor{&model};
-  Eigen::LevenbergMarquardt<LmFunctor<P>> lm(functor);
+  const int P = model.layout.Size();
+  GRASP_CHECK(P <= kMaxLocalParameters, "parameter layout larger than the jet's capacity");
+  LmFunctor functor{&model};
+  Eigen::LevenbergMarquardt<LmFunctor> lm(functor);
   lm.parameters.maxfev = options.max_function_evaluations;
   lm.parameters.ftol = options.relative_cost_tolerance;
   lm.parameters.xtol = options.relative_parameter_tolerance;
@@ -535,19 +543,7 @@ TsaiCamera Refine(std::span<const Correspondence> points, const TsaiCamera& star
     throw DegenerateInputError(
         fmt::format("{} residuals cannot determine {} parameters", model.Count(), layout.Size()));
   }
-  switch (layout.Size()) {
-    case 2:
-      return RunLm<2>(model, options, summary);
-    case 3:
-      return RunLm<3>(model, options, summary);
-    case 9:
-      return RunLm<9>(model, options, summary);
-    case 10:
-      return RunLm<10>(model, options, summary);
-    default:
-      GRASP_CHECK(false, "unexpected parameter count");
-  }
-  return start;
+  return RunLm(model, options, summary);
 }
 
 // ---------------------------------------------------------------------------
@@ -579,7 +575,6 @@ struct MultiViewModel {
 
 struct MultiViewFunctor {
   using Scalar = double;
-  using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, 10, 1>>;
   const MultiViewModel* model;
 
   [[nodiscard]] int values() const { return model->residuals; }
