@@ -90,8 +90,10 @@ PlanningConfig LoadPlanningConfig(const std::string& path) {
   for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
   groups.push_back(DescribeAntipodalOptions(config.antipodal));
   groups.push_back(DescribeFlatFaceOptions(config.flat_face));
+  groups.push_back(DescribeContactPlannerOptions(config.contact));
   LoadOptionsYamlFile(path, groups);
   ValidatePlannerOptions(config.planner);
+  ValidateContactPlannerOptions(config.contact);
   return config;
 }
 
@@ -100,15 +102,17 @@ std::string PlanningConfigYaml(PlanningConfig config) {
   for (auto& g : DescribePlannerOptions(config.planner)) groups.push_back(std::move(g));
   groups.push_back(DescribeAntipodalOptions(config.antipodal));
   groups.push_back(DescribeFlatFaceOptions(config.flat_face));
+  groups.push_back(DescribeContactPlannerOptions(config.contact));
   return SaveOptionsYamlString(groups);
 }
 
-nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
+nlohmann::json GraspJson(const PlannedGrasp& g, PlannerKind planner, const ContactScoreWeights* contact_weights) {
   const auto& c = g.candidate;
   const auto& p = g.pose;
   nlohmann::json terms = nullptr;
-  if (thesis) terms = {{"area", c.terms.area}, {"com", c.terms.com}, {"centre", c.terms.centre}};
-  return {
+  const bool thesis_terms = planner == PlannerKind::kThesis || (planner == PlannerKind::kContact && !c.contact);
+  if (thesis_terms) terms = {{"area", c.terms.area}, {"com", c.terms.com}, {"centre", c.terms.centre}};
+  nlohmann::json out = {
       {"grip_val", c.grip_val},
       {"terms", terms},
       {"width_m", c.width_m},
@@ -126,6 +130,22 @@ nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis) {
       {"d_com_m", c.d_com_m},
       {"dist_b_minus_dist_a_m", c.dist_b_minus_dist_a_m},
   };
+  if (planner == PlannerKind::kContact) {
+    out["stage"] = c.contact ? "contact" : "thesis";
+    if (c.contact) {
+      const ContactTerms& t = *c.contact;
+      out["terms"] = {{"com", t.com}, {"alignment", t.alignment}, {"patch", t.patch}, {"depth", t.depth}};
+      out["patch_area_m2"] = {t.patch_area_m2[0], t.patch_area_m2[1]};
+      out["contact_depth_m"] = t.depth_m;
+      if (contact_weights != nullptr) {
+        out["weights"] = {{"com", contact_weights->com},
+                          {"alignment", contact_weights->alignment},
+                          {"patch", contact_weights->patch},
+                          {"depth", contact_weights->depth}};
+      }
+    }
+  }
+  return out;
 }
 
 PlanningHull ComputePlanningHull(const std::string& cloud_path, const Eigen::Matrix3Xd& points,

@@ -61,12 +61,13 @@ CLI::Validator SeedNumber();
 namespace grasp::cli {
 
 /// Options of the hull and planner stages, as one YAML file holds them
-/// (groups "hull", "gripper", "weights", "planner", "antipodal", "flat_face"; docs/cli.md).
+/// (groups "hull", "gripper", "weights", "planner", "antipodal", "flat_face", "contact"; docs/cli.md).
 struct PlanningConfig {
   HullOptions hull;
   PlannerOptions planner;
   AntipodalOptions antipodal;
   FlatFaceOptions flat_face;
+  ContactPlannerOptions contact;
 };
 
 /// The hull the planners plan on: the §6.4.5 filter (PointsAboveSupport with
@@ -89,9 +90,13 @@ PlanningConfig LoadPlanningConfig(const std::string& path);
 /// The effective options as YAML (the format --config reads), with doc comments.
 std::string PlanningConfigYaml(PlanningConfig config);
 
-/// One grasp as `grasp plan` writes it (an element of its "grasps" array);
-/// `thesis` = from the thesis planner (the grip_val terms are written, else null).
-nlohmann::json GraspJson(const PlannedGrasp& g, bool thesis);
+/// One grasp as `grasp plan` writes it (an element of its "grasps" array) for
+/// the planner that made it: the thesis planner's grip_val terms (area, com,
+/// centre), or null for the baselines. The contact planner's grasps add
+/// "stage": "thesis" (its first stage: the thesis terms) or "contact" (its
+/// own terms com, alignment, patch, depth, the patch areas and the contact
+/// depth; and "weights" when `contact_weights` is given).
+nlohmann::json GraspJson(const PlannedGrasp& g, PlannerKind planner, const ContactScoreWeights* contact_weights = nullptr);
 
 /// The "hull" object of `grasp plan` / `grasp hull` output: points_in (the
 /// cloud), points_used (given to the hull, after the §6.4.5 filter), …

@@ -1,4 +1,4 @@
-// grasp plan CLOUD [--config FILE.yaml] [--top N] [--output FILE] [--planner thesis|antipodal|flat_face]
+// grasp plan CLOUD [--config FILE.yaml] [--top N] [--output FILE] [--planner thesis|antipodal|flat_face|contact]
 // Point cloud → merged convex hull → ranked grasps, as one JSON object (docs/cli.md).
 #include <map>
 
@@ -44,9 +44,10 @@ int RunPlan(const PlanArgs& args) {
   const double hull_s = SecondsSince(hull_start);
 
   const PlannerKind kind = PlannerKindFromName(args.planner);
-  const bool thesis = kind == PlannerKind::kThesis;
   const auto plan_start = std::chrono::steady_clock::now();
-  const PlanResult result = PlanWith(kind, hull, config.planner, config.antipodal, config.flat_face);
+  const PlanResult result =
+      PlanWith(kind, hull, config.planner, config.antipodal, config.flat_face, Eigen::Matrix3Xd(), config.contact);
+  const ContactScoreWeights* contact_weights = kind == PlannerKind::kContact ? &config.contact.weights : nullptr;
   const double plan_s = SecondsSince(plan_start);
 
   nlohmann::json out;
@@ -54,7 +55,7 @@ int RunPlan(const PlanArgs& args) {
   out["planner"] = args.planner;
   out["summary"] = result.Summary();
   out["grasps"] = nlohmann::json::array();
-  for (const auto& g : result.grasps) out["grasps"].push_back(GraspJson(g, thesis));
+  for (const auto& g : result.grasps) out["grasps"].push_back(GraspJson(g, kind, contact_weights));
   out["classes"] = nlohmann::json::array();
   for (const auto& c : result.classes) {
     out["classes"].push_back({{"id", c.id},
@@ -89,11 +90,12 @@ Command PlanCommand() {
                            "unless --print-config)");
             sub.add_flag("--print-config", args->print_config,
                          "print the effective options (defaults + --config) as YAML and exit");
-            sub.add_option("--config", args->config, "YAML options (groups hull, gripper, weights, planner, antipodal, flat_face; docs/cli.md)");
+            sub.add_option("--config", args->config, "YAML options (groups hull, gripper, weights, planner, antipodal, flat_face, contact; docs/cli.md)");
             sub.add_option("--top", args->top, "how many of the best grasps to print")->check(CLI::Range(1, 1000000));
             sub.add_option("--output", args->output, "write the JSON here instead of stdout");
-            sub.add_option("--planner", args->planner, "thesis (facet/opposite point, §6.4), antipodal or flat_face (Bone et al. 2008): the baselines")
-                ->check(CLI::IsMember({"thesis", "antipodal", "flat_face"}));
+            sub.add_option("--planner", args->planner, "thesis (facet/opposite point, §6.4), antipodal or flat_face (Bone et al. 2008): the baselines; contact: "
+                           "the thesis planner, then contacts on the cloud (curved, thin, non-convex objects)")
+                ->check(CLI::IsMember(PlannerKindNames()));
             return [args] { return RunPlan(*args); };
           }};
 }

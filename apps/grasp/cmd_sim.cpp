@@ -422,8 +422,10 @@ Command SimCommand() {
                              "object model: oracle (the true surface) or vision (capture + ch. 5 model)")
                 ->capture_default_str()
                 ->check(CLI::IsMember({"oracle", "vision"}));
-            trial->add_option("--planner", trial_args->planner, "thesis (§6.4), antipodal or flat_face (baselines)")->capture_default_str()
-                ->check(CLI::IsMember({"thesis", "antipodal", "flat_face"}));
+            trial->add_option("--planner", trial_args->planner,
+                              "thesis (§6.4), antipodal or flat_face (baselines), contact (thesis, then cloud contacts)")
+                ->capture_default_str()
+                ->check(CLI::IsMember(PlannerKindNames()));
             trial->add_option("--config", trial_args->config, "YAML planning options (as for `grasp plan`)");
             trial->add_option("--max-tumbles", trial_args->max_tumbles,
                               "re-drops after a no-grasp pose (§6.4.6 tumbling; default 0)")

@@ -90,13 +90,12 @@ nlohmann::json ExecutionJson(const ExecutionResult& run) {
 }
 
 nlohmann::json TrialJson(const TrialRecord& r) {
-  const bool thesis = r.planner == TrialPlanner::kThesis;
   nlohmann::json rejected = nlohmann::json::object();
   for (const Constraint c : PlannerConstraints(r.planner)) {
     rejected[ConstraintName(c)] = r.rejected[static_cast<std::size_t>(c)];
   }
   nlohmann::json alternatives = nlohmann::json::array();
-  for (const auto& g : r.alternatives) alternatives.push_back(GraspJson(g, thesis));
+  for (const auto& g : r.alternatives) alternatives.push_back(GraspJson(g, r.planner));
   nlohmann::json execution = nullptr;
   if (r.execution) {
     execution = ExecutionJson(*r.execution);
@@ -127,7 +126,7 @@ nlohmann::json TrialJson(const TrialRecord& r) {
       {"status", TrialStatusName(r.status)},
       {"held", r.held},
       {"reason", r.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.reason)},
-      {"grasp", r.grasp ? GraspJson(*r.grasp, thesis) : nlohmann::json(nullptr)},
+      {"grasp", r.grasp ? GraspJson(*r.grasp, r.planner) : nlohmann::json(nullptr)},
       {"alternatives", alternatives},
       {"plan",
        {{"summary", r.plan_summary}, {"candidates", r.candidates}, {"feasible", r.feasible}, {"rejected", rejected}}},
@@ -153,6 +152,7 @@ TrialOptions MakeTrialOptions(const TrialSettings& s, const PlanningConfig& conf
   options.planner_options = config.planner;
   options.antipodal = config.antipodal;
   options.flat_face = config.flat_face;
+  options.contact = config.contact;
   options.max_tumbles = s.max_tumbles;
   options.planner_knows_support = s.planner_knows_support;
   options.repeatability = s.repeatability ? s.grasp_error : RepeatabilityOptions{0.0, 0.0};

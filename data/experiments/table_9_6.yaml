@@ -4,7 +4,7 @@ format: grasp-experiment 1
 name: "table_9_6"
 # vision (capture + ch. 5 model) | oracle (the true surface)
 model: vision
-# thesis (§6.4), antipodal, flat_face (baselines): each runs every trial, same seeds
+# thesis (§6.4), antipodal, flat_face (baselines), contact (thesis, then cloud contacts): each runs every trial, same seeds
 planners: [thesis]
 # §6.4.6 tumbling: re-drops after a pose without a grasp
 max_tumbles: 3

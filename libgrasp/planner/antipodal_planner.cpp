@@ -38,7 +38,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <deque>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -59,10 +58,7 @@ namespace grasp {
 namespace {
 using internal::Exit;
 using internal::GripperRotation;
-using internal::kMinPatchRadius;
-using internal::kNormalNeighbours;
-using internal::PatchSearch;
-using internal::PcaNormal;
+using internal::NormalField;
 using internal::TubeSearch;
 using internal::VoxelGrid;
 using internal::NormalRejection;
@@ -80,119 +76,14 @@ using internal::TipRejection;
 // 2.7k-point cloud about half the time and gather hundreds of points at 1M).
 constexpr double kTubeRadiusFactor = 0.6;
 
-// A hull facet decides the sign of a member point's PCA normal only when the
-// two agree to within 60° (|cos| ≥ 1/2); at an edge the blended normal is 45°
-// from both facets, so either decides it the same way.
-constexpr double kFacetAgreement = 0.5;
-
 // A closing axis this close to vertical has no approach from above
 // (ComputeGraspPose); reachable only with grasp_angle_min_rad = 0.
 constexpr double kVerticalAxisTolerance = 1e-9;
-
-// A point's unit outward normal and the distance to its k-th nearest neighbour.
-struct PointNormal {
-  Eigen::Vector3d normal;
-  double knn_radius;
-};
-
-// Normals on demand, each computed once: taken from the caller, or estimated
-// by PCA of the point's patch (its k nearest neighbours, at least every point
-// within kMinPatchRadius) and oriented outward. The k-NN radius, needed for
-// the tube radius, is found either way.
-class NormalField {
- public:
-  NormalField(const ConvexHull& hull, const Eigen::Matrix3Xd& given, const VoxelGrid& grid)
-      : hull_(hull),
-        points_(hull.points),
-        given_(given),
-        patch_(points_, grid, static_cast<int>(std::min<Eigen::Index>(kNormalNeighbours, points_.cols())),
-               kMinPatchRadius) {
-    slot_of_point_.assign(static_cast<std::size_t>(points_.cols()), -1);
-    if (given_.cols() == 0) {
-      // The facet each point belongs to (the first one, if several share it).
-      member_facet_.assign(static_cast<std::size_t>(points_.cols()), -1);
-      for (std::size_t f = 0; f < hull_.facets.size(); ++f) {
-        for (int m : hull_.facets[f].member_points) {
-          if (m < 0 || m >= points_.cols()) continue;
-          int& slot = member_facet_[static_cast<std::size_t>(m)];
-          if (slot < 0) slot = static_cast<int>(f);
-        }
-      }
-    }
-  }
-
-  const PointNormal& At(int i) {
-    int& slot = slot_of_point_[static_cast<std::size_t>(i)];
-    if (slot >= 0) return cache_[static_cast<std::size_t>(slot)];
-    slot = static_cast<int>(cache_.size());
-    PointNormal& result = cache_.emplace_back();
-    const double kth_squared = patch_.Find(i);
-    result.knn_radius = std::sqrt(kth_squared);
-    if (given_.cols() > 0) {
-      result.normal = given_.col(i).normalized();
-    } else {
-      result.normal = OrientOutward(i, UnsignedNormal(i));
-    }
-    return result;
-  }
-
- private:
-  // The PCA normal of point i's patch; collinear or coincident neighbours
-  // leave the plane undefined: fall back to the direction from the centre of mass.
-  Eigen::Vector3d UnsignedNormal(int i) const {
-    if (const std::optional<Eigen::Vector3d> n = PcaNormal(points_, patch_.neighbours())) return *n;
-    const Eigen::Vector3d radial = points_.col(i) - hull_.solid_centroid;
-    return radial.norm() > 0.0 ? Eigen::Vector3d(radial.normalized()) : Eigen::Vector3d::UnitZ();
-  }
-
-  // Outward orientation. A point on the hull takes the sign of its facet's
-  // outward normal: that is right wherever the cloud touches its hull, even on
-  // a long, flat or non-convex object whose centroid is far off the point's
-  // normal line or outside the object. Points off the hull (concave parts, or
-  // a normal more than 60° from its facet's) fall back to n · (p − c) > 0 with
-  // c the solid centroid, which is exact for convex objects (the distance from
-  // an interior point to every tangent plane is positive) and a guess inside
-  // concavities, where no global rule is right without propagating the sign
-  // over the surface.
-  Eigen::Vector3d OrientOutward(int i, const Eigen::Vector3d& n) const {
-    const int f = member_facet_[static_cast<std::size_t>(i)];
-    if (f >= 0) {
-      const double agreement = hull_.facets[static_cast<std::size_t>(f)].normal.dot(n);
-      if (std::abs(agreement) >= kFacetAgreement) return agreement < 0.0 ? Eigen::Vector3d(-n) : n;
-    }
-    return n.dot(points_.col(i) - hull_.solid_centroid) < 0.0 ? Eigen::Vector3d(-n) : n;
-  }
-
-  const ConvexHull& hull_;
-  const Eigen::Matrix3Xd& points_;
-  const Eigen::Matrix3Xd& given_;
-  PatchSearch patch_;
-  std::vector<int> member_facet_;
-  std::vector<int> slot_of_point_;   // index into cache_, -1 until computed
-  std::deque<PointNormal> cache_;    // a deque: references stay valid as it grows
-};
 
 // Angle between two non-zero vectors, accurate near 0 and π (exactly 0 for
 // exactly parallel vectors, which the μ = 0 case relies on).
 double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-void CheckGivenNormals(const Eigen::Matrix3Xd& normals, Eigen::Index point_count) {
-  if (normals.cols() == 0) return;
-  if (normals.cols() != point_count) {
-    throw InvalidArgumentError(fmt::format(
-        "PlanAntipodalGrasps: normals has {} columns; expected one per hull point ({}), or none to estimate them",
-        normals.cols(), point_count));
-  }
-  for (Eigen::Index i = 0; i < normals.cols(); ++i) {
-    const double length = normals.col(i).norm();
-    if (!std::isfinite(length) || !(length > 0.0)) {
-      throw InvalidArgumentError(fmt::format(
-          "PlanAntipodalGrasps: normal {} = ({}, {}, {}) is not a finite non-zero vector", i, normals(0, i),
-          normals(1, i), normals(2, i)));
-    }
-  }
 }
 
 }  // namespace
@@ -208,7 +99,7 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
     throw InvalidArgumentError(fmt::format(
         "PlanAntipodalGrasps: the hull has {} cloud points; two contacts need at least 2", n));
   }
-  CheckGivenNormals(normals, n);
+  internal::CheckGivenNormals(normals, n, "PlanAntipodalGrasps");
   const auto& gripper = options.gripper;
   const Eigen::Vector3d& com = hull.centre(options.use_surface_centroid ? CentreOfMass::kSurface
                                                                         : CentreOfMass::kSolid);
@@ -236,12 +127,7 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
   // these points (spacing sqrt(A/N)), but at least the patch floor, so that a
   // normal's search reads about one ring of cells; the search is exact
   // whatever the edge, this only sets its cost.
-  const Eigen::Vector3d extent = points.rowwise().maxCoeff() - points.rowwise().minCoeff();
-  const double area = hull.area > 0.0 ? hull.area : extent.squaredNorm();
-  const double spacing = std::sqrt(area / static_cast<double>(n));
-  const double voxel = std::max({spacing * std::sqrt(kNormalNeighbours / std::numbers::pi), kMinPatchRadius,
-                                 1e-9 * extent.norm()});
-  const VoxelGrid grid(points, voxel);
+  const VoxelGrid grid(points, internal::NormalGridVoxel(hull));
   NormalField field(hull, normals, grid);
   std::vector<double> radii;
   radii.reserve(distinct.size());
@@ -280,7 +166,8 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
       continue;
     }
     // §6.4.4.1b: the jaws must open past the farthest point on the line too.
-    if (width > gripper.max_opening_m || exit.t_far > gripper.max_opening_m) {
+    const double widest = gripper.max_opening_m - options.opening_margin_m;
+    if (width > widest || exit.t_far > widest) {
       count(Constraint::kTooWide);
       continue;
     }

@@ -161,7 +161,7 @@ PlanResult PlanFlatFaceGrasps(const ConvexHull& hull, const PlannerOptions& opti
         reject(Constraint::kTooNarrow);
         continue;
       }
-      if (width > options.gripper.max_opening_m) {
+      if (width > options.gripper.max_opening_m - options.opening_margin_m) {
         reject(Constraint::kTooWide);
         continue;
       }

@@ -188,13 +188,15 @@ const char* ConstraintName(Constraint constraint) {
     case Constraint::kNoSecondContact: return "no_second_contact";
     case Constraint::kFrictionCone: return "friction_cone";
     case Constraint::kNotParallel: return "not_parallel";
-    case Constraint::kCommonArea:
-      return "common_area";
+    case Constraint::kCommonArea: return "common_area";
+    case Constraint::kObjectCollision: return "object_collision";
   }
   return "unknown";
 }
 
 bool IsObjectConstraint(Constraint constraint) {
+  // object_collision depends on the approach, so on the pose: a pose constraint.
+  if (constraint == Constraint::kObjectCollision) return false;
   return static_cast<int>(constraint) <= static_cast<int>(Constraint::kOutsideFacet) ||
          static_cast<int>(constraint) >= static_cast<int>(Constraint::kNoSecondContact);
 }
@@ -203,17 +205,29 @@ const char* PlannerKindName(PlannerKind planner) {
   switch (planner) {
     case PlannerKind::kThesis: return "thesis";
     case PlannerKind::kAntipodal: return "antipodal";
-    case PlannerKind::kFlatFace:
-      return "flat_face";
+    case PlannerKind::kFlatFace: return "flat_face";
+    case PlannerKind::kContact: return "contact";
   }
   return "unknown";
 }
 
+namespace {
+constexpr PlannerKind kPlannerKinds[] = {PlannerKind::kThesis, PlannerKind::kAntipodal, PlannerKind::kFlatFace,
+                                         PlannerKind::kContact};
+}  // namespace
+
+std::vector<std::string> PlannerKindNames() {
+  std::vector<std::string> names;
+  for (const PlannerKind kind : kPlannerKinds) names.emplace_back(PlannerKindName(kind));
+  return names;
+}
+
 PlannerKind PlannerKindFromName(const std::string& name) {
-  for (const PlannerKind kind : {PlannerKind::kThesis, PlannerKind::kAntipodal, PlannerKind::kFlatFace}) {
+  for (const PlannerKind kind : kPlannerKinds) {
     if (name == PlannerKindName(kind)) return kind;
   }
-  throw InvalidArgumentError(fmt::format("planner '{}' is unknown; expected thesis, antipodal or flat_face", name));
+  throw InvalidArgumentError(
+      fmt::format("planner '{}' is unknown; expected thesis, antipodal, flat_face or contact", name));
 }
 
 std::vector<Constraint> PlannerConstraints(PlannerKind planner) {
@@ -224,11 +238,12 @@ std::vector<Constraint> PlannerConstraints(PlannerKind planner) {
     switch (c) {
       case Constraint::kFacetArea:
       case Constraint::kContactBand:
-      case Constraint::kOutsideFacet: return planner == PlannerKind::kThesis;
+      case Constraint::kOutsideFacet: return planner == PlannerKind::kThesis || planner == PlannerKind::kContact;
       case Constraint::kNoSecondContact:
-      case Constraint::kFrictionCone: return planner == PlannerKind::kAntipodal;
+      case Constraint::kFrictionCone: return planner == PlannerKind::kAntipodal || planner == PlannerKind::kContact;
       case Constraint::kNotParallel:
       case Constraint::kCommonArea: return planner == PlannerKind::kFlatFace;
+      case Constraint::kObjectCollision: return planner == PlannerKind::kContact;
       default: return true;
     }
   };
@@ -241,11 +256,12 @@ std::vector<Constraint> PlannerConstraints(PlannerKind planner) {
 
 PlanResult PlanWith(PlannerKind kind, const ConvexHull& hull, const PlannerOptions& options,
                     const AntipodalOptions& antipodal, const FlatFaceOptions& flat_face,
-                    const Eigen::Matrix3Xd& normals) {
+                    const Eigen::Matrix3Xd& normals, const ContactPlannerOptions& contact) {
   switch (kind) {
     case PlannerKind::kThesis: return PlanGrasps(hull, options);
     case PlannerKind::kAntipodal: return PlanAntipodalGrasps(hull, options, antipodal, normals);
     case PlannerKind::kFlatFace: return PlanFlatFaceGrasps(hull, options, flat_face);
+    case PlannerKind::kContact: return PlanContactGrasps(hull, options, contact, normals);
   }
   throw InvalidArgumentError(fmt::format("PlanWith: planner kind {} is unknown", static_cast<int>(kind)));
 }
@@ -337,6 +353,7 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   const Eigen::Vector3d& com = hull.centre(options.use_surface_centroid ? CentreOfMass::kSurface
                                                                         : CentreOfMass::kSolid);
   const auto& gripper = options.gripper;
+  const double widest = gripper.max_opening_m - options.opening_margin_m;  // §6.4.4.1b, with the margin (0: the thesis)
   auto reject = [&result](Constraint c, std::size_t count = 1) {
     result.rejected[static_cast<std::size_t>(c)] += count;
   };
@@ -388,8 +405,7 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
       const double width = std::abs(signed_distance);
       if (width < gripper.min_opening_m) {  // §6.4.4.1a
         reject(Constraint::kTooNarrow);
-      } else if (width > gripper.max_opening_m ||
-                 pf.dist_b - options.contact_band_m > gripper.max_opening_m) {  // §6.4.4.1b, c
+      } else if (width > widest || pf.dist_b - options.contact_band_m > widest) {  // §6.4.4.1b, c
         reject(Constraint::kTooWide);
       } else if (pf.dist_b - width > options.contact_band_m) {  // §6.4.4.1c, Figure 6-34
         reject(Constraint::kContactBand);

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Eigenvalues>
+#include <fmt/format.h>
 
 #include "grasp/core/error.hpp"
 
@@ -88,5 +90,92 @@ std::optional<Eigen::Vector3d> PcaNormal(const Eigen::Matrix3Xd& points, const s
   if (!(lambda(1) > 1e-12 * lambda(2))) return std::nullopt;
   return Eigen::Vector3d(solver.eigenvectors().col(0).normalized());
 }
+
+// A hull facet decides the sign of a member point's PCA normal only when the
+// two agree to within 60° (|cos| ≥ 1/2); at an edge the blended normal is 45°
+// from both facets, so either decides it the same way.
+constexpr double kFacetAgreement = 0.5;
+
+NormalField::NormalField(const ConvexHull& hull, const Eigen::Matrix3Xd& given, const VoxelGrid& grid)
+    : hull_(hull),
+      points_(hull.points),
+      given_(given),
+      patch_(points_, grid, static_cast<int>(std::min<Eigen::Index>(kNormalNeighbours, points_.cols())),
+             kMinPatchRadius) {
+  slot_of_point_.assign(static_cast<std::size_t>(points_.cols()), -1);
+  if (given_.cols() == 0) {
+    // The facet each point belongs to (the first one, if several share it).
+    member_facet_.assign(static_cast<std::size_t>(points_.cols()), -1);
+    for (std::size_t f = 0; f < hull_.facets.size(); ++f) {
+      for (int m : hull_.facets[f].member_points) {
+        if (m < 0 || m >= points_.cols()) continue;
+        int& slot = member_facet_[static_cast<std::size_t>(m)];
+        if (slot < 0) slot = static_cast<int>(f);
+      }
+    }
+  }
+}
+
+const PointNormal& NormalField::At(int i) {
+  int& slot = slot_of_point_[static_cast<std::size_t>(i)];
+  if (slot >= 0) return cache_[static_cast<std::size_t>(slot)];
+  slot = static_cast<int>(cache_.size());
+  PointNormal& result = cache_.emplace_back();
+  const double kth_squared = patch_.Find(i);
+  result.knn_radius = std::sqrt(kth_squared);
+  if (given_.cols() > 0) {
+    result.normal = given_.col(i).normalized();
+  } else {
+    result.normal = OrientOutward(i, UnsignedNormal(i));
+  }
+  return result;
+}
+
+// The PCA normal of point i's patch; collinear or coincident neighbours
+// leave the plane undefined: fall back to the direction from the centre of mass.
+Eigen::Vector3d NormalField::UnsignedNormal(int i) const {
+  if (const std::optional<Eigen::Vector3d> n = PcaNormal(points_, patch_.neighbours())) return *n;
+  const Eigen::Vector3d radial = points_.col(i) - hull_.solid_centroid;
+  return radial.norm() > 0.0 ? Eigen::Vector3d(radial.normalized()) : Eigen::Vector3d::UnitZ();
+}
+
+// Outward orientation (see the header). The centroid rule is exact for convex
+// objects (the distance from an interior point to every tangent plane is
+// positive) and a guess inside concavities, where no global rule is right
+// without propagating the sign over the surface.
+Eigen::Vector3d NormalField::OrientOutward(int i, const Eigen::Vector3d& n) const {
+  const int f = member_facet_[static_cast<std::size_t>(i)];
+  if (f >= 0) {
+    const double agreement = hull_.facets[static_cast<std::size_t>(f)].normal.dot(n);
+    if (std::abs(agreement) >= kFacetAgreement) return agreement < 0.0 ? Eigen::Vector3d(-n) : n;
+  }
+  return n.dot(points_.col(i) - hull_.solid_centroid) < 0.0 ? Eigen::Vector3d(-n) : n;
+}
+
+double NormalGridVoxel(const ConvexHull& hull) {
+  const Eigen::Matrix3Xd& points = hull.points;
+  const Eigen::Vector3d extent = points.rowwise().maxCoeff() - points.rowwise().minCoeff();
+  const double area = hull.area > 0.0 ? hull.area : extent.squaredNorm();
+  const double spacing = std::sqrt(area / static_cast<double>(points.cols()));
+  return std::max({spacing * std::sqrt(kNormalNeighbours / std::numbers::pi), kMinPatchRadius, 1e-9 * extent.norm()});
+}
+
+void CheckGivenNormals(const Eigen::Matrix3Xd& normals, Eigen::Index point_count, const char* who) {
+  if (normals.cols() == 0) return;
+  if (normals.cols() != point_count) {
+    throw InvalidArgumentError(fmt::format(
+        "{}: normals has {} columns; expected one per hull point ({}), or none to estimate them",
+        who, normals.cols(), point_count));
+  }
+  for (Eigen::Index i = 0; i < normals.cols(); ++i) {
+    const double length = normals.col(i).norm();
+    if (!std::isfinite(length) || !(length > 0.0)) {
+      throw InvalidArgumentError(fmt::format(
+          "{}: normal {} = ({}, {}, {}) is not a finite non-zero vector", who, i, normals(0, i),
+          normals(1, i), normals(2, i)));
+    }
+  }
+}
+
 
 }  // namespace grasp::internal

@@ -6,11 +6,13 @@
 // of least variance (PCA) of a patch. A PCA normal has no sign; orienting it
 // is the caller's business (the planner uses the hull). Eigen only. A
 // PatchSearch keeps scratch state: one per thread.
+#include <deque>
 #include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "grasp/hull/convex_hull.hpp"
 #include "point_grid.hpp"
 
 namespace grasp::internal {
@@ -65,5 +67,52 @@ class PatchSearch {
 /// `neighbours`; empty when they are collinear or coincident (the plane is
 /// undefined: second eigenvalue at most 1e-12 of the largest).
 std::optional<Eigen::Vector3d> PcaNormal(const Eigen::Matrix3Xd& points, const std::vector<int>& neighbours);
+
+// A point's unit outward normal and the distance to its k-th nearest neighbour.
+struct PointNormal {
+  Eigen::Vector3d normal;
+  double knn_radius;
+};
+
+// Normals on demand, each computed once: taken from the caller, or estimated
+// by PCA of the point's patch (its k nearest neighbours, at least every point
+// within kMinPatchRadius) and oriented outward. The k-NN radius is found
+// either way. Used by the antipodal baseline and the contact planner. A PCA
+// normal has no sign: a point on the hull takes the sign of its facet's
+// outward normal when the two agree to within 60° (that is right wherever the
+// cloud touches its hull, even on a long, flat or non-convex object whose
+// centroid is far off the point's normal line); points off the hull (concave
+// parts) fall back to n · (p − c) > 0 with c the solid centroid, exact for
+// convex objects and a guess inside concavities. Not thread-safe (a cache).
+class NormalField {
+ public:
+  /// `given`: one normal per column of hull.points, or none (3 x 0) to estimate
+  /// them. hull, given and grid must outlive the field.
+  NormalField(const ConvexHull& hull, const Eigen::Matrix3Xd& given, const VoxelGrid& grid);
+
+  const PointNormal& At(int i);
+
+ private:
+  Eigen::Vector3d UnsignedNormal(int i) const;
+  Eigen::Vector3d OrientOutward(int i, const Eigen::Vector3d& n) const;
+
+  const ConvexHull& hull_;
+  const Eigen::Matrix3Xd& points_;
+  const Eigen::Matrix3Xd& given_;
+  PatchSearch patch_;
+  std::vector<int> member_facet_;
+  std::vector<int> slot_of_point_;   // index into cache_, -1 until computed
+  std::deque<PointNormal> cache_;    // a deque: references stay valid as it grows
+};
+
+/// Throws InvalidArgumentError ("WHO: normals has 5 columns; expected one per
+/// hull point (9), or none to estimate them", or a zero / non-finite normal
+/// named by index) unless `normals` is empty or one finite non-zero column per point.
+void CheckGivenNormals(const Eigen::Matrix3Xd& normals, Eigen::Index point_count, const char* who);
+
+/// The voxel edge for a NormalField's grid over `hull.points`: about the k-NN
+/// radius of a surface with the hull's area sampled by those points, at least
+/// the patch floor (the search is exact whatever the edge; this sets its cost).
+double NormalGridVoxel(const ConvexHull& hull);
 
 }  // namespace grasp::internal

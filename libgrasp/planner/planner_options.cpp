@@ -33,6 +33,8 @@ std::vector<OptionGroup> DescribePlannerOptions(PlannerOptions& o) {
                        "start alpha of the modelling-error band, §6.4.4.4 (ours: 55 deg)"),
            NumberField("error_band_beta_rad", o.error_band_beta_rad, 0.0, kPi / 2, "rad",
                        "width beta of the modelling-error band, §6.4.4.4 (ours: 10 deg; 0 disables)"),
+           NumberField("opening_margin_m", o.opening_margin_m, 0.0, 0.1, "m",
+                       "too_wide above gripper.max_opening_m - this (0: the thesis's full opening)"),
            NumberField("min_tip_height_m", o.min_tip_height_m, 0.0, 1.0, "m",
                        "minimum tip-centre height, §6.4.4.6 (5 mm)"),
            NumberField("min_point_height_m", o.min_point_height_m, -std::numeric_limits<double>::infinity(),
@@ -87,6 +89,52 @@ void ValidateFlatFaceOptions(const FlatFaceOptions& options) {
   ValidateOptions(std::span<const OptionGroup>(&group, 1));
 }
 
+OptionGroup DescribeContactPlannerOptions(ContactPlannerOptions& o) {
+  auto& w = o.weights;
+  return OptionGroup{
+      "contact",
+      {FlagField("thesis_first", o.thesis_first, "run the thesis planner first and keep its grasp when it has one"),
+       NumberField("friction_coefficient", o.friction_coefficient, 0.0, 10.0, "",
+                   "jaw friction coefficient mu; contact normals within atan mu of the closing axis (ours: 0.5)"),
+       IntegerField("samples", o.samples, 1, 1000000, "sampled first contacts that pass the grasp-angle window"),
+       IntegerField("seed", o.seed, 0, 2147483647, "sampler seed"),
+       IntegerField("max_feasible", o.max_feasible, 1, 1000000, "stop sampling after this many feasible grasps"),
+       NumberField("opening_margin_m", o.opening_margin_m, 0.0, 0.1, "m",
+                   "the jaws close on at most max_opening - this (ours: 5 mm)"),
+       NumberField("clearance_m", o.clearance_m, 0.0, 0.05, "m",
+                   "cloud points this near a plate or the housing collide with it (ours: 2 mm)"),
+       NumberField("patch_band_m", o.patch_band_m, 0.0, 0.05, "m",
+                   "points this near a plate's first contact form its patch (ours: 2 mm)"),
+       FlagField("plate_face_contacts", o.plate_face_contacts,
+                 "only contacts at a plate's edges are checked against the friction cone"),
+       NumberField("level_snap_rad", o.level_snap_rad, 0.0, std::numbers::pi / 2.0, "rad",
+                   "contact normals this near horizontal close level, approach straight down (ours: 30 deg)"),
+       NumberField("engagement_m", o.engagement_m, 0.0, 1.0, "m",
+                   "plate tips aim this far past the first contact (ours: 15 mm)"),
+       NumberField("min_engagement_m", o.min_engagement_m, 0.0, 1.0, "m",
+                   "the shallower contact at least this far inside the plates (ours: 3 mm)"),
+       NumberField("reference_patch_m2", o.reference_patch_m2, 1e-9, 1.0, "m^2",
+                   "patch area at which the patch term is 1 (ours: 1000 mm^2)"),
+       NumberField("weight_com", w.com, 0.0, 1e6, "", "weight of the centre-of-mass term (ours: 2)"),
+       NumberField("weight_alignment", w.alignment, 0.0, 1e6, "", "weight of the normal-alignment term (ours: 1)"),
+       NumberField("weight_patch", w.patch, 0.0, 1e6, "", "weight of the contact-patch term (ours: 1)"),
+       NumberField("weight_depth", w.depth, 0.0, 1e6, "", "weight of the contact-depth term (ours: 0.5)")}};
+}
+
+void ValidateContactPlannerOptions(const ContactPlannerOptions& options) {
+  ContactPlannerOptions copy = options;
+  const OptionGroup group = DescribeContactPlannerOptions(copy);
+  ValidateOptions(std::span<const OptionGroup>(&group, 1));
+  if (options.min_engagement_m > options.engagement_m) {
+    throw InvalidArgumentError(fmt::format("contact.min_engagement_m = {} must not exceed contact.engagement_m = {}",
+                                           options.min_engagement_m, options.engagement_m));
+  }
+  const ContactScoreWeights& w = options.weights;
+  if (!(w.com + w.alignment + w.patch + w.depth > 0.0)) {
+    throw InvalidArgumentError("contact.weight_*: at least one of the four weights must be positive");
+  }
+}
+
 std::vector<int> PointsAboveSupport(const Eigen::Matrix3Xd& points_W, const PlannerOptions& options) {
   ValidatePlannerOptions(options);
   const SupportSurface table;  // the plane z_w = 0
@@ -120,6 +168,11 @@ void ValidatePlannerOptions(const PlannerOptions& options) {
   PlannerOptions copy = options;
   ValidateOptions(DescribePlannerOptions(copy));
   ValidateGripperModel(options.gripper);
+  if (!(options.gripper.max_opening_m - options.opening_margin_m > options.gripper.min_opening_m)) {
+    throw InvalidArgumentError(fmt::format(
+        "planner.opening_margin_m = {}: gripper.max_opening_m - it must stay above gripper.min_opening_m = {}",
+        options.opening_margin_m, options.gripper.min_opening_m));
+  }
   if (options.support) {
     const SupportSurface& support = *options.support;
     if (!std::isfinite(support.plane_z_m)) {

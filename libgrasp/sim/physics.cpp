@@ -33,6 +33,8 @@ constexpr double kPi = 3.14159265358979323846;
 // Contact distance at or below which two geoms touch (MuJoCo reports pairs
 // within the margin, 0 here, so every reported contact is a touch). [m]
 constexpr double kTouchDistance = 1e-4;
+// An opening more than this past max_opening_m is the object forcing the jaws apart. [m]
+constexpr double kJawRangeTolerance = 5e-4;
 // Buffer sizes of the MuJoCo model; CheckBuffers aborts if a run overflowed them.
 constexpr int kMaxConstraintRows = 1200;
 constexpr int kMaxContacts = 300;
@@ -142,6 +144,7 @@ void ValidateScene(const SceneOptions& o) {
   RequireRange(g.housing_height_m, 0.005, 0.3, "gripper.housing_height_m", "m");
   RequireRange(d.jaw_gain_n_per_m, 0.0, 1e6, "jaws.jaw_gain_n_per_m", "N/m", true);
   RequireRange(d.jaw_damping_n_s_per_m, 0.0, 1e5, "jaws.jaw_damping_n_s_per_m", "N s/m", true);
+  RequireRange(d.jaw_limit_timeconst_s, 0.0, 1.0, "jaws.jaw_limit_timeconst_s", "s");
   RequireRange(d.jaw_mass_kg, 0.001, 10.0, "jaws.jaw_mass_kg", "kg");
   RequireRange(d.hand_mass_kg, 0.01, 100.0, "jaws.hand_mass_kg", "kg");
   if (o.cell.table.surface == TableSurface::kPlayfield) ValidatePlayfieldOptions(o.cell.table.playfield);
@@ -244,10 +247,15 @@ std::string BuildMjcf(const SimObject& object, const SceneOptions& o) {
     const double sign = side == 0 ? -1.0 : 1.0;  // left jaw on −x_G
     xml += fmt::format("      <body name=\"{}\" pos=\"{} 0 0\">\n", name,
                        sign * (0.5 * g.max_opening_m + 0.5 * g.jaw_thickness_m));
+    // The range is the jaws' travel: qpos 0 = open (max_opening_m), max_opening / 2 = closed. Its limit is
+    // as stiff as the solver takes (by default a time constant of 2 steps, impedance 0.99–0.999 within
+    // 0.5 mm): an object wider than the jaws must not push them open (the verdict also refuses an opening
+    // past the range: kJawsForcedOpen).
     xml += fmt::format(
         "        <joint name=\"{}_slide\" type=\"slide\" axis=\"{} 0 0\" range=\"0 {}\" damping=\"{}\" "
-        "armature=\"0.01\" solreflimit=\"{} 1\"/>\n",
-        name, -sign, 0.5 * g.max_opening_m, d.jaw_damping_n_s_per_m, c.solref_timeconst_s);
+        "armature=\"0.01\" solreflimit=\"{} 1\" solimplimit=\"0.99 0.999 0.0005\"/>\n",
+        name, -sign, 0.5 * g.max_opening_m, d.jaw_damping_n_s_per_m,
+        d.jaw_limit_timeconst_s > 0.0 ? d.jaw_limit_timeconst_s : 2.0 * c.timestep_s);
     xml += fmt::format(
         "        <geom name=\"{}\" type=\"box\" size=\"{} {} {}\" pos=\"0 0 {}\" mass=\"{}\" condim=\"4\" "
         "friction=\"{}\" material=\"jaw\"/>\n",
@@ -325,6 +333,8 @@ const char* ExecutionOutcomeName(ExecutionOutcome outcome) {
       return "slipped";
     case ExecutionOutcome::kDroppedInTransit:
       return "dropped_in_transit";
+    case ExecutionOutcome::kJawsForcedOpen:
+      return "jaws_forced_open";
   }
   return "unknown";
 }
@@ -726,14 +736,17 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   const double z_start = (X_WO * w.object.mass.p_OCm).z();
 
   ExecutionResult out;
+  const double max_open = w.options.cell.gripper.max_opening_m;
+  auto opening = [&] { return max_open - w.data->qpos[w.jaw_qpos[0]] - w.data->qpos[w.jaw_qpos[1]]; };
+  auto forced_open = [&] { return opening() > max_open + kJawRangeTolerance; };
   auto finish = [&](ExecutionOutcome reason) {
+    if (reason == ExecutionOutcome::kHeld && forced_open()) reason = ExecutionOutcome::kJawsForcedOpen;
     out.reason = reason;
     out.held = reason == ExecutionOutcome::kHeld;
     const Eigen::Isometry3d X_WO_now = w.ObjectPoseFromQpos();
     out.X_GO = w.BodyPose(w.hand_body).inverse() * X_WO_now;
     out.lift_m = (X_WO_now * w.object.mass.p_OCm).z() - z_start;
-    const double max_open = w.options.cell.gripper.max_opening_m;
-    out.jaw_opening_m = max_open - w.data->qpos[w.jaw_qpos[0]] - w.data->qpos[w.jaw_qpos[1]];
+    out.jaw_opening_m = opening();
     for (const auto& [key, record] : w.contact_log) out.contacts.push_back(record);
     std::sort(out.contacts.begin(), out.contacts.end(),
               [](const auto& a, const auto& b) { return a.first_time_s < b.first_time_s; });
@@ -759,6 +772,7 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   {
     const Impl::Touches t = w.ObjectTouches();
     if (!(t.left && t.right)) return finish(ExecutionOutcome::kNothingBetweenJaws);
+    if (forced_open()) return finish(ExecutionOutcome::kJawsForcedOpen);
   }
   const Eigen::Isometry3d X_GO_closed = w.BodyPose(w.hand_body).inverse() * w.ObjectPoseFromQpos();
   auto held_now = [&] {

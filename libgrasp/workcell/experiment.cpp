@@ -114,7 +114,7 @@ void ValidateExperiment(const ExperimentSpec& spec) {
   if (spec.name.empty() || spec.name.find_first_of("\n\r") != std::string::npos) {
     throw InvalidArgumentError("name: expected one line of text");
   }
-  if (spec.planners.empty()) throw InvalidArgumentError("planners: expected at least one planner (thesis, antipodal, flat_face)");
+  if (spec.planners.empty()) throw InvalidArgumentError("planners: expected at least one planner (thesis, antipodal, flat_face, contact)");
   std::set<TrialPlanner> planners(spec.planners.begin(), spec.planners.end());
   if (planners.size() != spec.planners.size()) throw InvalidArgumentError("planners: a planner is listed twice");
   auto range = [](const char* field, double value, double min, double max, const char* unit) {
@@ -265,7 +265,7 @@ std::string ExperimentYaml(const ExperimentSpec& spec, bool comments) {
   line("vision (capture + ch. 5 model) | oracle (the true surface)", fmt::format("model: {}", TrialModelName(spec.model)));
   std::string planners;
   for (const TrialPlanner p : spec.planners) planners += std::string(planners.empty() ? "" : ", ") + TrialPlannerName(p);
-  line("thesis (§6.4), antipodal, flat_face (baselines): each runs every trial, same seeds", "planners: [" + planners + "]");
+  line("thesis (§6.4), antipodal, flat_face (baselines), contact (thesis, then cloud contacts): each runs every trial, same seeds", "planners: [" + planners + "]");
   line("§6.4.6 tumbling: re-drops after a pose without a grasp", fmt::format("max_tumbles: {}", spec.max_tumbles));
   line("trial k (0-based) of every run and planner has seed seed_base + k", fmt::format("seed_base: {}", spec.seed_base));
   line("widest jaw opening [m]; 0: the cell's (0.070, §10.2)", "gripper_max_opening_m: " + number(spec.gripper_max_opening_m));

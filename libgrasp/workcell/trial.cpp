@@ -222,7 +222,8 @@ TrialRecord RunTrialImpl(PhysicsWorld& world, const SimObject& object, std::uint
     record.hull_facets = hull.facets.size();
 
     t = WallClock::now();
-    plan = PlanWith(options.planner, hull, planner_options, options.antipodal, options.flat_face, cloud_W.normals);
+    plan = PlanWith(options.planner, hull, planner_options, options.antipodal, options.flat_face, cloud_W.normals,
+                    options.contact);
     record.timing.plan_s += SecondsSince(t);
     if (plan.status == PlanStatus::kOk && !plan.grasps.empty()) break;
   }

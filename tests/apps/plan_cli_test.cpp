@@ -1,6 +1,8 @@
 // The `grasp plan` and `grasp hull` contract (docs/cli.md): JSON fields, exit
 // codes, one-line errors naming the file and the problem.
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <gmock/gmock.h>
@@ -138,6 +140,62 @@ TEST(PlanCli, FlatFacePlannerUsesTheSameContract) {
   const auto refused = RunCli({"plan", kBlockFlat, "--planner", "flat_face", "--config", bad.string()});
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.err.find("flat_face.parallel_tolerance_rad"), std::string::npos) << refused.err;
+}
+
+// A disc 80 mm across and 12 mm thick lying flat, 2 mm apart: nothing for the thesis planner.
+std::string WriteFlatDisc(const std::filesystem::path& dir) {
+  const auto path = dir / "disc.xyz";
+  std::ofstream out(path);
+  constexpr double kPi = 3.14159265358979323846;
+  for (int ring = 0; ring <= 20; ++ring) {
+    const double r = 0.040 * ring / 20;
+    const int around = std::max(1, static_cast<int>(std::ceil(2 * kPi * r / 0.002)));
+    for (int k = 0; k < around; ++k) {
+      const double a = 2 * kPi * k / around;
+      out << r * std::cos(a) << ' ' << r * std::sin(a) << " 0\n" << r * std::cos(a) << ' ' << r * std::sin(a) << " 0.012\n";
+    }
+  }
+  for (int layer = 1; layer < 6; ++layer) {
+    for (int k = 0; k < 126; ++k) {
+      const double a = 2 * kPi * k / 126;
+      out << 0.040 * std::cos(a) << ' ' << 0.040 * std::sin(a) << ' ' << 0.012 * layer / 6 << '\n';
+    }
+  }
+  return path.string();
+}
+
+TEST(PlanCli, ContactPlannerSaysWhichStageAndExplainsItsScore) {
+  // The block: the thesis stage's grasp, with the thesis's terms.
+  const auto block = RunCli({"plan", kBlockFlat, "--planner", "contact", "--top", "2"});
+  ASSERT_EQ(block.exit_code, 0) << block.err;
+  const auto jb = nlohmann::json::parse(block.out);
+  ASSERT_EQ(jb["status"], "ok") << jb["summary"];
+  EXPECT_EQ(jb["planner"], "contact");
+  EXPECT_EQ(jb["grasps"][0]["stage"], "thesis");
+  EXPECT_TRUE(jb["grasps"][0]["terms"].contains("area"));
+  for (const char* key : {"facet_area", "no_second_contact", "friction_cone", "object_collision"}) {
+    EXPECT_TRUE(jb["rejected"].contains(key)) << key;
+  }
+  // A thin disc with 100 mm jaws: the cloud stage, its terms and weights.
+  const auto dir = ScratchDir();
+  const auto config = dir / "wide.yaml";
+  std::ofstream(config) << "gripper:\n  max_opening_m: 0.10\ncontact:\n  weight_patch: 2\n";
+  const auto disc = RunCli({"plan", WriteFlatDisc(dir), "--planner", "contact", "--config", config.string()});
+  ASSERT_EQ(disc.exit_code, 0) << disc.err;
+  const auto jd = nlohmann::json::parse(disc.out);
+  ASSERT_EQ(jd["status"], "ok") << jd["summary"];
+  const auto& g = jd["grasps"][0];
+  EXPECT_EQ(g["stage"], "contact");
+  for (const char* key : {"com", "alignment", "patch", "depth"}) EXPECT_TRUE(g["terms"].contains(key)) << key;
+  EXPECT_EQ(g["weights"]["patch"], 2.0);
+  EXPECT_EQ(g["patch_area_m2"].size(), 2u);
+  EXPECT_NEAR(g["width_m"].get<double>(), 0.080, 0.004);
+  // Its options are checked by name.
+  const auto bad = dir / "bad.yaml";
+  std::ofstream(bad) << "contact:\n  samples: 0\n";
+  const auto refused = RunCli({"plan", kBlockFlat, "--planner", "contact", "--config", bad.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("contact.samples"), std::string::npos) << refused.err;
 }
 
 TEST(PlanCli, MovedOptionKeysNameTheirNewPlace) {

@@ -2,6 +2,7 @@ grasp_add_test(NAME test_planner
   SRCS
     antipodal_test.cpp
     constraints_test.cpp
+    contact_test.cpp
     contract_test.cpp
     flat_face_test.cpp
     integration_test.cpp

@@ -33,11 +33,12 @@ TEST(Constraints, NamesAreTheDocumentedOnes) {
       "facet_area",  "too_narrow",           "too_wide",        "contact_band", "outside_facet",
       "grasp_angle", "modelling_error_band", "table_collision", "tip_height",   "support_collision",
       "no_second_contact", "friction_cone",  // the antipodal baseline's own
-      "not_parallel", "common_area"};        // the flat-face baseline's own
+      "not_parallel", "common_area",         // the flat-face baseline's own
+      "object_collision"};                   // the contact planner's own (a pose constraint)
   static_assert(std::size(expected) == kConstraintCount);
   for (std::size_t c = 0; c < kConstraintCount; ++c) {
     EXPECT_STREQ(ConstraintName(static_cast<Constraint>(c)), expected[c]);
-    EXPECT_EQ(IsObjectConstraint(static_cast<Constraint>(c)), c <= 4 || c >= 10) << expected[c];
+    EXPECT_EQ(IsObjectConstraint(static_cast<Constraint>(c)), c <= 4 || (c >= 10 && c <= 13)) << expected[c];
   }
 }
 

@@ -138,19 +138,22 @@ TEST(PlannerContract, BadOptionsAreTheSameErrorTypeForEach) {
 }
 
 TEST(PlannerContract, PlannerNamesRoundTripAndPlanWithDispatches) {
-  for (const PlannerKind kind : {PlannerKind::kThesis, PlannerKind::kAntipodal, PlannerKind::kFlatFace}) {
+  for (const PlannerKind kind :
+       {PlannerKind::kThesis, PlannerKind::kAntipodal, PlannerKind::kFlatFace, PlannerKind::kContact}) {
     EXPECT_EQ(PlannerKindFromName(PlannerKindName(kind)), kind);
   }
+  EXPECT_EQ(PlannerKindNames(), (std::vector<std::string>{"thesis", "antipodal", "flat_face", "contact"}));
   try {
     (void)PlannerKindFromName("bone");
     ADD_FAILURE() << "expected InvalidArgumentError";
   } catch (const InvalidArgumentError& e) {
-    EXPECT_STREQ(e.what(), "planner 'bone' is unknown; expected thesis, antipodal or flat_face");
+    EXPECT_STREQ(e.what(), "planner 'bone' is unknown; expected thesis, antipodal, flat_face or contact");
   }
   const ConvexHull hull = Block();
   EXPECT_EQ(PlanWith(PlannerKind::kThesis, hull, {}).candidates, PlanGrasps(hull).candidates);
   EXPECT_EQ(PlanWith(PlannerKind::kAntipodal, hull, {}).candidates, PlanAntipodalGrasps(hull).candidates);
   EXPECT_EQ(PlanWith(PlannerKind::kFlatFace, hull, {}).candidates, 15u);  // 6 facets: 6·5/2 pairs
+  EXPECT_EQ(PlanWith(PlannerKind::kContact, hull, {}).candidates, PlanContactGrasps(hull).candidates);
   EXPECT_NE(PlanGrasps(hull).candidates, 15u);
 }
 
@@ -185,6 +188,10 @@ TEST(PlannerContract, EachPlannerListsItsOwnConstraints) {
   EXPECT_EQ(names(PlannerConstraints(PlannerKind::kFlatFace)),
             "too_narrow too_wide grasp_angle modelling_error_band table_collision tip_height support_collision "
             "not_parallel common_area");
+  EXPECT_EQ(names(PlannerConstraints(PlannerKind::kContact)),
+            "facet_area too_narrow too_wide contact_band outside_facet grasp_angle modelling_error_band "
+            "table_collision tip_height support_collision no_second_contact friction_cone object_collision");
+  EXPECT_FALSE(IsObjectConstraint(Constraint::kObjectCollision));
   EXPECT_TRUE(IsObjectConstraint(Constraint::kNotParallel));
   EXPECT_TRUE(IsObjectConstraint(Constraint::kCommonArea));
   EXPECT_TRUE(IsObjectConstraint(Constraint::kNoSecondContact));

@@ -190,6 +190,38 @@ TEST(Execute, GraspBesideTheObjectFindsNothing) {
   EXPECT_EQ(r.reason, ExecutionOutcome::kNothingBetweenJaws) << ExecutionOutcomeName(r.reason);
 }
 
+TEST(Execute, JawsCannotBeForcedPastTheirRange) {
+  // The block turned 35° about the approach under jaws that close across it:
+  // 57 cos 35° + 85 sin 35° = 95 mm of block between 70 mm jaws. The plates
+  // come down on its top; they must not be pushed open past their 70 mm, and
+  // the block is not held.
+  const SimObject block = MakeSimThesisObject(ThesisObject::kRectangularBlock);
+  PhysicsWorld world(block, FlatTable());
+  const Eigen::Isometry3d X_WO = FlatPose();
+  Eigen::Isometry3d X_WO_turned = X_WO;
+  X_WO_turned.linear() = X_WO.linear() * Eigen::AngleAxisd(35.0 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const ExecutionResult r = world.ExecuteGrasp(X_WO, TopGrasp(X_WO_turned, {0.0, 0.0, 0.020}));
+  const double max_opening = SceneOptions{}.cell.gripper.max_opening_m;
+  EXPECT_LE(r.jaw_opening_m, max_opening + 0.0005);
+  EXPECT_FALSE(r.held) << ExecutionOutcomeName(r.reason) << ", jaws " << r.jaw_opening_m << " m apart";
+}
+
+TEST(Execute, AHeldVerdictNeedsTheJawsWithinTheirRange) {
+  // The same grasp with a soft travel limit (0.1 s instead of two steps): the
+  // block pushes the plates apart and is carried wedged between their edges.
+  // That is not a grasp these jaws can make: jaws_forced_open, not held.
+  SceneOptions scene = FlatTable();
+  scene.jaws.jaw_limit_timeconst_s = 0.1;
+  PhysicsWorld world(MakeSimThesisObject(ThesisObject::kRectangularBlock), scene);
+  const Eigen::Isometry3d X_WO = FlatPose();
+  Eigen::Isometry3d X_WO_turned = X_WO;
+  X_WO_turned.linear() = X_WO.linear() * Eigen::AngleAxisd(35.0 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const ExecutionResult r = world.ExecuteGrasp(X_WO, TopGrasp(X_WO_turned, {0.0, 0.0, 0.020}));
+  EXPECT_GT(r.jaw_opening_m, scene.cell.gripper.max_opening_m + 0.0005);
+  EXPECT_FALSE(r.held);
+  EXPECT_EQ(r.reason, ExecutionOutcome::kJawsForcedOpen) << ExecutionOutcomeName(r.reason);
+}
+
 TEST(Execute, TipCentreBelowTheTableHitsIt) {
   PhysicsWorld world(MakeSimThesisObject(ThesisObject::kRectangularBlock), FlatTable());
   const Eigen::Isometry3d X_WO = FlatPose();

@@ -83,8 +83,11 @@ enum class Constraint {
   // The flat-face baseline's own object constraints (pairs of facets):
   kNotParallel,         ///< "not_parallel": the facets' normals are further than parallel_tolerance_rad from opposite
   kCommonArea,          ///< "common_area": their common projected area is below min_common_area_m2
+  // The contact planner's own pose constraint (the jaws' real volume against the cloud):
+  kObjectCollision,     ///< "object_collision": a jaw plate (open, swept along the approach) or the housing
+                        ///< meets a part of the object other than the contacts
 };
-inline constexpr std::size_t kConstraintCount = 14;
+inline constexpr std::size_t kConstraintCount = 15;
 /// The snake_case name used in JSON output and docs.
 const char* ConstraintName(Constraint constraint);
 /// True for the constraints that belong to the object, not its pose.
@@ -94,14 +97,18 @@ enum class PlannerKind {
   kThesis,     ///< "thesis": PlanGrasps
   kAntipodal,  ///< "antipodal": PlanAntipodalGrasps
   kFlatFace,   ///< "flat_face": PlanFlatFaceGrasps
+  kContact,    ///< "contact": PlanContactGrasps
 };
-/// "thesis", "antipodal" or "flat_face".
+/// "thesis", "antipodal", "flat_face" or "contact".
 const char* PlannerKindName(PlannerKind planner);
+/// Every planner's name, in PlannerKind order (for a CLI's choices).
+std::vector<std::string> PlannerKindNames();
 /// The planner of that name; throws InvalidArgumentError naming the value
 /// and the names expected otherwise.
 PlannerKind PlannerKindFromName(const std::string& name);
 /// The constraints a planner can count, in Constraint order: the thesis
-/// planner's first ten; the antipodal one's too_narrow, too_wide,
+/// planner's first ten; the contact planner's the thesis planner's ten (its
+/// first stage) and no_second_contact, friction_cone, object_collision; the antipodal one's too_narrow, too_wide,
 /// no_second_contact, friction_cone and the pose constraints (grasp_angle …
 /// support_collision); the flat-face one's too_narrow, too_wide,
 /// not_parallel, common_area and the pose constraints. The others are always
@@ -113,6 +120,16 @@ struct GripTerms {
   double area = 0.0;    ///< A_f / A_ob, in (0, 1/2)
   double com = 0.0;     ///< 1 − d_com / d_com_max, in [0, 1]
   double centre = 0.0;  ///< 1 − dist(c_f, p_facet) / dist_max, in [0, 1]
+};
+
+/// The contact planner's score terms (ContactScoreWeights), each before its weight, in [0, 1].
+struct ContactTerms {
+  double com = 0.0;        ///< 1 − d_com / d_ref, d_ref = half the cloud's bounding-box diagonal
+  double alignment = 0.0;  ///< 1 − (larger contact-normal angle from the closing axis) / atan μ
+  double patch = 0.0;      ///< smaller patch area / reference_patch_m2, at most 1
+  double depth = 0.0;      ///< shallower contact depth inside the plates / engagement_m, at most 1
+  double patch_area_m2[2] = {0.0, 0.0};  ///< patch areas at p_facet and p_opposite [m²]
+  double depth_m = 0.0;    ///< the shallower contact's depth inside the plates [m]
 };
 
 /// One facet / opposite-point candidate (thesis set S, §6.4.3).
@@ -134,6 +151,8 @@ struct GraspCandidate {
   /// gripper clears PlannerOptions::support; 0 without a support. [m]
   double support_raise_m = 0.0;
   int class_id = -1;                  ///< index into PlanResult::classes, -1 if none
+  /// Set for grasps of the contact planner's cloud stage (PlanContactGrasps).
+  std::optional<ContactTerms> contact;
 };
 
 /// Where and how the gripper goes (§6.5).
@@ -259,11 +278,60 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
 PlanResult PlanFlatFaceGrasps(const ConvexHull& hull, const PlannerOptions& options = {},
                               const FlatFaceOptions& flat_face = {});
 
+/// The contact planner (docs/planner.md, "The contact planner"), for the
+/// objects the hull hides: handles, rims, curved flanks, thin edges.
+///  1. With contact.thesis_first, PlanGrasps; its result is returned as it is
+///     when it has a grasp (the thesis objects are planned exactly as the
+///     thesis plans them).
+///  2. Otherwise grasps on the cloud itself. contact.samples first contacts p1
+///     whose outward normal n1 passes the grasp-angle window and the
+///     modelling-error band are drawn (seeded by contact.seed; normals given
+///     or estimated as the antipodal baseline does). The gripper frame has
+///     x_G = n1 (its level projection when n1 is within level_snap_rad of
+///     horizontal) and the approach of (6-63); the plate tips aim
+///     contact.engagement_m past p1. The two plates, each jaw_width ×
+///     jaw_depth, close from the open position: each first meets the cloud
+///     point farthest out along ±x_G inside the closing box between them, and
+///     the frame is moved along x_G until those two contacts are centred (at
+///     most three times). Then, in order, a candidate is rejected by
+///     "no_second_contact" (the closing box is empty or holds one contact
+///     only), "too_narrow" / "too_wide" (the jaw separation against
+///     min_opening and max_opening − contact.opening_margin_m), "support_collision" /
+///     "table_collision" (the plates and housing, swept along the approach,
+///     cannot clear the support or the table by support_clearance_m with the
+///     contacts still min_engagement_m inside the plates, after raising the
+///     tips back along the approach as SupportRaise does, and above
+///     min_tip_height_m), "object_collision" (a cloud point within
+///     clearance_m of a plate's open column or of the housing, over the
+///     approach sweep: a jaw inside a bowl that would pass through its wall),
+///     "friction_cone" (the surface normal at either patch's centre point —
+///     its point nearest the patch centroid — further than atan μ from the
+///     closing axis, unsigned: a plate meeting a slope or an edge; with
+///     plate_face_contacts only patches at the plates' edges are tested).
+///  3. The score is the weighted mean of ContactTerms (ContactScoreWeights), best
+///     first; one grasp per pair of contact points.
+/// Counts: candidates = the thesis stage's candidates (when it ran) + the
+/// draws; rejected adds both stages' counts (draws whose normal fails the
+/// window count as grasp_angle / modelling_error_band). Each cloud-stage
+/// grasp: facet = -1, p_facet = the +x_G patch's centre point (where n1
+/// points out), p_opposite = the −x_G one, opposite_point = its index, normal = x_G,
+/// width_m = their separation along x_G, tip_centre = the centred, raised
+/// frame's origin, support_raise_m = the raise, d_com_m = the distance of the
+/// centre of mass from the line through the patch centroids, grip_val and
+/// `contact` = the terms; terms (6-43) and facet_area_m2 0. `classes` are the
+/// thesis stage's (hull facet pairs, for tumbling). Throws
+/// InvalidArgumentError for invalid options (either struct; given normals as
+/// PlanAntipodalGrasps checks them) or an invalid hull.
+PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& options = {},
+                             const ContactPlannerOptions& contact = {},
+                             const Eigen::Matrix3Xd& normals = Eigen::Matrix3Xd());
+
 /// The planner `kind` on `hull` with its own options (`antipodal` and
-/// `normals` for kAntipodal, `flat_face` for kFlatFace; the others ignored).
+/// `normals` for kAntipodal, `flat_face` for kFlatFace, `contact` and
+/// `normals` for kContact; the others ignored).
 PlanResult PlanWith(PlannerKind kind, const ConvexHull& hull, const PlannerOptions& options,
                     const AntipodalOptions& antipodal = {}, const FlatFaceOptions& flat_face = {},
-                    const Eigen::Matrix3Xd& normals = Eigen::Matrix3Xd());
+                    const Eigen::Matrix3Xd& normals = Eigen::Matrix3Xd(), const ContactPlannerOptions& contact = {});
 
 /// Execution geometry (§6.5) for a grasp line with outward normal `normal`
 /// through tip centre `tip_centre`: approach vector (6-63), the θz fold and

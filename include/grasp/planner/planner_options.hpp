@@ -9,7 +9,8 @@
 // threshold, modelling-error band, the grip_val weights) the default is ours
 // and docs/planner.md says why. Every field is in SI units. The antipodal
 // baseline's own knobs are AntipodalOptions (YAML group "antipodal"), the
-// Bone et al. flat-face baseline's FlatFaceOptions (group "flat_face").
+// Bone et al. flat-face baseline's FlatFaceOptions (group "flat_face"), the
+// contact planner's ContactPlannerOptions (group "contact").
 //
 // Thread safety: every function here is pure (no shared state) and may be
 // called concurrently.
@@ -87,6 +88,11 @@ struct PlannerOptions {
   /// β = 0 disables the band. [rad]
   double error_band_alpha_rad = 55.0 * std::numbers::pi / 180.0;
   double error_band_beta_rad = 10.0 * std::numbers::pi / 180.0;
+  /// Room kept below the jaws' full opening: a jaw separation above
+  /// gripper.max_opening_m − this is too_wide (every planner). 0, the
+  /// thesis: anything up to the full opening. (The contact planner's cloud
+  /// stage keeps its own ContactPlannerOptions::opening_margin_m.) [m]
+  double opening_margin_m = 0.0;
   /// Minimum tip-centre height z_tc (§6.4.4.6: 5 mm). [m]
   double min_tip_height_m = 0.005;
   /// Hull-input filter (§6.4.5): the points less than this above the support
@@ -155,6 +161,71 @@ struct FlatFaceOptions {
   double min_common_area_m2 = 250e-6;
 };
 
+/// Weights of the contact planner's score (PlanContactGrasps); each term lies
+/// in [0, 1] and grip_val is their weighted mean, so it does too.
+struct ContactScoreWeights {
+  /// On 1 − d_com / d_ref: the centre of mass near the grasp line (small torque
+  /// about the jaws: a hammer is held near its head's mass, not at the handle's end).
+  double com = 2.0;
+  /// On 1 − (larger contact angle) / friction cone; a contact on the plate's
+  /// face has angle 0, one on its edge the angle of the object's normal.
+  double alignment = 1.0;
+  /// On the smaller contact patch's area / the reference patch: a face contact
+  /// beats a line contact (a cylinder's side), which beats a point (a sphere).
+  double patch = 1.0;
+  /// On the contacts' depth inside the plates / ContactPlannerOptions::engagement_m.
+  double depth = 0.5;
+};
+
+/// The contact planner's own options (PlanContactGrasps, YAML group
+/// "contact"): the thesis planner first, then grasps found on the cloud itself
+/// with the jaws' real geometry (docs/planner.md, "The contact planner").
+struct ContactPlannerOptions {
+  /// Run the thesis planner first and keep its answer when it has one (true:
+  /// the thesis objects are planned exactly as the thesis does).
+  bool thesis_first = true;
+  /// Friction coefficient μ of the jaw pads: each contact normal must lie
+  /// within atan μ of the closing axis (§6.3.1). 0.5, as the antipodal baseline.
+  double friction_coefficient = 0.5;
+  /// Sampled first contacts whose normal passes the grasp-angle window (drawn
+  /// with replacement; at most 8 × samples draws).
+  int samples = 1000;
+  /// Sampling stops once this many feasible grasps are found (the best of
+  /// them is chosen): time goes to objects that need it. 1 … samples.
+  int max_feasible = 32;
+  /// Seed of its sampler: the same seed, the same result.
+  int seed = 1;
+  /// The cloud stage's jaws close on at most max_opening − this: an object
+  /// that fills the whole opening is met by the plates' edges on the way
+  /// down. (The thesis stage uses PlannerOptions::opening_margin_m.) [m]
+  double opening_margin_m = 0.005;
+  /// Cloud points within this of a plate's or the housing's volume count as
+  /// in it (the scan's noise and the model's error). [m]
+  double clearance_m = 0.002;
+  /// Points within this of a plate's first contact, along the closing axis,
+  /// form its contact patch; a patch point this far inside the plate's tip and
+  /// side edges touches the plate's face. [m]
+  double patch_band_m = 0.002;
+  /// The finite plate's contact model: a patch that touches the plate's face
+  /// (away from its edges) pushes along the plate's normal, whatever the
+  /// object's normal there, so only patches at the plate's edges are checked
+  /// against the friction cone (true); or every contact's surface normal is
+  /// (false: the antipodal test, stricter on edges and vertices).
+  bool plate_face_contacts = false;
+  /// A contact normal within this of horizontal gives a level closing axis
+  /// (approach straight down) rather than its own tilt. [rad]
+  double level_snap_rad = 30.0 * std::numbers::pi / 180.0;
+  /// How far past the first contact the plate tips aim, along the approach
+  /// (then raised as the support requires). [m]
+  double engagement_m = 0.015;
+  /// The shallower contact must lie at least this far inside the plates. [m]
+  double min_engagement_m = 0.003;
+  /// The patch area at which the patch term reaches 1 (25 × 40 mm of face; a
+  /// 25 mm ball gives a 2 mm band of 314 mm²: 0.31). [m²]
+  double reference_patch_m2 = 1000e-6;
+  ContactScoreWeights weights;
+};
+
 /// The YAML groups "gripper", "weights" and "planner" of PlannerOptions (see
 /// grasp/core/options.hpp); the fields point into `options`. The keys that
 /// moved out of "planner" (friction_coefficient, antipodal_samples,
@@ -177,6 +248,15 @@ OptionGroup DescribeFlatFaceOptions(FlatFaceOptions& options);
 /// Throws InvalidArgumentError naming the first out-of-range field
 /// ("flat_face.parallel_tolerance_rad = 2: expected a value in [0, 1.5708]").
 void ValidateFlatFaceOptions(const FlatFaceOptions& options);
+
+/// The YAML group "contact" of ContactPlannerOptions (the weights as weight_com,
+/// weight_alignment, weight_patch, weight_depth).
+OptionGroup DescribeContactPlannerOptions(ContactPlannerOptions& options);
+
+/// Throws InvalidArgumentError naming the first out-of-range field, or
+/// "contact.min_engagement_m = … must not exceed contact.engagement_m = …",
+/// or all four weights zero.
+void ValidateContactPlannerOptions(const ContactPlannerOptions& options);
 
 /// Throws InvalidArgumentError naming the first out-of-range field, or a
 /// combination that cannot work (gripper.min_opening_m >= max_opening_m), or a

@@ -108,6 +108,11 @@ struct JawDynamicsOptions {
   double jaw_mass_kg = 0.1;
   /// Mass of the hand housing above the jaws. [kg]
   double hand_mass_kg = 1.0;
+  /// Time constant of the jaws' travel limit (open at max_opening_m, closed
+  /// at 0): 0 = two time steps, the stiffest MuJoCo takes, so that an object
+  /// wider than the jaws cannot push them open. Larger values make the limit
+  /// soft (a test of the held verdict uses one). [s]
+  double jaw_limit_timeconst_s = 0.0;
 };
 
 /// The simulated workcell: the cell's one description plus what only a
@@ -243,6 +248,8 @@ enum class ExecutionOutcome {
   kJawHitTable,        ///< "jaw_hit_table": jaw or hand pressed into table/playfield during approach or close
   kSlipped,            ///< "slipped": lost during the lift or the hold
   kDroppedInTransit,   ///< "dropped_in_transit": lost on the way to the pose position
+  kJawsForcedOpen,     ///< "jaws_forced_open": the jaws ended a phase more than 0.5 mm past their opening
+                       ///< range (max_opening_m): the object pushed them apart, so it is not held
 };
 // Instability during an execution is not an outcome: it throws SimulationError.
 const char* ExecutionOutcomeName(ExecutionOutcome outcome);

@@ -62,10 +62,11 @@
 namespace grasp {
 
 /// The planner of a trial: "thesis" (PlanGrasps, §6.4), "antipodal"
-/// (PlanAntipodalGrasps) or "flat_face" (PlanFlatFaceGrasps, Bone et al. 2008).
+/// (PlanAntipodalGrasps), "flat_face" (PlanFlatFaceGrasps, Bone et al. 2008)
+/// or "contact" (PlanContactGrasps: the thesis planner, then cloud contacts).
 using TrialPlanner = PlannerKind;
 const char* TrialPlannerName(TrialPlanner planner);
-/// Throws InvalidArgumentError naming the value unless "thesis", "antipodal" or "flat_face".
+/// Throws InvalidArgumentError naming the value unless "thesis", "antipodal", "flat_face" or "contact".
 TrialPlanner TrialPlannerFromName(const std::string& name);
 
 /// What the planner plans on.
@@ -96,6 +97,8 @@ struct TrialOptions {
   AntipodalOptions antipodal;
   /// The flat-face baseline's own options (planner = kFlatFace).
   FlatFaceOptions flat_face;
+  /// The contact planner's own options (planner = kContact).
+  ContactPlannerOptions contact;
   OracleCloudOptions cloud;
   DropOptions drop;
   ExecutionOptions execution;
