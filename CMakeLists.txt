@@ -76,8 +76,7 @@ if(GRASP_FUZZ)
 endif()
 if(GRASP_SANITIZE)
   # -g1 (after the build type's -g): line tables and function names, all a
-  # sanitizer report prints, for three quarters of the compile time. The test
-  # programs' own code is built without instrumentation (cmake/GraspHelpers.cmake).
+  # sanitizer report prints, for three quarters of the compile time.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -193,14 +193,11 @@ function(grasp_add_test)
   target_compile_definitions(${ARG_NAME} PRIVATE
     GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  # Under the sanitizers the libraries and the CLI, which the tests call, are
-  # instrumented; the tests' own code (assertions, fixtures, gtest and JSON
-  # templates) is not: it was 60 % of that build's compile time and checks
-  # nothing of libgrasp. Leaks and bad frees anywhere are still caught (the
-  # runtime is linked in and replaces malloc).
-  if(GRASP_SANITIZE)
-    target_compile_options(${ARG_NAME} PRIVATE -fno-sanitize=all)
-  endif()
+  # The tests' own code is instrumented too, although it is 60 % of that
+  # build's compile time: Eigen allocates differently with and without ASan
+  # (EIGEN_MALLOC_ALREADY_ALIGNED follows __SANITIZE_ADDRESS__), so a matrix
+  # made in an instrumented library and freed in an uninstrumented test is a
+  # bad free (tried: OracleTrial.*, Antipodal.* aborted).
   # Rendering and physics run 5–10× slower under ASan + UBSan: a rendered-image test of 60 s takes 250–300 s there.
   set(timeout 300)
   if(GRASP_SANITIZE)

@@ -7,9 +7,6 @@ if(GRASP_BUILD_SIM)
   grasp_set_warnings(test_slurm)
   target_link_libraries(test_slurm PRIVATE nlohmann_json::nlohmann_json fmt::fmt GTest::gtest GTest::gtest_main)
   target_include_directories(test_slurm PRIVATE "${PROJECT_SOURCE_DIR}/tests")
-  if(GRASP_SANITIZE)
-    target_compile_options(test_slurm PRIVATE -fno-sanitize=all)  # as grasp_add_test: only libgrasp is instrumented
-  endif()
   # The wait for the jobs (s) stays under ctest's TIMEOUT, so that a hung cluster
   # fails the test and is still stopped; trials run ≈ 10× slower under ASan + UBSan.
   set(wait_s 240)
