@@ -217,8 +217,7 @@ PlanResult PlanAntipodalGrasps(const ConvexHull& hull, const PlannerOptions& opt
   std::unordered_set<std::uint64_t> kept_pairs;
   for (const auto& f : feasible) {
     if (result.grasps.size() >= static_cast<std::size_t>(options.max_grasps)) break;
-    const auto [a, b] = std::minmax(f.p1, f.p2);
-    if (!kept_pairs.insert((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b)).second) continue;
+    if (!kept_pairs.insert(internal::UnorderedPairKey(f.p1, f.p2)).second) continue;
     PlannedGrasp planned;
     GraspCandidate& g = planned.candidate;
     g.facet = -1;  // no facet: p1 is a cloud point

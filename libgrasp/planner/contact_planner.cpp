@@ -82,6 +82,11 @@ class Candidate {
         depth_(g.jaw_depth_m),
         c_(o.clearance_m) {}
 
+  // Whether q lies in the closing box of the plates centred at x_c with their tips at s.
+  bool InClosingBox(const Eigen::Vector3d& q, double x_c, double s) const {
+    return std::abs(q.y()) <= w2_ && q.z() <= s && q.z() >= s - depth_ + c_ && std::abs(q.x() - x_c) <= h_;
+  }
+
   // Points in the closing box of the plates centred at x_c with their tips at s.
   Contacts Close(double x_c, double s) const {
     Contacts k;
@@ -89,7 +94,7 @@ class Candidate {
     k.x_right = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < cloud_.q.size(); ++i) {
       const Eigen::Vector3d& q = cloud_.q[i];
-      if (std::abs(q.y()) > w2_ || q.z() > s || q.z() < s - depth_ + c_ || std::abs(q.x() - x_c) > h_) continue;
+      if (!InClosingBox(q, x_c, s)) continue;
       ++k.count;
       if (q.x() < k.x_left) {
         k.x_left = q.x();
@@ -131,7 +136,7 @@ class Candidate {
     p.y_lo = p.z_lo = std::numeric_limits<double>::infinity();
     p.y_hi = p.z_hi = -std::numeric_limits<double>::infinity();
     for (const Eigen::Vector3d& q : cloud_.q) {
-      if (std::abs(q.y()) > w2_ || q.z() > s || q.z() < s - depth_ + c_ || std::abs(q.x() - x_c) > h_) continue;
+      if (!InClosingBox(q, x_c, s)) continue;
       if (left ? q.x() > x_contact + band : q.x() < x_contact - band) continue;
       ++p.count;
       if (s - q.z() >= band && w2_ - std::abs(q.y()) >= band) ++p.interior;
@@ -148,7 +153,7 @@ class Candidate {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < cloud_.q.size(); ++i) {
       const Eigen::Vector3d& q = cloud_.q[i];
-      if (std::abs(q.y()) > w2_ || q.z() > s || q.z() < s - depth_ + c_ || std::abs(q.x() - x_c) > h_) continue;
+      if (!InClosingBox(q, x_c, s)) continue;
       if (left ? q.x() > x_contact + band : q.x() < x_contact - band) continue;
       const double d = (q - p.centroid).squaredNorm();
       if (d < best) {
@@ -445,8 +450,7 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
   std::unordered_set<std::uint64_t> kept_pairs;
   for (const Feasible& f : feasible) {
     if (result.grasps.size() >= static_cast<std::size_t>(options.max_grasps)) break;
-    const auto [a, b] = std::minmax(f.right, f.left);
-    if (!kept_pairs.insert((static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b)).second) continue;
+    if (!kept_pairs.insert(internal::UnorderedPairKey(f.right, f.left)).second) continue;
     PlannedGrasp planned;
     GraspCandidate& c = planned.candidate;
     c.facet = -1;

@@ -5,6 +5,7 @@
 // smallest distance, and the tube search that finds where a line through the
 // cloud leaves the object. Eigen only. Not thread-safe per object (TubeSearch
 // keeps scratch state); separate objects may be used concurrently.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -104,6 +105,13 @@ class VoxelGrid {
   std::vector<int> start_;    // points of cell c: members_[start_[c] .. start_[c + 1])
   std::vector<int> members_;
 };
+
+// One key for the unordered pair of point indices {a, b} (both >= 0): the
+// planners keep one grasp per contact pair.
+inline std::uint64_t UnorderedPairKey(int a, int b) {
+  const auto [lo, hi] = std::minmax(a, b);
+  return (static_cast<std::uint64_t>(lo) << 32) | static_cast<std::uint64_t>(hi);
+}
 
 // Where the closing line from p1 along `direction` leaves the object.
 struct Exit {
