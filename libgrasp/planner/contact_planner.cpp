@@ -25,6 +25,10 @@
 #include <unordered_set>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <fmt/format.h>
 
 #include "grasp/core/error.hpp"
@@ -48,6 +52,9 @@ constexpr double kCentred = 5e-4;
 constexpr int kMaxCentring = 4;
 // Draws per requested sample at most (draws whose normal fails the window).
 constexpr int kDrawFactor = 8;
+// Ranges of bins are widened by this, so that a point on a range's edge is
+// visited whatever the rounding of the bin's arithmetic. [m]
+constexpr double kSlack = 1e-9;
 // A contact's normal comes from a PCA of its neighbours; its sign does not
 // matter for a flat plate (the plate lies outside the cloud by construction),
 // so the alignment uses |n · x_G|.
@@ -59,22 +66,161 @@ struct Frame {
 
 // The points near one candidate, in the frame at p1 (q = R_WGᵀ (p − p1)),
 // restricted to the slab |y| ≤ jaw_width/2 + clearance that every gripper
-// volume lies in.
-struct LocalCloud {
-  std::vector<Eigen::Vector3d> q;
-  std::vector<int> index;
+// volume lies in and to z ≤ engagement_m (nothing below the deepest tips).
+// They are binned along x_G (the closing axis): every query of a candidate is
+// a range of x_G (the closing box, a plate's column, a patch), so it visits
+// only the bins of that range, and whole bins where a bin's bounds decide.
+// Within a bin the points keep the cloud's order, so ties are broken as a scan
+// of the whole cloud would break them (the results do not depend on the bins).
+class SlabCloud {
+ public:
+  // The cloud, in columns (x, y, z each contiguous), for the projection's vector loads.
+  explicit SlabCloud(const Eigen::Matrix3Xd& points)
+      : px_(points.row(0).begin(), points.row(0).end()),
+        py_(points.row(1).begin(), points.row(1).end()),
+        pz_(points.row(2).begin(), points.row(2).end()),
+        qx_(px_.size()), qy_(px_.size()), qz_(px_.size()), kept_(px_.size()) {}
+
+  // Projects the cloud into the frame (R_WG, origin) and bins the points of the slab |y| ≤ slab,
+  // z ≤ z_max (a counting sort on the bin). No pass over the whole cloud branches on a point
+  // (its order is random, so a branch on the slab would mispredict half the time): every point
+  // is projected and listed, and kept by advancing past it.
+  void Build(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& origin, double slab, double z_max) {
+    const std::size_t n = px_.size();
+    const double ox = origin.x(), oy = origin.y(), oz = origin.z();
+    const double r00 = R_WG(0, 0), r10 = R_WG(1, 0), r20 = R_WG(2, 0);
+    const double r01 = R_WG(0, 1), r11 = R_WG(1, 1), r21 = R_WG(2, 1);
+    const double r02 = R_WG(0, 2), r12 = R_WG(1, 2), r22 = R_WG(2, 2);
+    const double* __restrict px = px_.data();
+    const double* __restrict py = py_.data();
+    const double* __restrict pz = pz_.data();
+    double* __restrict out_x = qx_.data();
+    double* __restrict out_y = qy_.data();
+    double* __restrict out_z = qz_.data();
+    int* __restrict kept = kept_.data();
+    std::size_t m = 0;
+    std::size_t i = 0;
+    // q = R_WGᵀ (p − origin), each component summed as Eigen's 3-vector dot sums it, two points at
+    // a time with SSE2 (every x86-64; GCC 12 does not vectorise this loop itself), the rest (and
+    // every point elsewhere) one at a time, with the same operations in the same order.
+#if defined(__SSE2__)
+    const __m128d o_x = _mm_set1_pd(ox), o_y = _mm_set1_pd(oy), o_z = _mm_set1_pd(oz);
+    const __m128d a00 = _mm_set1_pd(r00), a10 = _mm_set1_pd(r10), a20 = _mm_set1_pd(r20);
+    const __m128d a01 = _mm_set1_pd(r01), a11 = _mm_set1_pd(r11), a21 = _mm_set1_pd(r21);
+    const __m128d a02 = _mm_set1_pd(r02), a12 = _mm_set1_pd(r12), a22 = _mm_set1_pd(r22);
+    const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+    const __m128d slab2 = _mm_set1_pd(slab), z_max2 = _mm_set1_pd(z_max);
+    for (; i + 2 <= n; i += 2) {
+      const __m128d dx = _mm_sub_pd(_mm_loadu_pd(px + i), o_x);
+      const __m128d dy = _mm_sub_pd(_mm_loadu_pd(py + i), o_y);
+      const __m128d dz = _mm_sub_pd(_mm_loadu_pd(pz + i), o_z);
+      const __m128d x = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a00, dx), _mm_mul_pd(a10, dy)), _mm_mul_pd(a20, dz));
+      const __m128d y = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a01, dx), _mm_mul_pd(a11, dy)), _mm_mul_pd(a21, dz));
+      const __m128d z = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a02, dx), _mm_mul_pd(a12, dy)), _mm_mul_pd(a22, dz));
+      _mm_storeu_pd(out_x + i, x);
+      _mm_storeu_pd(out_y + i, y);
+      _mm_storeu_pd(out_z + i, z);
+      const __m128d in = _mm_and_pd(_mm_cmple_pd(_mm_and_pd(y, abs_mask), slab2), _mm_cmple_pd(z, z_max2));
+      const int keep = _mm_movemask_pd(in);
+      kept[m] = static_cast<int>(i);
+      m += static_cast<std::size_t>(keep & 1);
+      kept[m] = static_cast<int>(i + 1);
+      m += static_cast<std::size_t>((keep >> 1) & 1);
+    }
+#endif
+    for (; i < n; ++i) {
+      const double dx = px[i] - ox, dy = py[i] - oy, dz = pz[i] - oz;
+      out_x[i] = (r00 * dx + r10 * dy) + r20 * dz;
+      out_y[i] = (r01 * dx + r11 * dy) + r21 * dz;
+      out_z[i] = (r02 * dx + r12 * dy) + r22 * dz;
+      kept[m] = static_cast<int>(i);
+      m += static_cast<std::size_t>((std::abs(out_y[i]) <= slab) & (out_z[i] <= z_max));  // no short circuit
+    }
+    double x_lo = std::numeric_limits<double>::infinity();
+    double x_hi = -x_lo;
+    for (std::size_t k = 0; k < m; ++k) {
+      x_lo = std::min(x_lo, out_x[kept[k]]);
+      x_hi = std::max(x_hi, out_x[kept[k]]);
+    }
+    // Bins of about kPointsPerBin points, at least kMinBin wide.
+    const double extent = m > 0 ? x_hi - x_lo : 0.0;
+    const std::size_t wanted = std::max<std::size_t>(1, m / kPointsPerBin);
+    const double width = std::max(kMinBin, extent / static_cast<double>(wanted));
+    bins_ = std::min(wanted, static_cast<std::size_t>(extent / width) + 1);
+    x0_ = x_lo;
+    inv_width_ = 1.0 / width;
+    bin_.resize(m);
+    start_.assign(bins_ + 1, 0);
+    for (std::size_t k = 0; k < m; ++k) {
+      bin_[k] = BinOf(qx_[static_cast<std::size_t>(kept_[k])]);
+      ++start_[bin_[k] + 1];
+    }
+    for (std::size_t b = 0; b < bins_; ++b) start_[b + 1] += start_[b];
+    points_.resize(m);
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for (std::size_t k = 0; k < m; ++k) {  // stable: the cloud's order within a bin
+      const std::size_t src = static_cast<std::size_t>(kept_[k]);
+      points_[fill_[bin_[k]]++] = {qx_[src], qy_[src], qz_[src], kept_[k]};
+    }
+    lo_x_.resize(bins_);
+    hi_x_.resize(bins_);
+    min_z_.resize(bins_);
+    for (std::size_t b = 0; b < bins_; ++b) {
+      double lo = std::numeric_limits<double>::infinity();
+      double hi = -lo;
+      double z = lo;
+      for (std::size_t k = start_[b]; k < start_[b + 1]; ++k) {
+        lo = std::min(lo, points_[k].x);
+        hi = std::max(hi, points_[k].x);
+        z = std::min(z, points_[k].z);
+      }
+      lo_x_[b] = lo;
+      hi_x_[b] = hi;
+      min_z_[b] = z;
+    }
+  }
+
+  struct Point {
+    double x, y, z;
+    int index;  // into the cloud
+  };
+
+  std::size_t begin(std::size_t b) const { return start_[b]; }
+  std::size_t end(std::size_t b) const { return start_[b + 1]; }
+  const Point& point(std::size_t k) const { return points_[k]; }
+  double lo_x(std::size_t b) const { return lo_x_[b]; }
+  double hi_x(std::size_t b) const { return hi_x_[b]; }
+  double min_z(std::size_t b) const { return min_z_[b]; }
+  // The bin a point at x falls in (x clamped to the binned range). Monotone in
+  // x, so every point with x ≤ a lies in a bin ≤ BinOf(a).
+  std::size_t BinOf(double x) const {
+    const double t = (x - x0_) * inv_width_;
+    if (!(t > 0.0)) return 0;
+    if (!(t < static_cast<double>(bins_ - 1))) return bins_ - 1;
+    return static_cast<std::size_t>(t);  // truncation is the floor for t > 0
+  }
+
+ private:
+  static constexpr std::size_t kPointsPerBin = 24;
+  static constexpr double kMinBin = 5e-4;  // [m]
+  std::vector<double> px_, py_, pz_, qx_, qy_, qz_;
+  std::vector<int> kept_;
+  std::vector<Point> points_;
+  std::vector<std::size_t> bin_, start_, fill_;
+  std::vector<double> lo_x_, hi_x_, min_z_;
+  std::size_t bins_ = 0;
+  double x0_ = 0.0, inv_width_ = 1.0;
 };
 
-// The two first contacts of the plates at (x_c, s), and their patches.
+// The two first contacts of the plates at (x_c, s).
 struct Contacts {
-  int left = -1, right = -1;          // indices into LocalCloud
+  int left = -1, right = -1;          // positions in the SlabCloud
   double x_left = 0.0, x_right = 0.0; // in the p1 frame
-  std::size_t count = 0;              // points in the closing box
 };
 
 class Candidate {
  public:
-  Candidate(const LocalCloud& cloud, const GripperModel& g, const ContactPlannerOptions& o)
+  Candidate(const SlabCloud& cloud, const GripperModel& g, const ContactPlannerOptions& o)
       : cloud_(cloud),
         h_(0.5 * g.max_opening_m),
         t_(g.jaw_thickness_m),
@@ -83,26 +229,32 @@ class Candidate {
         c_(o.clearance_m) {}
 
   // Whether q lies in the closing box of the plates centred at x_c with their tips at s.
-  bool InClosingBox(const Eigen::Vector3d& q, double x_c, double s) const {
-    return std::abs(q.y()) <= w2_ && q.z() <= s && q.z() >= s - depth_ + c_ && std::abs(q.x() - x_c) <= h_;
+  bool InClosingBox(const SlabCloud::Point& q, double x_c, double s) const {
+    return std::abs(q.y) <= w2_ && q.z <= s && q.z >= s - depth_ + c_ && std::abs(q.x - x_c) <= h_;
   }
 
-  // Points in the closing box of the plates centred at x_c with their tips at s.
+  // The first contacts in the closing box of the plates centred at x_c with their tips at s: its
+  // lowest and highest x (the first such point in the cloud's order on a tie).
   Contacts Close(double x_c, double s) const {
     Contacts k;
-    k.x_left = std::numeric_limits<double>::infinity();
-    k.x_right = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < cloud_.q.size(); ++i) {
-      const Eigen::Vector3d& q = cloud_.q[i];
-      if (!InClosingBox(q, x_c, s)) continue;
-      ++k.count;
-      if (q.x() < k.x_left) {
-        k.x_left = q.x();
-        k.left = static_cast<int>(i);
+    const std::size_t first = cloud_.BinOf(x_c - h_ - kSlack);
+    const std::size_t last = cloud_.BinOf(x_c + h_ + kSlack);
+    for (std::size_t b = first; b <= last && k.left < 0; ++b) {
+      for (std::size_t i = cloud_.begin(b); i < cloud_.end(b); ++i) {
+        const SlabCloud::Point& q = cloud_.point(i);
+        if (InClosingBox(q, x_c, s) && (k.left < 0 || q.x < k.x_left)) {
+          k.x_left = q.x;
+          k.left = static_cast<int>(i);
+        }
       }
-      if (q.x() > k.x_right) {
-        k.x_right = q.x();
-        k.right = static_cast<int>(i);
+    }
+    for (std::size_t b = last + 1; b-- > first && k.right < 0;) {
+      for (std::size_t i = cloud_.begin(b); i < cloud_.end(b); ++i) {
+        const SlabCloud::Point& q = cloud_.point(i);
+        if (InClosingBox(q, x_c, s) && (k.right < 0 || q.x > k.x_right)) {
+          k.x_right = q.x;
+          k.right = static_cast<int>(i);
+        }
       }
     }
     return k;
@@ -114,13 +266,49 @@ class Candidate {
   double DeepestClear(double x_c) const {
     double s = std::numeric_limits<double>::infinity();
     const double outer = h_ + t_ + c_;
-    for (const Eigen::Vector3d& q : cloud_.q) {
-      const double dx = std::abs(q.x() - x_c);
-      if (dx > outer) continue;
-      s = std::min(s, q.z() + depth_ - c_);          // housing: q_z − s ≥ −depth + c
-      if (dx >= h_ - c_) s = std::min(s, q.z() - c_);  // open column: q_z − s > c
+    const double column = h_ - c_;
+    const std::size_t first = cloud_.BinOf(x_c - outer - kSlack);
+    const std::size_t last = cloud_.BinOf(x_c + outer + kSlack);
+    for (std::size_t b = first; b <= last; ++b) {
+      if (cloud_.begin(b) == cloud_.end(b)) continue;
+      // |x − x_c| is monotone in x on either side of x_c: a bin on one side has its bounds at its ends.
+      if (cloud_.lo_x(b) >= x_c || cloud_.hi_x(b) <= x_c) {
+        const double a = std::abs(cloud_.lo_x(b) - x_c);
+        const double e = std::abs(cloud_.hi_x(b) - x_c);
+        const double near = std::min(a, e);
+        const double far = std::max(a, e);
+        if (near > outer) continue;
+        if (far <= outer && (near >= column || far < column)) {  // every point of the bin alike
+          s = std::min(s, cloud_.min_z(b) + depth_ - c_);
+          if (near >= column) s = std::min(s, cloud_.min_z(b) - c_);
+          continue;
+        }
+      }
+      for (std::size_t i = cloud_.begin(b); i < cloud_.end(b); ++i) {
+        const SlabCloud::Point& q = cloud_.point(i);
+        const double dx = std::abs(q.x - x_c);
+        if (dx > outer) continue;
+        s = std::min(s, q.z + depth_ - c_);          // housing: q_z − s ≥ −depth + c
+        if (dx >= column) s = std::min(s, q.z - c_);  // open column: q_z − s > c
+      }
     }
     return s;
+  }
+
+  // The lowest x of the points at depths [s − jaw_depth + c, s], |y| ≤ jaw_width/2 and x in [x_min,
+  // x_max]; `fallback` when there is none.
+  double LowestX(double s, double x_min, double x_max, double fallback) const {
+    const std::size_t last = cloud_.BinOf(x_max + kSlack);
+    for (std::size_t b = cloud_.BinOf(x_min - kSlack); b <= last; ++b) {
+      double x = std::numeric_limits<double>::infinity();
+      for (std::size_t i = cloud_.begin(b); i < cloud_.end(b); ++i) {
+        const SlabCloud::Point& q = cloud_.point(i);
+        if (q.z > s || q.z < s - depth_ + c_ || std::abs(q.y) > w2_ || q.x < x_min || q.x > x_max) continue;
+        x = std::min(x, q.x);
+      }
+      if (x < std::numeric_limits<double>::infinity()) return x;
+    }
+    return fallback;
   }
 
   // Points within `band` of a contact along x_G (its patch) and their extent.
@@ -129,44 +317,56 @@ class Candidate {
     std::size_t interior = 0;  // of them, at least `band` inside the plate's tip and side edges
     double y_lo = 0.0, y_hi = 0.0, z_lo = 0.0, z_hi = 0.0;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    int nearest = -1;  // the patch point nearest its centroid (index into LocalCloud): the contact
+    int nearest = -1;  // the cloud index of the patch point nearest its centroid: the contact
   };
   Patch PatchOf(double x_c, double s, double x_contact, double band, bool left) const {
+    // The patch's points, in the cloud's order (the centroid's sum then does not depend on the bins).
+    members_.clear();
+    const std::size_t first = left ? cloud_.BinOf(x_c - h_ - kSlack) : cloud_.BinOf(x_contact - band - kSlack);
+    const std::size_t last = left ? cloud_.BinOf(x_contact + band + kSlack) : cloud_.BinOf(x_c + h_ + kSlack);
+    for (std::size_t b = first; b <= last; ++b) {
+      for (std::size_t i = cloud_.begin(b); i < cloud_.end(b); ++i) {
+        const SlabCloud::Point& q = cloud_.point(i);
+        if (!InClosingBox(q, x_c, s)) continue;
+        if (left ? q.x > x_contact + band : q.x < x_contact - band) continue;
+        members_.push_back(i);
+      }
+    }
+    std::sort(members_.begin(), members_.end(),
+              [this](std::size_t a, std::size_t b) { return cloud_.point(a).index < cloud_.point(b).index; });
     Patch p;
     p.y_lo = p.z_lo = std::numeric_limits<double>::infinity();
     p.y_hi = p.z_hi = -std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector3d& q : cloud_.q) {
-      if (!InClosingBox(q, x_c, s)) continue;
-      if (left ? q.x() > x_contact + band : q.x() < x_contact - band) continue;
+    for (const std::size_t i : members_) {
+      const SlabCloud::Point& q = cloud_.point(i);
       ++p.count;
-      if (s - q.z() >= band && w2_ - std::abs(q.y()) >= band) ++p.interior;
-      p.centroid += q;
-      p.y_lo = std::min(p.y_lo, q.y());
-      p.y_hi = std::max(p.y_hi, q.y());
-      p.z_lo = std::min(p.z_lo, q.z());
-      p.z_hi = std::max(p.z_hi, q.z());
+      if (s - q.z >= band && w2_ - std::abs(q.y) >= band) ++p.interior;
+      p.centroid += Eigen::Vector3d(q.x, q.y, q.z);
+      p.y_lo = std::min(p.y_lo, q.y);
+      p.y_hi = std::max(p.y_hi, q.y);
+      p.z_lo = std::min(p.z_lo, q.z);
+      p.z_hi = std::max(p.z_hi, q.z);
     }
     if (p.count == 0) return p;
     p.centroid /= static_cast<double>(p.count);
     // The contact point: the patch point nearest the centroid, not whichever of a flat face's tied
     // extremes came first (often a point on the face's edge, with an edge's blended normal).
     double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < cloud_.q.size(); ++i) {
-      const Eigen::Vector3d& q = cloud_.q[i];
-      if (!InClosingBox(q, x_c, s)) continue;
-      if (left ? q.x() > x_contact + band : q.x() < x_contact - band) continue;
-      const double d = (q - p.centroid).squaredNorm();
+    for (const std::size_t i : members_) {
+      const SlabCloud::Point& q = cloud_.point(i);
+      const double d = (Eigen::Vector3d(q.x, q.y, q.z) - p.centroid).squaredNorm();
       if (d < best) {
         best = d;
-        p.nearest = static_cast<int>(i);
+        p.nearest = q.index;
       }
     }
     return p;
   }
 
  private:
-  const LocalCloud& cloud_;
+  const SlabCloud& cloud_;
   double h_, t_, w2_, depth_, c_;
+  mutable std::vector<std::size_t> members_;
 };
 
 double UnsignedAngle(const Eigen::Vector3d& n, const Eigen::Vector3d& axis) {
@@ -242,9 +442,7 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
 
   Rng rng(static_cast<std::uint64_t>(contact.seed));
   std::vector<Feasible> feasible;
-  LocalCloud local;
-  local.q.reserve(static_cast<std::size_t>(n));
-  local.index.reserve(static_cast<std::size_t>(n));
+  SlabCloud local(points);
   const double slab = 0.5 * g.jaw_width_m + contact.clearance_m;
   const double far_back = 1.0;  // [m] a contact this far back along the approach does not bound the raise
   int accepted = 0;
@@ -271,19 +469,8 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
     Frame frame{GripperRotation(axis), points.col(p1)};
     const Eigen::Vector3d x_G = frame.R_WG.col(0);
     const Eigen::Vector3d z_G = frame.R_WG.col(2);
-    local.q.clear();
-    local.index.clear();
     // Only the slab the jaws span across, and nothing past the deepest tips (the approach stops there).
-    const Eigen::Vector3d y_G = frame.R_WG.col(1);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Eigen::Vector3d d = points.col(i) - frame.origin_W;
-      const double qy = y_G.dot(d);
-      if (std::abs(qy) > slab) continue;
-      const double qz = z_G.dot(d);
-      if (qz > contact.engagement_m) continue;
-      local.q.emplace_back(x_G.dot(d), qy, qz);
-      local.index.push_back(static_cast<int>(i));
-    }
+    local.Build(frame.R_WG, frame.origin_W, slab, contact.engagement_m);
     const Candidate candidate(local, g, contact);
     auto tip_W = [&](double x_c, double s) -> Eigen::Vector3d { return frame.origin_W + x_c * x_G + s * z_G; };
 
@@ -331,14 +518,7 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
     double x_c = -(h - std::max(g.max_opening_m - widest, 2.0 * contact.clearance_m));
     bool wider_than_jaws = false;  // the object behind p1, at the aimed depth, is wider than the jaws close on
     {
-      double x_far = 0.0;
-      for (const Eigen::Vector3d& q : local.q) {
-        if (q.z() > contact.engagement_m || q.z() < contact.engagement_m - g.jaw_depth_m + contact.clearance_m ||
-            std::abs(q.y()) > 0.5 * g.jaw_width_m || q.x() < -2.0 * h || q.x() > 0.0) {
-          continue;
-        }
-        x_far = std::min(x_far, q.x());
-      }
+      const double x_far = candidate.LowestX(contact.engagement_m, -2.0 * h, 0.0, 0.0);
       wider_than_jaws = -x_far > widest;
       if (!wider_than_jaws) x_c = 0.5 * x_far;
     }
@@ -405,7 +585,7 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
     // squeezed out, as a pear from under jaws that reach below its equator).
     auto contact_angle = [&](const Candidate::Patch& patch, int extreme) {
       if (contact.plate_face_contacts && patch.interior > 0) return 0.0;
-      return UnsignedAngle(field.At(local.index[static_cast<std::size_t>(extreme)]).normal, x_G);
+      return UnsignedAngle(field.At(extreme).normal, x_G);
     };
     const double angle = std::max(contact_angle(right, right.nearest), contact_angle(left, left.nearest));
     if (angle > cone) {
@@ -414,8 +594,8 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
     }
     // The score (ContactScoreWeights).
     Feasible f;
-    f.right = local.index[static_cast<std::size_t>(right.nearest)];
-    f.left = local.index[static_cast<std::size_t>(left.nearest)];
+    f.right = right.nearest;
+    f.left = left.nearest;
     f.R_WG = frame.R_WG;
     f.tip_W = tip_W(x_c, depth->s);
     f.width = width;

@@ -115,12 +115,15 @@ void BM_ContactPlan10k(benchmark::State& state) {
   ContactPlannerOptions contact;
   contact.thesis_first = state.range(1) != 0;
   std::size_t grasps = 0;
+  std::size_t candidates = 0;
   for (auto _ : state) {
     const PlanResult r = PlanContactGrasps(hull, options, contact, normals);
     grasps += r.grasps.size();
+    candidates = r.candidates;
     benchmark::DoNotOptimize(r.feasible);
   }
   state.counters["points"] = static_cast<double>(hull.points.cols());
+  state.counters["candidates"] = static_cast<double>(candidates);
   state.counters["grasps"] = benchmark::Counter(static_cast<double>(grasps), benchmark::Counter::kAvgIterations);
   state.SetLabel(std::string(kYcbBenchObjects[state.range(0)]) +
                  (contact.thesis_first ? " thesis+contact" : " contact stage"));
