@@ -132,11 +132,13 @@ nlohmann::json GraspJson(const PlannedGrasp& g, PlannerKind planner, const Conta
   };
   if (planner == PlannerKind::kContact) {
     out["stage"] = c.contact ? "contact" : "thesis";
+    out["housing_raise_m"] = c.housing_raise_m;
     if (c.contact) {
       const ContactTerms& t = *c.contact;
       out["terms"] = {{"com", t.com}, {"alignment", t.alignment}, {"patch", t.patch}, {"depth", t.depth}};
       out["patch_area_m2"] = {t.patch_area_m2[0], t.patch_area_m2[1]};
       out["contact_depth_m"] = t.depth_m;
+      out["com_arm_m"] = t.com_arm_m;
       if (contact_weights != nullptr) {
         out["weights"] = {{"com", contact_weights->com},
                           {"alignment", contact_weights->alignment},

@@ -85,6 +85,7 @@ nlohmann::json ExecutionJson(const ExecutionResult& run) {
           {"slip_m", run.slip_m},
           {"slip_angle_rad", run.slip_angle_rad},
           {"jaw_opening_m", run.jaw_opening_m},
+          {"housing_force_n", run.housing_force_n},
           {"sim_time_s", run.sim_time_s},
           {"contacts", contacts}};
 }

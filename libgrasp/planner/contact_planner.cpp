@@ -261,12 +261,12 @@ class Candidate {
   }
 
   // The deepest tip position s that the object itself allows with the plates
-  // centred at x_c: the housing stays c above every point under it, and every
-  // point in a plate's open column lies more than c beyond the tips.
-  double DeepestClear(double x_c) const {
+  // centred at x_c: the housing stays c above every point under it, and (with
+  // `columns`) every point in a plate's open column lies more than c beyond the tips.
+  double DeepestClear(double x_c, bool columns = true) const {
     double s = std::numeric_limits<double>::infinity();
     const double outer = h_ + t_ + c_;
-    const double column = h_ - c_;
+    const double column = columns ? h_ - c_ : std::numeric_limits<double>::infinity();
     const std::size_t first = cloud_.BinOf(x_c - outer - kSlack);
     const std::size_t last = cloud_.BinOf(x_c + outer + kSlack);
     for (std::size_t b = first; b <= last; ++b) {
@@ -385,6 +385,52 @@ struct Feasible {
   double grip_val;
 };
 
+// The thesis stage's grasps against the housing. The thesis checks the gripper
+// against the table only; on an object taller than the plates are deep, the
+// housing would come down on its top (a real arm would press the object into
+// the table or stop on its force limit, as the simulated one does:
+// housing_hit_object). Each grasp's tips go back along the approach until the
+// housing clears every cloud point by clearance_m; a grasp whose contacts then
+// lie less than min_engagement_m inside the plates is dropped (counted as
+// object_collision instead of feasible). At most `keep` grasps are kept, in
+// their order. The plates' open columns are not checked here: they would
+// refuse the thesis's grasps at the limit of the opening, which the thesis
+// planner makes on its own objects.
+void ClearThesisHousing(PlanResult& thesis, const Eigen::Matrix3Xd& points, const PlannerOptions& options,
+                        const ContactPlannerOptions& contact, std::size_t keep) {
+  const GripperModel& g = options.gripper;
+  SlabCloud cloud(points);
+  const Candidate candidate(cloud, g, contact);
+  std::vector<PlannedGrasp> kept;
+  for (PlannedGrasp& planned : thesis.grasps) {
+    if (kept.size() >= keep) break;
+    GraspCandidate& c = planned.candidate;
+    const Eigen::Matrix3d R_WG = planned.pose.X_WG.linear();
+    cloud.Build(R_WG, c.tip_centre, 0.5 * g.jaw_width_m + contact.clearance_m, 0.0);
+    const double s = candidate.DeepestClear(0.0, /*columns=*/false);
+    if (s < 0.0) {
+      const Contacts k = candidate.Close(0.0, s);
+      bool engaged = k.left >= 0 && k.left != k.right;
+      if (engaged) {
+        const Candidate::Patch right = candidate.PatchOf(0.0, s, k.x_right, contact.patch_band_m, false);
+        const Candidate::Patch left = candidate.PatchOf(0.0, s, k.x_left, contact.patch_band_m, true);
+        engaged = std::min(s - right.z_lo, s - left.z_lo) >= contact.min_engagement_m;
+      }
+      if (!engaged) {  // a feasible thesis candidate no longer
+        --thesis.feasible;
+        ++thesis.rejected[static_cast<std::size_t>(Constraint::kObjectCollision)];
+        continue;
+      }
+      c.housing_raise_m = -s;
+      c.tip_centre += s * R_WG.col(2);
+      planned.pose = ComputeGraspPose(c.normal, c.tip_centre, options);
+    }
+    kept.push_back(std::move(planned));
+  }
+  thesis.grasps = std::move(kept);
+  if (thesis.grasps.empty()) thesis.status = PlanStatus::kNoGrasp;
+}
+
 }  // namespace
 
 PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& options, const ContactPlannerOptions& contact,
@@ -406,10 +452,14 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
         contact.opening_margin_m, options.gripper.min_opening_m));
   }
 
-  // ---- stage 1: the thesis planner ----
+  // ---- stage 1: the thesis planner, its grasps clear of the object by the housing ----
   PlanResult thesis;
   if (contact.thesis_first) {
-    thesis = PlanGrasps(hull, options);
+    // Every thesis grasp in rank order, so that those the housing check drops leave room for the next.
+    PlannerOptions all = options;
+    all.max_grasps = 1000000;  // the most ValidatePlannerOptions takes
+    thesis = PlanGrasps(hull, all);
+    ClearThesisHousing(thesis, points, options, contact, static_cast<std::size_t>(options.max_grasps));
     if (thesis.status == PlanStatus::kOk && !thesis.grasps.empty()) return thesis;
   }
 
@@ -420,6 +470,8 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
   const double cone = std::atan(contact.friction_coefficient);
   const Eigen::Vector3d& com =
       hull.centre(options.use_surface_centroid ? CentreOfMass::kSurface : CentreOfMass::kSolid);
+  // Gravity's lever arm about a grasp whose contacts' middle is `mid` (ContactTerms::com_arm_m).
+  auto com_arm = [&com](const Eigen::Vector3d& mid) { return std::hypot(com.x() - mid.x(), com.y() - mid.y()); };
   const Eigen::Vector3d lo = points.rowwise().minCoeff();
   const Eigen::Vector3d hi = points.rowwise().maxCoeff();
   const double d_ref = std::max(0.5 * (hi - lo).norm(), 1e-9);
@@ -602,6 +654,11 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
     f.raise = depth->raise;
     const Eigen::Vector3d c_right = frame.origin_W + frame.R_WG * right.centroid;
     f.d_com = (com - c_right).cross(x_G).norm();
+    // Gravity's torque about the grasp: its arm is the centre of mass's horizontal offset from the
+    // middle of the two patches, whatever the closing axis (an offset along x_G turns the object
+    // about y_G, rolling a handle between the plates; one along y_G twists it about x_G).
+    const Eigen::Vector3d c_left = frame.origin_W + frame.R_WG * left.centroid;
+    const double arm = com_arm(0.5 * (c_right + c_left));
     auto area = [spacing](const Candidate::Patch& p) {
       const double box = (p.y_hi - p.y_lo + spacing) * (p.z_hi - p.z_lo + spacing);
       return std::min(box, static_cast<double>(p.count) * spacing * spacing);
@@ -610,7 +667,8 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
     t.patch_area_m2[0] = area(right);
     t.patch_area_m2[1] = area(left);
     t.depth_m = engaged;
-    t.com = std::max(0.0, 1.0 - f.d_com / d_ref);
+    t.com_arm_m = arm;
+    t.com = std::max(0.0, 1.0 - arm / d_ref);
     t.alignment = cone > 0.0 ? 1.0 - angle / cone : 1.0;
     t.patch = std::min(1.0, std::min(t.patch_area_m2[0], t.patch_area_m2[1]) / contact.reference_patch_m2);
     t.depth = contact.engagement_m > 0.0 ? std::min(1.0, engaged / contact.engagement_m) : 1.0;

@@ -335,6 +335,8 @@ const char* ExecutionOutcomeName(ExecutionOutcome outcome) {
       return "dropped_in_transit";
     case ExecutionOutcome::kJawsForcedOpen:
       return "jaws_forced_open";
+    case ExecutionOutcome::kHousingHitObject:
+      return "housing_hit_object";
   }
   return "unknown";
 }
@@ -354,6 +356,7 @@ struct PhysicsWorld::Impl {
   std::map<std::tuple<std::string, int, int>, GripperSurfaceContact> contact_log;
   std::string phase;
   double max_surface_force_n = 0.0;  // in the current phase
+  double max_housing_force_n = 0.0;  // of the housing on the object, since the last Reset
 
   int Id(int type, const char* name) const {
     const int id = mj_name2id(model.get(), type, name);
@@ -460,6 +463,7 @@ struct PhysicsWorld::Impl {
       data->ctrl[jaw_actuator[s]] = 0.0;
     }
     contact_log.clear();
+    max_housing_force_n = 0.0;
     t_last_mujoco_warning.clear();
     mj_forward(model.get(), data.get());
   }
@@ -500,11 +504,18 @@ struct PhysicsWorld::Impl {
       const mjContact& con = data->contact[i];
       if (con.dist > kTouchDistance) continue;
       int gripper = -1, surface = -1;
+      bool housing_on_object = false;
       for (const auto& [a, b] : {std::pair{con.geom1, con.geom2}, std::pair{con.geom2, con.geom1}}) {
         if ((a == jaw_geom[0] || a == jaw_geom[1] || a == hand_geom) && is_surface[static_cast<std::size_t>(b)]) {
           gripper = a;
           surface = b;
         }
+        if (a == hand_geom && m->geom_bodyid[b] == object_body) housing_on_object = true;
+      }
+      if (housing_on_object) {
+        std::array<mjtNum, 6> force{};
+        mj_contactForce(m, data.get(), i, force.data());
+        max_housing_force_n = std::max(max_housing_force_n, std::abs(force[0]));
       }
       if (gripper < 0) continue;
       std::array<mjtNum, 6> force{};
@@ -556,9 +567,11 @@ struct PhysicsWorld::Impl {
   }
 
   // Moves the arm target to (p, quat) along a smooth-step profile whose peak
-  // speeds are the given bounds. Returns false if it stopped on a table hit.
+  // speeds are the given bounds. Returns false if it stopped on a hit: a
+  // table or playfield contact above hit_force_n, the housing on the object
+  // above housing_hit_n.
   bool Move(const Eigen::Vector3d& p_end, const Eigen::Quaterniond& q_end, double speed_mps, double angular_radps,
-            double hit_force_n) {
+            double hit_force_n, double housing_hit_n) {
     const Eigen::Vector3d p_start(data->mocap_pos + 3 * mocap);
     const mjtNum* mq = data->mocap_quat + 4 * mocap;
     const Eigen::Quaterniond q_start(mq[0], mq[1], mq[2], mq[3]);
@@ -568,16 +581,16 @@ struct PhysicsWorld::Impl {
       const double s = SmoothStep(static_cast<double>(k) / steps);
       SetMocap(p_start + s * (p_end - p_start), q_start.slerp(s, q_end));
       Step();
-      if (max_surface_force_n > hit_force_n) return false;
+      if (max_surface_force_n > hit_force_n || max_housing_force_n > housing_hit_n) return false;
     }
     return true;
   }
 
-  bool Wait(double seconds, double hit_force_n) {
+  bool Wait(double seconds, double hit_force_n, double housing_hit_n) {
     const int steps = WaitSteps(seconds, model->opt.timestep, phase);
     for (int k = 0; k < steps; ++k) {
       Step();
-      if (max_surface_force_n > hit_force_n) return false;
+      if (max_surface_force_n > hit_force_n || max_housing_force_n > housing_hit_n) return false;
     }
     return true;
   }
@@ -708,6 +721,7 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   RequireRange(o.hold_time_s, 0.0, kMaxPhaseTime, "hold_time_s", "s");
   RequireRange(o.lift_m, 0.0, 2.0, "lift_m", "m");
   RequireRange(o.table_hit_force_n, 0.0, 1e4, "table_hit_force_n", "N", true);
+  RequireRange(o.housing_hit_force_n, 0.0, 1e6, "housing_hit_force_n", "N", true);
   Impl& w = *impl_;
   // The tip centre goes to the cell's pose position (Table 5-1), the grasp's orientation kept.
   const Eigen::Vector3d& pose_position_W = w.options.cell.pose_station.pose_position_W;
@@ -747,6 +761,7 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
     out.X_GO = w.BodyPose(w.hand_body).inverse() * X_WO_now;
     out.lift_m = (X_WO_now * w.object.mass.p_OCm).z() - z_start;
     out.jaw_opening_m = opening();
+    out.housing_force_n = w.max_housing_force_n;
     for (const auto& [key, record] : w.contact_log) out.contacts.push_back(record);
     std::sort(out.contacts.begin(), out.contacts.end(),
               [](const auto& a, const auto& b) { return a.first_time_s < b.first_time_s; });
@@ -758,17 +773,23 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   // 0. Object at rest, jaws open, gripper at the approach point.
   w.phase = "pre_settle";
   w.max_surface_force_n = 0.0;
-  if (!w.Wait(o.pre_settle_s, o.table_hit_force_n)) return finish(ExecutionOutcome::kJawHitTable);
+  // A stop on a hit: the housing on the object, or a jaw or the housing on the table.
+  auto hit = [&] {
+    return finish(w.max_housing_force_n > o.housing_hit_force_n ? ExecutionOutcome::kHousingHitObject
+                                                                 : ExecutionOutcome::kJawHitTable);
+  };
+  if (!w.Wait(o.pre_settle_s, o.table_hit_force_n, o.housing_hit_force_n)) return hit();
   // 1. Advance along the approach a = z_G to the tip centre.
   w.phase = "approach";
-  if (!w.Move(grasp.X_WG.translation(), q_WG, o.approach_speed_mps, o.angular_speed_radps, o.table_hit_force_n)) {
-    return finish(ExecutionOutcome::kJawHitTable);
+  if (!w.Move(grasp.X_WG.translation(), q_WG, o.approach_speed_mps, o.angular_speed_radps, o.table_hit_force_n,
+              o.housing_hit_force_n)) {
+    return hit();
   }
   // 2. Close: aim past full closure, the force range limits the squeeze.
   w.phase = "close";
   const double target = 0.5 * w.options.cell.gripper.max_opening_m + 0.02;
   for (int s = 0; s < 2; ++s) w.data->ctrl[w.jaw_actuator[s]] = target;
-  if (!w.Wait(o.close_time_s, o.table_hit_force_n)) return finish(ExecutionOutcome::kJawHitTable);
+  if (!w.Wait(o.close_time_s, o.table_hit_force_n, o.housing_hit_force_n)) return hit();
   {
     const Impl::Touches t = w.ObjectTouches();
     if (!(t.left && t.right)) return finish(ExecutionOutcome::kNothingBetweenJaws);
@@ -782,15 +803,15 @@ ExecutionResult PhysicsWorld::ExecuteGrasp(const Eigen::Isometry3d& X_WO, const 
   // 3. Lift along +z_w. Contacts are still logged, no longer a stop.
   w.phase = "lift";
   w.Move(grasp.X_WG.translation() + Eigen::Vector3d(0.0, 0.0, o.lift_m), q_WG, o.lift_speed_mps,
-         o.angular_speed_radps, inf);
+         o.angular_speed_radps, inf, inf);
   if (!held_now()) return finish(ExecutionOutcome::kSlipped);
   // 4. To the pose position, keeping the grasp's orientation.
   w.phase = "transit";
-  w.Move(pose_position_W, q_WG, o.transit_speed_mps, o.angular_speed_radps, inf);
+  w.Move(pose_position_W, q_WG, o.transit_speed_mps, o.angular_speed_radps, inf, inf);
   if (!held_now()) return finish(ExecutionOutcome::kDroppedInTransit);
   // 5. Hold.
   w.phase = "hold";
-  w.Wait(o.hold_time_s, inf);
+  w.Wait(o.hold_time_s, inf, inf);
   const bool held = held_now();
   const Eigen::Isometry3d X_GO_end = w.BodyPose(w.hand_body).inverse() * w.ObjectPoseFromQpos();
   out.slip_m = (X_GO_end.translation() - X_GO_closed.translation()).norm();

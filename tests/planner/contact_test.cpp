@@ -137,10 +137,48 @@ TEST(ContactPlanner, KeepsTheThesisPlannersAnswerWhereItHasOne) {
     EXPECT_EQ(b.opposite_point, a.opposite_point);
     EXPECT_EQ(b.grip_val, a.grip_val);
     EXPECT_EQ(b.class_id, a.class_id);
+    EXPECT_EQ(b.tip_centre, a.tip_centre);
+    EXPECT_EQ(b.housing_raise_m, 0.0);  // 40 mm tall: the housing is 20 mm above its top
     EXPECT_FALSE(b.contact.has_value());
   }
   EXPECT_EQ(contact.candidates, thesis.candidates);
+  EXPECT_EQ(contact.feasible, thesis.feasible);
   EXPECT_EQ(contact.classes.size(), thesis.classes.size());
+}
+
+TEST(ContactPlanner, ThesisGraspsOnATallObjectAreRaisedUntilTheHousingClearsIt) {
+  // A box 50 × 60 mm, 110 mm tall, standing: the thesis plans its tips near the
+  // bottom (6-47) and checks the gripper against the table only, so with plates
+  // 60 mm deep its housing would come down ~50 mm into the box's top (in the
+  // simulator the box is pressed into the table and slides out on the lift).
+  // The contact planner keeps the thesis's grasps, each raised along its
+  // approach until the housing clears the top by clearance_m.
+  const double bottom = 0.005;  // FlatPose's: the points of the bottom face kept
+  const double top = bottom + 0.110;
+  const ConvexHull tall = BoxHull({0.050, 0.060, 0.110}, FlatPose(0.0, 0.0, 0.4, bottom));
+  const PlanResult thesis = PlanGrasps(tall);
+  const PlanResult r = PlanContactGrasps(tall);
+  ASSERT_EQ(thesis.status, PlanStatus::kOk);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.Summary();
+  ASSERT_EQ(r.grasps.size(), thesis.grasps.size());
+  const GripperModel gripper;
+  const double clearance = ContactPlannerOptions{}.clearance_m;
+  for (std::size_t i = 0; i < r.grasps.size(); ++i) {
+    const GraspCandidate& a = thesis.grasps[i].candidate;
+    const GraspCandidate& b = r.grasps[i].candidate;
+    EXPECT_LT(a.tip_centre.z() + gripper.jaw_depth_m, top - 0.03);  // the thesis's housing inside the box
+    EXPECT_FALSE(b.contact.has_value());  // still the thesis stage's grasp: the same facet, point and class
+    EXPECT_EQ(b.facet, a.facet);
+    EXPECT_EQ(b.opposite_point, a.opposite_point);
+    EXPECT_EQ(b.class_id, a.class_id);
+    EXPECT_GT(b.housing_raise_m, 0.03);
+    // The approach is vertical (the faces are): the tips rise by the raise, the housing to the top + clearance.
+    EXPECT_NEAR(b.tip_centre.z() - a.tip_centre.z(), b.housing_raise_m, 1e-9);
+    EXPECT_NEAR(b.tip_centre.z() + gripper.jaw_depth_m, top + clearance, 1e-9);
+    EXPECT_NEAR(r.grasps[i].pose.approach_point.z() - thesis.grasps[i].pose.approach_point.z(), b.housing_raise_m,
+                1e-9);
+    EXPECT_NEAR((b.tip_centre - a.tip_centre).head<2>().norm(), 0.0, 1e-9);
+  }
 }
 
 TEST(ContactPlanner, GraspsAThinDiscLyingFlatByItsRim) {

@@ -9,6 +9,7 @@
 #include "common/eigen_expect.hpp"
 #include "common/expect_error.hpp"
 #include "grasp/core/error.hpp"
+#include "grasp/core/mesh.hpp"
 #include "grasp/core/thesis_objects.hpp"
 #include "grasp/core/random.hpp"
 #include "grasp/sim/sim_object.hpp"
@@ -220,6 +221,56 @@ TEST(Execute, AHeldVerdictNeedsTheJawsWithinTheirRange) {
   EXPECT_GT(r.jaw_opening_m, scene.cell.gripper.max_opening_m + 0.0005);
   EXPECT_FALSE(r.held);
   EXPECT_EQ(r.reason, ExecutionOutcome::kJawsForcedOpen) << ExecutionOutcomeName(r.reason);
+}
+
+// A tall, tapering, heavy object of our own (issue 13): a square frustum 62 mm
+// across at the bottom, 50 mm at the top, 150 mm tall, 0.6 kg, standing.
+SimObject TallTaperedObject() {
+  TriangleMesh mesh = MakeBoxMesh(Eigen::AlignedBox3d(Eigen::Vector3d(-0.031, -0.031, 0.0),
+                                                      Eigen::Vector3d(0.031, 0.031, 0.150)));
+  for (Eigen::Index i = 0; i < mesh.vertices.cols(); ++i) {
+    if (mesh.vertices(2, i) > 0.0) mesh.vertices.col(i).head<2>() *= 0.050 / 0.062;
+  }
+  return MakeSimObject("tall_tapered", mesh, {mesh}, 0.6);
+}
+
+TEST(Execute, TheArmStopsWhenTheHousingPressesOnATallObject) {
+  // Grasped across its ~60 mm with the tips 5 mm above the table, as a planner
+  // that checks the gripper against the table only grasps it: the plates are
+  // 60 mm deep, so the housing comes down 85 mm into the object's top. An arm
+  // that drove on regardless (housing_hit_force_n = 1 MN; before, no limit) would press
+  // the object tens of millimetres into the table with kilonewtons (the soft
+  // contact gives way) and lose it: the issue's object that "slid down through
+  // the closed jaws". The arm stops instead (housing_hit_object), as a real
+  // arm's protective stop would; with the tips raised until the housing clears
+  // the top by 2 mm (as the contact planner raises the thesis planner's
+  // grasps), the object is held where it was grasped.
+  const SimObject object = TallTaperedObject();
+  PhysicsWorld world(object, FlatTable());
+  const Eigen::Isometry3d X_WO = FlatPose();
+  const double depth = SceneOptions{}.cell.gripper.jaw_depth_m;
+  const GraspCommand low = TopGrasp(X_WO, {0.0, 0.0, 0.005});
+  ExecutionOptions drive_on;
+  drive_on.housing_hit_force_n = 1e6;  // the most it takes: no stop
+  const ExecutionResult pressed = world.ExecuteGrasp(X_WO, low, drive_on);
+  EXPECT_FALSE(pressed.held);
+  EXPECT_GT(pressed.housing_force_n, 1000.0);
+  // X_GO's z is how far the object's origin (its bottom face's centre) lies
+  // below the tips along z_G: 5 mm where it was grasped.
+  EXPECT_GT(pressed.X_GO.translation().z() - 0.005, 0.030) << "pressed into the table";
+
+  const ExecutionResult stopped = world.ExecuteGrasp(X_WO, low);
+  EXPECT_FALSE(stopped.held);
+  EXPECT_EQ(stopped.reason, ExecutionOutcome::kHousingHitObject) << ExecutionOutcomeName(stopped.reason);
+  EXPECT_GT(stopped.housing_force_n, ExecutionOptions{}.housing_hit_force_n);
+  EXPECT_LT(stopped.housing_force_n, 1000.0);
+
+  const double clear_tip = 0.150 + 0.002 - depth;
+  const ExecutionResult clear = world.ExecuteGrasp(X_WO, TopGrasp(X_WO, {0.0, 0.0, clear_tip}));
+  EXPECT_EQ(clear.housing_force_n, 0.0);
+  EXPECT_TRUE(clear.held) << ExecutionOutcomeName(clear.reason);
+  EXPECT_LT(clear.slip_m, kMaxSlip);
+  EXPECT_NEAR(clear.X_GO.translation().z(), clear_tip, kGraspPlacementTol);
 }
 
 TEST(Execute, TipCentreBelowTheTableHitsIt) {

@@ -124,12 +124,15 @@ struct GripTerms {
 
 /// The contact planner's score terms (ContactScoreWeights), each before its weight, in [0, 1].
 struct ContactTerms {
-  double com = 0.0;        ///< 1 − d_com / d_ref, d_ref = half the cloud's bounding-box diagonal
+  double com = 0.0;        ///< 1 − com_arm_m / d_ref, d_ref = half the cloud's bounding-box diagonal
   double alignment = 0.0;  ///< 1 − (larger contact-normal angle from the closing axis) / atan μ
   double patch = 0.0;      ///< smaller patch area / reference_patch_m2, at most 1
   double depth = 0.0;      ///< shallower contact depth inside the plates / engagement_m, at most 1
   double patch_area_m2[2] = {0.0, 0.0};  ///< patch areas at p_facet and p_opposite [m²]
   double depth_m = 0.0;    ///< the shallower contact's depth inside the plates [m]
+  /// Gravity's lever arm about the grasp: the horizontal distance of the centre of mass from the
+  /// midpoint of the two patch centroids [m].
+  double com_arm_m = 0.0;
 };
 
 /// One facet / opposite-point candidate (thesis set S, §6.4.3).
@@ -150,6 +153,11 @@ struct GraspCandidate {
   /// How far tc was moved back along the approach (−a) from (6-47) so that the
   /// gripper clears PlannerOptions::support; 0 without a support. [m]
   double support_raise_m = 0.0;
+  /// The contact planner's thesis stage: how much further tc was moved back
+  /// along the approach so that the housing clears the object's own cloud (the
+  /// thesis checks the gripper against the table only; on an object taller than
+  /// the plates are deep the housing would come down on its top). [m]
+  double housing_raise_m = 0.0;
   int class_id = -1;                  ///< index into PlanResult::classes, -1 if none
   /// Set for grasps of the contact planner's cloud stage (PlanContactGrasps).
   std::optional<ContactTerms> contact;

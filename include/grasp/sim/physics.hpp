@@ -240,6 +240,11 @@ struct ExecutionOptions {
   /// A jaw/hand contact with the table or playfield pushing harder than this
   /// during approach or closing is a collision: the attempt stops. [N]
   double table_hit_force_n = 2.0;
+  /// The housing (the gripper body above the plates) pressing on the object
+  /// harder than this during approach or closing is a collision too: the arm
+  /// stops, as a real arm's protective stop would, instead of driving on into
+  /// the object and pressing it into the table (housing_force_n). [N]
+  double housing_hit_force_n = 10.0;
 };
 
 enum class ExecutionOutcome {
@@ -250,6 +255,7 @@ enum class ExecutionOutcome {
   kDroppedInTransit,   ///< "dropped_in_transit": lost on the way to the pose position
   kJawsForcedOpen,     ///< "jaws_forced_open": the jaws ended a phase more than 0.5 mm past their opening
                        ///< range (max_opening_m): the object pushed them apart, so it is not held
+  kHousingHitObject,   ///< "housing_hit_object": the housing pressed on the object during approach or close
 };
 // Instability during an execution is not an outcome: it throws SimulationError.
 const char* ExecutionOutcomeName(ExecutionOutcome outcome);
@@ -276,6 +282,12 @@ struct ExecutionResult {
   double slip_angle_rad = 0.0;
   /// Opening between the jaw plates at the end. [m]
   double jaw_opening_m = 0.0;
+  /// The largest normal force of the housing (the gripper body above the
+  /// plates) on the object over the whole execution; 0: they never touched. A
+  /// grasp planned with the plates' tips so low that the housing comes down on
+  /// the object's top presses the object into the table, then out of the jaws
+  /// on the lift (docs/sim.md, "The housing on the object"). [N]
+  double housing_force_n = 0.0;
   std::vector<GripperSurfaceContact> contacts;
   double sim_time_s = 0.0;  ///< [s]
 };
