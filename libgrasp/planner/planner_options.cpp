@@ -115,7 +115,7 @@ OptionGroup DescribeContactPlannerOptions(ContactPlannerOptions& o) {
                    "the shallower contact at least this far inside the plates (ours: 3 mm)"),
        NumberField("reference_patch_m2", o.reference_patch_m2, 1e-9, 1.0, "m^2",
                    "patch area at which the patch term is 1 (ours: 1000 mm^2)"),
-       NumberField("weight_com", w.com, 0.0, 1e6, "", "weight of the centre-of-mass term (ours: 2)"),
+       NumberField("weight_com", w.com, 0.0, 1e6, "", "weight of the centre-of-mass term (ours: 8)"),
        NumberField("weight_alignment", w.alignment, 0.0, 1e6, "", "weight of the normal-alignment term (ours: 1)"),
        NumberField("weight_patch", w.patch, 0.0, 1e6, "", "weight of the contact-patch term (ours: 1)"),
        NumberField("weight_depth", w.depth, 0.0, 1e6, "", "weight of the contact-depth term (ours: 0.5)")}};

@@ -164,9 +164,12 @@ struct FlatFaceOptions {
 /// Weights of the contact planner's score (PlanContactGrasps); each term lies
 /// in [0, 1] and grip_val is their weighted mean, so it does too.
 struct ContactScoreWeights {
-  /// On 1 − d_com / d_ref: the centre of mass near the grasp line (small torque
-  /// about the jaws: a hammer is held near its head's mass, not at the handle's end).
-  double com = 2.0;
+  /// On 1 − com_arm / d_ref: the centre of mass near the grasp (gravity's
+  /// lever arm about the jaws: a hammer is held near its head's mass, not at
+  /// the handle's end). The largest weight: on the YCB objects 8 held 1,161
+  /// of 1,200 trials, 2 held 1,144 (the hammer 88 of 100 against 69, the
+  /// others within one trial; docs/results.md).
+  double com = 8.0;
   /// On 1 − (larger contact angle) / friction cone; a contact on the plate's
   /// face has angle 0, one on its edge the angle of the object's normal.
   double alignment = 1.0;
