@@ -83,15 +83,73 @@ struct PreparedFacet {
       Eigen::Vector3d::Zero();  // (6-44): the facet's lowest vertex, whose z is the tip height of §6.4.4.6
   std::optional<Constraint> pose_rejection;  // grasp angle / error band: the same for all its candidates
   Eigen::Matrix3d R_WG = Eigen::Matrix3d::Identity();  // gripper orientation, for the support collision
+  std::vector<int> members;      // facet.member_points, ascending, each once
+  std::size_t next_member = 0;   // the first member not below the points visited so far
 };
 
-// A candidate that passed the object's own constraints.
+// Points per block of PlanGrasps' passes over the cloud: 48 KiB of coordinates,
+// which stay in the L1/L2 cache while every facet visits them.
+constexpr std::size_t kPointBlock = 2048;
+
+// The pair (CGF, p_opposite) (6-28 … 6-31): p_facet, the projection of p_opposite
+// onto the facet plane, and the jaw separation dist_a = |p_opposite − p_facet|.
+struct Projection {
+  Eigen::Vector3d p_facet;
+  double width;
+};
+Projection Project(const HullFacet& facet, const Eigen::Vector3d& p_opposite) {
+  const double signed_distance = facet.normal.dot(p_opposite) + facet.offset;  // N unit: N·N = 1 in (6-28)
+  // (6-28 … 6-30): t* = −(p_opposite·N + D) / (N·N); p_facet = p_opposite + N t*.
+  // (6-31): dist_a = |p_opposite − p_facet| (the thesis drops the squares under the root).
+  return {p_opposite - facet.normal * signed_distance, std::abs(signed_distance)};
+}
+
+// A candidate that passed the object's own constraints, with its terms.
 struct ObjectCandidate {
   int facet;
   int point;
   double width;
   double d_com;
   double dist_centre;
+};
+
+// The candidates that passed the object's constraints, facet by facet (each
+// facet's in the points' order), numbered 0 … size() − 1 in that order. Only
+// their opposite points are stored (4 bytes each: at 10^6 points there are
+// ~10^6 of them, and on a virtual machine every fresh page of memory costs
+// more than recomputing a candidate); At() recomputes the rest exactly as the
+// filter computed it.
+class CandidateTable {
+ public:
+  CandidateTable(const ConvexHull& hull, const Eigen::Vector3d& com, std::vector<std::vector<int>> lists)
+      : hull_(hull), com_(com), lists_(std::move(lists)) {
+    for (const auto& list : lists_) size_ += list.size();
+  }
+  std::size_t size() const { return size_; }
+
+  ObjectCandidate At(int facet_index, int point) const {
+    const HullFacet& facet = hull_.facets[static_cast<std::size_t>(facet_index)];
+    const Eigen::Vector3d p_opposite = hull_.points.col(point);
+    const Projection pr = Project(facet, p_opposite);
+    // (6-39 … 6-41): d_com = |(p_COM − p_facet) × (p_COM − p_opposite)| / |p_opposite − p_facet|;
+    // the thesis's (6-41) omits the norm of the cross product.
+    const double d_com = (com_ - pr.p_facet).cross(com_ - p_opposite).norm() / pr.width;
+    const double dist_centre = (facet.centroid - pr.p_facet).norm();  // (6-42)
+    return {facet_index, point, pr.width, d_com, dist_centre};
+  }
+  // Calls fn(candidate) for every candidate, in order.
+  template <typename Fn>
+  void ForEach(Fn&& fn) const {
+    for (std::size_t f = 0; f < lists_.size(); ++f) {
+      for (const int point : lists_[f]) fn(At(static_cast<int>(f), point));
+    }
+  }
+
+ private:
+  const ConvexHull& hull_;
+  Eigen::Vector3d com_;
+  std::vector<std::vector<int>> lists_;  // per facet
+  std::size_t size_ = 0;
 };
 
 // Interior test (6-32 … 6-38). For each edge x the thesis computes
@@ -275,16 +333,19 @@ void ValidateHullForPlanning(const ConvexHull& hull, const char* who) {
       bad(fmt::format("points column {} = {}: expected finite coordinates", i, vector_text(hull.points.col(i))));
     }
   }
-  auto check_index = [&](const std::string& where, int index) {
+  // `where` names the index, and is called only for a bad one (a hull has an index per cloud point).
+  auto check_index = [&](const auto& where, int index) {
     if (index < 0 || index >= n) {
-      bad(fmt::format("{} = {}: expected an index into hull.points, in [0, {})", where, index, n));
+      bad(fmt::format("{} = {}: expected an index into hull.points, in [0, {})", where(), index, n));
     }
   };
   for (std::size_t k = 0; k < hull.vertex_indices.size(); ++k) {
-    check_index(fmt::format("vertex_indices[{}]", k), hull.vertex_indices[k]);
+    check_index([k] { return fmt::format("vertex_indices[{}]", k); }, hull.vertex_indices[k]);
   }
   for (std::size_t t = 0; t < hull.triangles.size(); ++t) {
-    for (std::size_t k = 0; k < 3; ++k) check_index(fmt::format("triangles[{}][{}]", t, k), hull.triangles[t][k]);
+    for (std::size_t k = 0; k < 3; ++k) {
+      check_index([t, k] { return fmt::format("triangles[{}][{}]", t, k); }, hull.triangles[t][k]);
+    }
   }
   // A unit normal from normalize() is within a few ulps of length 1; 1e-9
   // allows any rounding of a computed normal and catches a scaled or zero one.
@@ -313,7 +374,7 @@ void ValidateHullForPlanning(const ConvexHull& hull, const char* who) {
       bad(fmt::format("{}.centroid = {}: expected finite coordinates", where, vector_text(facet.centroid)));
     }
     for (std::size_t m = 0; m < facet.member_points.size(); ++m) {
-      check_index(fmt::format("{}.member_points[{}]", where, m), facet.member_points[m]);
+      check_index([&where, m] { return fmt::format("{}.member_points[{}]", where, m); }, facet.member_points[m]);
     }
   }
   if (!(std::isfinite(hull.area) && hull.area >= 0.0)) {
@@ -361,30 +422,30 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   // p_opposite ranges over every cloud point not on the CGF (§6.4.3). (Hull
   // vertices alone would not do: on a box they all project onto the boundary
   // of the opposite facet, which the interior test (6-38) excludes.)
-  std::vector<int> opposite(static_cast<std::size_t>(points.cols()));
-  for (std::size_t j = 0; j < opposite.size(); ++j) opposite[j] = static_cast<int>(j);
+  const std::size_t n_points = static_cast<std::size_t>(points.cols());
 
   // ---- Pre-planner data (§6.4.2) and the object's own constraints (§6.4.3, §6.4.4) ----
+  // Every CGF visits every cloud point twice (dist_b, then the candidates). The
+  // points are visited in blocks that stay in cache, every CGF's test on one
+  // block before the next block, so the cloud streams from memory twice
+  // whatever the number of facets (at 10^6 points it no longer fits in cache).
+  // Each facet's candidates keep the points' order and the facets' order, as
+  // a facet-by-facet scan would list them.
   std::vector<PreparedFacet> prepared(facets.size());
-  std::vector<ObjectCandidate> object_candidates;
-  std::vector<char> on_facet(static_cast<std::size_t>(points.cols()), 0);
+  std::vector<std::size_t> cgfs;  // the facets large enough to grasp, in order
   for (std::size_t i = 0; i < facets.size(); ++i) {
     const HullFacet& facet = facets[i];
-    const Eigen::Vector3d& n = facet.normal;  // unit, so N·N = 1 in (6-28) and (6-18)
-    const double d = facet.offset;
-    for (int m : facet.member_points) on_facet[static_cast<std::size_t>(m)] = 1;
-    std::size_t count = 0;  // the CGF's candidates: opposite points not on it
-    for (int j : opposite) count += on_facet[static_cast<std::size_t>(j)] ? 0 : 1;
+    PreparedFacet& pf = prepared[i];
+    pf.members = facet.member_points;  // in ascending order (a caller's hull need not list them so)
+    if (!std::is_sorted(pf.members.begin(), pf.members.end())) std::sort(pf.members.begin(), pf.members.end());
+    pf.members.erase(std::unique(pf.members.begin(), pf.members.end()), pf.members.end());
+    const std::size_t count = n_points - pf.members.size();  // the CGF's candidates: opposite points not on it
     result.candidates += count;
-
     if (facet.area < options.min_facet_area_m2) {  // §6.4.4.2
       reject(Constraint::kFacetArea, count);
-      for (int m : facet.member_points) on_facet[static_cast<std::size_t>(m)] = 0;
       continue;
     }
-    PreparedFacet& pf = prepared[i];
-    // (6-16 … 6-18): d = |A x + B y + C z + D| / |N| over every cloud point; keep the largest.
-    pf.dist_b = ((n.transpose() * points).array() + d).abs().maxCoeff();
+    cgfs.push_back(i);
     pf.edges = PrepareEdges(facet);
     for (const auto& v : facet.vertices) pf.dist_centre_max = std::max(pf.dist_centre_max, (v - facet.centroid).norm());
     pf.fa_tc = FacetTipCentre(facet);
@@ -392,35 +453,50 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     for (const auto& v : facet.vertices) {
       if (v.z() < pf.lowest.z()) pf.lowest = v;
     }
-    pf.pose_rejection = NormalRejection(n, options);
-    if (!pf.pose_rejection && options.support) pf.R_WG = GripperRotation(n);
-
-    for (int j : opposite) {
-      if (on_facet[static_cast<std::size_t>(j)]) continue;
-      const Eigen::Vector3d p_opposite = points.col(j);
-      const double signed_distance = n.dot(p_opposite) + d;
-      // (6-28 … 6-30): t* = −(p_opposite·N + D) / (N·N); p_facet = p_opposite + N t*.
-      const Eigen::Vector3d p_facet = p_opposite - n * signed_distance;
-      // (6-31): dist_a = |p_opposite − p_facet| (the thesis drops the squares under the root).
-      const double width = std::abs(signed_distance);
-      if (width < gripper.min_opening_m) {  // §6.4.4.1a
-        reject(Constraint::kTooNarrow);
-      } else if (width > widest || pf.dist_b - options.contact_band_m > widest) {  // §6.4.4.1b, c
-        reject(Constraint::kTooWide);
-      } else if (pf.dist_b - width > options.contact_band_m) {  // §6.4.4.1c, Figure 6-34
-        reject(Constraint::kContactBand);
-      } else if (!InsideFacet(pf.edges, p_facet)) {  // (6-32 … 6-38)
-        reject(Constraint::kOutsideFacet);
-      } else {
-        // (6-39 … 6-41): d_com = |(p_COM − p_facet) × (p_COM − p_opposite)| / |p_opposite − p_facet|;
-        // the thesis's (6-41) omits the norm of the cross product.
-        const double d_com = (com - p_facet).cross(com - p_opposite).norm() / width;
-        const double dist_centre = (facet.centroid - p_facet).norm();  // (6-42)
-        object_candidates.push_back({static_cast<int>(i), j, width, d_com, dist_centre});
+    pf.pose_rejection = NormalRejection(facet.normal, options);
+    if (!pf.pose_rejection && options.support) pf.R_WG = GripperRotation(facet.normal);
+  }
+  // (6-16 … 6-18): dist_b = max |A x + B y + C z + D| / |N| over every cloud point (N is unit).
+  for (std::size_t b0 = 0; b0 < n_points; b0 += kPointBlock) {
+    const std::size_t b1 = std::min(n_points, b0 + kPointBlock);
+    for (const std::size_t i : cgfs) {
+      const Eigen::Vector3d& n = facets[i].normal;
+      const double d = facets[i].offset;
+      double dist_b = prepared[i].dist_b;
+      for (std::size_t j = b0; j < b1; ++j) {
+        dist_b = std::max(dist_b, std::abs(n.dot(points.col(static_cast<Eigen::Index>(j))) + d));
+      }
+      prepared[i].dist_b = dist_b;
+    }
+  }
+  std::vector<std::vector<int>> per_facet(facets.size());
+  for (std::size_t b0 = 0; b0 < n_points; b0 += kPointBlock) {
+    const std::size_t b1 = std::min(n_points, b0 + kPointBlock);
+    for (const std::size_t i : cgfs) {
+      const HullFacet& facet = facets[i];
+      PreparedFacet& pf = prepared[i];
+      for (std::size_t j = b0; j < b1; ++j) {
+        // The facet's own points are no opposite points (the members ascend, as j does).
+        while (pf.next_member < pf.members.size() && static_cast<std::size_t>(pf.members[pf.next_member]) < j) {
+          ++pf.next_member;
+        }
+        if (pf.next_member < pf.members.size() && static_cast<std::size_t>(pf.members[pf.next_member]) == j) continue;
+        const Projection pr = Project(facet, points.col(static_cast<Eigen::Index>(j)));
+        if (pr.width < gripper.min_opening_m) {  // §6.4.4.1a
+          reject(Constraint::kTooNarrow);
+        } else if (pr.width > widest || pf.dist_b - options.contact_band_m > widest) {  // §6.4.4.1b, c
+          reject(Constraint::kTooWide);
+        } else if (pf.dist_b - pr.width > options.contact_band_m) {  // §6.4.4.1c, Figure 6-34
+          reject(Constraint::kContactBand);
+        } else if (!InsideFacet(pf.edges, pr.p_facet)) {  // (6-32 … 6-38)
+          reject(Constraint::kOutsideFacet);
+        } else {
+          per_facet[i].push_back(static_cast<int>(j));
+        }
       }
     }
-    for (int m : facet.member_points) on_facet[static_cast<std::size_t>(m)] = 0;
   }
+  const CandidateTable object_candidates(hull, com, std::move(per_facet));
 
   // ---- grip_val (6-43) over the set that passed the object's constraints ----
   // d_com_max is the largest d_com in that set (so the term spans [0, 1]); the
@@ -429,7 +505,7 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   // grasps are expanded into GraspCandidates: at 10^6 points the object-
   // feasible set has ~10^5 members.
   double d_com_max = 0.0;
-  for (const auto& c : object_candidates) d_com_max = std::max(d_com_max, c.d_com);
+  object_candidates.ForEach([&d_com_max](const ObjectCandidate& c) { d_com_max = std::max(d_com_max, c.d_com); });
   const auto& w = options.weights;
   auto terms_of = [&](const ObjectCandidate& c) {
     const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
@@ -440,18 +516,17 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     terms.centre = pf.dist_centre_max > 0.0 ? 1.0 - c.dist_centre / pf.dist_centre_max : 1.0;
     return terms;
   };
+  auto grip_val_of = [&](const ObjectCandidate& c) {
+    const GripTerms t = terms_of(c);
+    return w.area * t.area + w.com * t.com + w.centre * t.centre;
+  };
   // (6-47): tc = fa_tc + ½ dist N, taken into the object (−N: N points outward),
   // halfway across the jaw separation.
   auto tip_centre_of = [&](const ObjectCandidate& c) -> Eigen::Vector3d {
     return prepared[static_cast<std::size_t>(c.facet)].fa_tc - 0.5 * c.width * facets[static_cast<std::size_t>(c.facet)].normal;
   };
-  std::vector<double> grip_val(object_candidates.size());
-  for (std::size_t s = 0; s < object_candidates.size(); ++s) {
-    const GripTerms t = terms_of(object_candidates[s]);
-    grip_val[s] = w.area * t.area + w.com * t.com + w.centre * t.centre;
-  }
 
-  // ---- unique grasp classes (§8.1) ----
+  // ---- unique grasp classes (§8.1), the pose constraints (§6.4.4.3 … 6) and the support collision ----
   const double class_tolerance = std::max(options.contact_band_m, 1e-6);
   std::map<std::pair<int, int>, std::size_t> class_of_pair;
   struct ClassAccumulator {
@@ -462,9 +537,16 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     std::optional<double> best_feasible;
   };
   std::vector<ClassAccumulator> accumulators;
-  std::vector<std::size_t> class_index(object_candidates.size());
-  for (std::size_t s = 0; s < object_candidates.size(); ++s) {
-    const auto& c = object_candidates[s];
+  struct Feasible {
+    int facet;
+    int point;
+    double grip_val;
+    double raise;  // support_raise_m
+    std::size_t class_index;
+  };
+  std::vector<Feasible> feasible;
+  object_candidates.ForEach([&](const ObjectCandidate& c) {
+    const double grip_val = grip_val_of(c);
     const int j = OppositeFacet(hull, c.facet, points.col(c.point), class_tolerance, options.min_facet_area_m2);
     std::array<int, 2> pair = {c.facet, j};
     if (j >= 0) {
@@ -478,49 +560,42 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
       accumulators.emplace_back();
       accumulators.back().facets = pair;
     }
-    class_index[s] = it->second;
-    auto& acc = accumulators[it->second];
+    const std::size_t class_index = it->second;
+    auto& acc = accumulators[class_index];
     ++acc.count;
     acc.width_sum += c.width;
-    acc.best_any = std::max(acc.best_any, grip_val[s]);
-  }
+    acc.best_any = std::max(acc.best_any, grip_val);
 
-  // ---- pose constraints (§6.4.4.3 … 6) and the support collision ----
-  std::vector<double> raise(object_candidates.size(), 0.0);  // support_raise_m of each candidate
-  std::vector<std::size_t> feasible;
-  for (std::size_t s = 0; s < object_candidates.size(); ++s) {
-    const auto& c = object_candidates[s];
     std::optional<Constraint> why = prepared[static_cast<std::size_t>(c.facet)].pose_rejection;
     // The tip height of §6.4.4.6 is z_fa_tc = z_min of the CGF (6-44), the quantity
     // §6.4.5's height filter keeps above 5 mm: measured at tc, the ½ dist N
     // step of (6-47) would dip a fraction of a millimetre below it whenever a
     // noisy side facet leans outward, and discard the grasp "needlessly".
+    double raise = 0.0;
     if (!why) {
       const PreparedFacet& pf = prepared[static_cast<std::size_t>(c.facet)];
-      const Eigen::Vector3d& n = facets[static_cast<std::size_t>(c.facet)].normal;
+      const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
       Eigen::Vector3d tc = tip_centre_of(c);
       bool clears = true;
       if (options.support) {
         // The contact points of the grasp line: p_opposite and its projection p_facet (6-30).
-        const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
         const Eigen::Vector3d p_opposite = points.col(c.point);
-        const Eigen::Vector3d p_facet = p_opposite - n * (n.dot(p_opposite) + facet.offset);
+        const Eigen::Vector3d p_facet = p_opposite - facet.normal * (facet.normal.dot(p_opposite) + facet.offset);
         const std::optional<double> up = SupportRaise(pf.R_WG, tc, c.width, p_facet, p_opposite, options);
         clears = up.has_value();
-        raise[s] = up.value_or(0.0);
-        tc -= raise[s] * pf.R_WG.col(2);
+        raise = up.value_or(0.0);
+        tc -= raise * pf.R_WG.col(2);
       }
-      why = TipRejection(n, tc, pf.lowest, options);
+      why = TipRejection(facet.normal, tc, pf.lowest, options);
       if (!why && !clears) why = Constraint::kSupportCollision;
     }
     if (why) {
       reject(*why);
-      continue;
+      return;
     }
-    feasible.push_back(s);
-    auto& acc = accumulators[class_index[s]];
-    acc.best_feasible = std::max(acc.best_feasible.value_or(grip_val[s]), grip_val[s]);
-  }
+    feasible.push_back({c.facet, c.point, grip_val, raise, class_index});
+    acc.best_feasible = std::max(acc.best_feasible.value_or(grip_val), grip_val);
+  });
   result.feasible = feasible.size();
 
   // Classes best first (by the best grip_val of any of their candidates), ids in that order.
@@ -545,18 +620,16 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   }
 
   // ---- final selection (6-57): the largest grip_val first; ties by facet, then point ----
-  const auto better = [&](std::size_t a, std::size_t b) {
-    if (grip_val[a] != grip_val[b]) return grip_val[a] > grip_val[b];
-    const auto& ca = object_candidates[a];
-    const auto& cb = object_candidates[b];
-    if (ca.facet != cb.facet) return ca.facet < cb.facet;
-    return ca.point < cb.point;
+  const auto better = [](const Feasible& a, const Feasible& b) {
+    if (a.grip_val != b.grip_val) return a.grip_val > b.grip_val;
+    if (a.facet != b.facet) return a.facet < b.facet;
+    return a.point < b.point;
   };
   const std::size_t keep = std::min(feasible.size(), static_cast<std::size_t>(options.max_grasps));
   std::partial_sort(feasible.begin(), feasible.begin() + static_cast<std::ptrdiff_t>(keep), feasible.end(), better);
   for (std::size_t r = 0; r < keep; ++r) {
-    const std::size_t s = feasible[r];
-    const ObjectCandidate& c = object_candidates[s];
+    const Feasible& f = feasible[r];
+    const ObjectCandidate c = object_candidates.At(f.facet, f.point);
     const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
     PlannedGrasp planned;
     GraspCandidate& g = planned.candidate;
@@ -571,11 +644,11 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     g.d_com_m = c.d_com;
     g.dist_centre_m = c.dist_centre;
     g.terms = terms_of(c);
-    g.grip_val = grip_val[s];
-    g.support_raise_m = raise[s];
+    g.grip_val = f.grip_val;
+    g.support_raise_m = f.raise;
     g.tip_centre = tip_centre_of(c);
-    if (options.support) g.tip_centre -= raise[s] * prepared[static_cast<std::size_t>(c.facet)].R_WG.col(2);
-    g.class_id = class_id[class_index[s]];
+    if (options.support) g.tip_centre -= f.raise * prepared[static_cast<std::size_t>(c.facet)].R_WG.col(2);
+    g.class_id = class_id[f.class_index];
     planned.pose = ComputeGraspPose(g.normal, g.tip_centre, options);
     result.grasps.push_back(std::move(planned));
   }

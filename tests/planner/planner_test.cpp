@@ -139,6 +139,50 @@ TEST(Planner, ShufflingThePointsChangesNothing) {
   EXPECT_NEAR(a.grasps.front().candidate.grip_val, b.grasps.front().candidate.grip_val, 1e-12);
 }
 
+TEST(Planner, TheOrderAndRepeatsOfAFacetsMemberPointsChangeNothing) {
+  // PlanGrasps visits the cloud in blocks of points, every facet per block, skipping
+  // each facet's own points as it goes: a caller's hull may list them in any order,
+  // and more than once. 1 mm spacing: ~9k points, so several blocks (and facets whose
+  // members straddle the blocks' edges).
+  const ConvexHull hull = BoxHull(kBlock, FlatPose(0.0, 0.0, 0.3), 0.001);
+  ASSERT_GT(hull.points.cols(), 3 * 2048);
+  ConvexHull scrambled = hull;
+  std::mt19937 engine(11);
+  for (auto& f : scrambled.facets) {
+    const std::vector<int> members = f.member_points;
+    f.member_points.insert(f.member_points.end(), members.begin(), members.begin() + members.size() / 3);
+    std::shuffle(f.member_points.begin(), f.member_points.end(), engine);
+  }
+  PlannerOptions options;
+  options.max_grasps = 1000;
+  const PlanResult a = PlanGrasps(hull, options);
+  const PlanResult b = PlanGrasps(scrambled, options);
+  ASSERT_EQ(a.status, PlanStatus::kOk) << a.Summary();
+  EXPECT_EQ(a.candidates, b.candidates);
+  EXPECT_EQ(a.rejected, b.rejected);
+  EXPECT_EQ(a.feasible, b.feasible);
+  ASSERT_EQ(a.classes.size(), b.classes.size());
+  for (std::size_t c = 0; c < a.classes.size(); ++c) {
+    EXPECT_EQ(a.classes[c].facets, b.classes[c].facets);
+    EXPECT_EQ(a.classes[c].count, b.classes[c].count);
+    EXPECT_EQ(a.classes[c].width_m, b.classes[c].width_m);  // summed in the same order: bit for bit
+  }
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  for (std::size_t g = 0; g < a.grasps.size(); ++g) {
+    EXPECT_EQ(a.grasps[g].candidate.facet, b.grasps[g].candidate.facet);
+    EXPECT_EQ(a.grasps[g].candidate.opposite_point, b.grasps[g].candidate.opposite_point);
+    EXPECT_EQ(a.grasps[g].candidate.grip_val, b.grasps[g].candidate.grip_val);
+  }
+  // Every candidate is counted once: rejected or object-feasible; no member point is a candidate of its facet.
+  std::size_t expected = 0;
+  for (const auto& f : hull.facets) expected += static_cast<std::size_t>(hull.points.cols()) - f.member_points.size();
+  EXPECT_EQ(a.candidates, expected);
+  for (const auto& g : a.grasps) {
+    const auto& members = hull.facets[static_cast<std::size_t>(g.candidate.facet)].member_points;
+    EXPECT_EQ(std::count(members.begin(), members.end(), g.candidate.opposite_point), 0);
+  }
+}
+
 TEST(Planner, PFacetIsTheProjectionAlongTheNormal) {
   // (6-19 … 6-31) on every returned candidate: p_facet on the plane, p_opposite − p_facet ∥ N.
   PlannerOptions options;
