@@ -36,12 +36,18 @@ int RunPlan(const PlanArgs& args) {
     return kExitOk;
   }
   config.planner.max_grasps = args.top;
-  const PointCloud cloud = ReadPointCloud(args.cloud);
-
-  const auto hull_start = std::chrono::steady_clock::now();
-  const PlanningHull planning = ComputePlanningHull(args.cloud, cloud.points, config);  // §6.4.5 filter, then the hull
+  double hull_s = 0.0;
+  const PlanningHull planning = [&] {
+    // The cloud is needed only until the hull is built (the hull keeps its own
+    // copy of the points it used), so it is freed before planning: at 1M
+    // points that is 24 MB less at the planner's peak.
+    const PointCloud cloud = ReadPointCloud(args.cloud);
+    const auto hull_start = std::chrono::steady_clock::now();
+    PlanningHull built = ComputePlanningHull(args.cloud, cloud.points, config);  // §6.4.5 filter, then the hull
+    hull_s = SecondsSince(hull_start);
+    return built;
+  }();
   const ConvexHull& hull = planning.hull;
-  const double hull_s = SecondsSince(hull_start);
 
   const PlannerKind kind = PlannerKindFromName(args.planner);
   const auto plan_start = std::chrono::steady_clock::now();

@@ -16,32 +16,55 @@
 namespace grasp {
 namespace {
 
+using internal::ByteStream;
 using internal::FormatDouble;
 using internal::FormatFloat;
-using internal::LineCursor;
 using internal::ParseDouble;
 using internal::ParseFloat;
 using internal::ParseInt64;
 using internal::Quote;
 using internal::SplitTokens;
+using internal::TokenCursor;
 using internal::Trim;
 
 // PCD point counts above this are rejected (Eigen columns and our indices are
 // int-sized in practice; no real scan comes near it).
 constexpr std::int64_t kMaxPcdPoints = std::numeric_limits<int>::max();
 
-PointCloud ToCloud(std::vector<double>& coordinates, std::vector<double>& normals) {
-  PointCloud cloud;
-  const auto n = static_cast<Eigen::Index>(coordinates.size() / 3);
-  cloud.points = Eigen::Map<const Eigen::Matrix3Xd>(coordinates.data(), 3, n);
-  if (!normals.empty()) cloud.normals = Eigen::Map<const Eigen::Matrix3Xd>(normals.data(), 3, n);
-  return cloud;
-}
+// "line 12: " for a value read from a text line, "" (line 0) for binary.
+std::string Where(int line) { return line > 0 ? fmt::format("line {}: ", line) : std::string(); }
+
+// The columns of a cloud filled one point at a time: allocated once for the
+// count a file declares (at most what its body could hold), grown only when a
+// file has more, shrunk in place at the end.
+class CloudBuilder {
+ public:
+  CloudBuilder(Eigen::Index capacity, bool normals) : normals_(normals) { Reserve(capacity); }
+  void Add(const double* p, const double* n) {
+    if (size_ == cloud_.points.cols()) Reserve(std::max<Eigen::Index>(4096, 2 * size_));
+    cloud_.points.col(size_) << p[0], p[1], p[2];
+    if (normals_) cloud_.normals.col(size_) << n[0], n[1], n[2];
+    ++size_;
+  }
+  PointCloud Finish() {
+    Reserve(size_);
+    return std::move(cloud_);
+  }
+
+ private:
+  void Reserve(Eigen::Index columns) {
+    if (cloud_.points.cols() != columns) cloud_.points.conservativeResize(3, columns);
+    if (normals_ && cloud_.normals.cols() != columns) cloud_.normals.conservativeResize(3, columns);
+  }
+  PointCloud cloud_;
+  Eigen::Index size_ = 0;
+  bool normals_;
+};
 
 // ---------------------------------------------------------------- PLY
 
-CloudReadResult ReadPly(const std::string& path, std::string_view bytes) {
-  internal::PlyContents contents = internal::ParsePly(path, bytes, /*read_faces=*/false);
+CloudReadResult ReadPly(const std::string& path, ByteStream& stream) {
+  internal::PlyContents contents = internal::ParsePly(path, stream, /*read_faces=*/false);
   CloudReadResult result;
   result.format = CloudFormat::kPly;
   result.cloud.points = std::move(contents.points);
@@ -67,22 +90,23 @@ struct PcdHeader {
   bool binary = false;
   std::size_t point_bytes = 0;
   std::size_t point_tokens = 0;
-  std::size_t body_offset = 0;
-  int body_first_line = 0;
 };
 
 constexpr std::string_view kPcdKeywords[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                              "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
 
-PcdHeader ParsePcdHeader(const std::string& path, std::string_view bytes) {
-  LineCursor cursor(bytes);
+PcdHeader ParsePcdHeader(const std::string& path, ByteStream& stream) {
   std::string_view line;
-  std::vector<std::string_view> fields, sizes, types, counts;
+  // Copies: a line's bytes last only until the next line is read.
+  std::vector<std::string> fields, sizes, types, counts;
   std::optional<std::int64_t> width, height, points;
-  std::optional<std::string_view> data;
+  std::optional<std::string> data;
   bool any_keyword = false;
-  while (!data && cursor.Next(line)) {
-    const int n = cursor.line_number();
+  const auto copy = [](const std::vector<std::string_view>& tokens) {
+    return std::vector<std::string>(tokens.begin(), tokens.end());
+  };
+  while (!data && stream.NextLine(line)) {
+    const int n = stream.line_number();
     const std::string_view trimmed = Trim(line);
     if (trimmed.empty() || trimmed.front() == '#') continue;
     auto tokens = SplitTokens(trimmed);
@@ -102,13 +126,13 @@ PcdHeader ParsePcdHeader(const std::string& path, std::string_view bytes) {
     any_keyword = true;
     tokens.erase(tokens.begin());
     if (keyword == "FIELDS") {
-      fields = tokens;
+      fields = copy(tokens);
     } else if (keyword == "SIZE") {
-      sizes = tokens;
+      sizes = copy(tokens);
     } else if (keyword == "TYPE") {
-      types = tokens;
+      types = copy(tokens);
     } else if (keyword == "COUNT") {
-      counts = tokens;
+      counts = copy(tokens);
     } else if (keyword == "WIDTH" || keyword == "HEIGHT" || keyword == "POINTS") {
       std::int64_t value = 0;
       if (tokens.size() != 1 || !ParseInt64(tokens[0], value) || value < 0 || value > kMaxPcdPoints) {
@@ -128,12 +152,12 @@ PcdHeader ParsePcdHeader(const std::string& path, std::string_view bytes) {
         throw FileError(
             fmt::format("{}: line {}: expected 'DATA ascii' or 'DATA binary', found {}", path, n, Quote(trimmed)));
       }
-      data = tokens[0];
+      data = std::string(tokens[0]);
     }
     // VERSION: any version PCL writes (0.5 ... 0.7) has this layout; the value is not needed.
   }
   if (!data) throw FileError(fmt::format("{}: PCD header has no DATA line", path));
-  const int data_line = cursor.line_number();
+  const int data_line = stream.line_number();
   if (*data == "binary_compressed") {
     throw FileError(
         fmt::format("{}: line {}: DATA binary_compressed is not supported; expected DATA ascii or DATA "
@@ -149,7 +173,7 @@ PcdHeader ParsePcdHeader(const std::string& path, std::string_view bytes) {
   if (types.empty()) throw FileError(fmt::format("{}: PCD header has no TYPE line", path));
   if (!width) throw FileError(fmt::format("{}: PCD header has no WIDTH line", path));
   const std::size_t n_fields = fields.size();
-  const auto check_length = [&](const std::vector<std::string_view>& list, const char* name) {
+  const auto check_length = [&](const std::vector<std::string>& list, const char* name) {
     if (list.size() != n_fields) {
       throw FileError(fmt::format("{}: {} has {} entries for {} FIELDS; expected one per field", path, name,
                                   list.size(), n_fields));
@@ -200,8 +224,6 @@ PcdHeader ParsePcdHeader(const std::string& path, std::string_view bytes) {
     header.point_tokens += static_cast<std::size_t>(field.count);
     header.fields.push_back(std::move(field));
   }
-  header.body_offset = cursor.offset();
-  header.body_first_line = data_line + 1;
   return header;
 }
 
@@ -219,8 +241,8 @@ int FindFloatField(const std::string& path, const PcdHeader& header, std::string
   return -1;
 }
 
-CloudReadResult ReadPcd(const std::string& path, std::string_view bytes) {
-  const PcdHeader header = ParsePcdHeader(path, bytes);
+CloudReadResult ReadPcd(const std::string& path, ByteStream& stream) {
+  const PcdHeader header = ParsePcdHeader(path, stream);
   std::array<int, 3> xyz{};
   const char* names[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
@@ -241,16 +263,18 @@ CloudReadResult ReadPcd(const std::string& path, std::string_view bytes) {
   CloudReadResult result;
   result.format = CloudFormat::kPcd;
   result.declared_points = static_cast<std::size_t>(header.points);
-  std::vector<double> coordinates;
-  std::vector<double> normals;
-  const std::size_t body_bytes = bytes.size() - header.body_offset;
-  const auto reserve = static_cast<std::size_t>(std::min<std::int64_t>(header.points, body_bytes / 6 + 1));
-  coordinates.reserve(3 * reserve);
-  if (has_normals) normals.reserve(3 * reserve);
+  const std::uint64_t body_bytes = stream.remaining_estimate();
+  // No more columns than the body could hold: a binary point takes point_bytes,
+  // a text point at least one character and a separator per value.
+  const std::uint64_t min_point_bytes =
+      std::max<std::uint64_t>(1, header.binary ? header.point_bytes : 2 * header.point_tokens);
+  CloudBuilder builder(static_cast<Eigen::Index>(std::min<std::uint64_t>(static_cast<std::uint64_t>(header.points),
+                                                                         body_bytes / min_point_bytes + 1)),
+                       has_normals);
 
-  // Adds point i from its six candidate values; where = "line 12: " or "".
+  // Adds point i from its six candidate values; line 0 for binary.
   const auto add_point = [&](std::int64_t i, const std::array<double, 3>& p, const std::array<double, 3>& nrm,
-                             const std::string& where) {
+                             int line) {
     if (std::isnan(p[0]) || std::isnan(p[1]) || std::isnan(p[2])) {
       ++result.dropped_nan_points;  // PCL's marker of an invalid point in an organised cloud
       return;
@@ -258,30 +282,29 @@ CloudReadResult ReadPcd(const std::string& path, std::string_view bytes) {
     for (int k = 0; k < 3; ++k) {
       if (!std::isfinite(p[static_cast<std::size_t>(k)])) {
         throw FileError(fmt::format("{}: {}point {} has {} = {}; expected a finite number (NaN marks a dropped point)",
-                                    path, where, i, names[k], p[static_cast<std::size_t>(k)]));
+                                    path, Where(line), i, names[k], p[static_cast<std::size_t>(k)]));
       }
     }
-    coordinates.insert(coordinates.end(), p.begin(), p.end());
     if (has_normals) {
       for (int k = 0; k < 3; ++k) {
         if (!std::isfinite(nrm[static_cast<std::size_t>(k)])) {
           throw FileError(
               fmt::format("{}: {}point {} has a valid position but normal_{} = {}; expected a finite "
                           "normal",
-                          path, where, i, names[k], nrm[static_cast<std::size_t>(k)]));
+                          path, Where(line), i, names[k], nrm[static_cast<std::size_t>(k)]));
         }
       }
-      normals.insert(normals.end(), nrm.begin(), nrm.end());
     }
+    builder.Add(p.data(), nrm.data());
   };
 
   if (header.binary) {
-    if (header.point_bytes > 0 && static_cast<std::size_t>(header.points) > body_bytes / header.point_bytes) {
+    if (header.point_bytes > 0 && static_cast<std::uint64_t>(header.points) > body_bytes / header.point_bytes) {
       throw FileError(
           fmt::format("{}: binary PCD body is truncated: POINTS {} of {} bytes need {} bytes but only {} "
                       "follow the header",
                       path, header.points, header.point_bytes,
-                      static_cast<std::size_t>(header.points) * header.point_bytes, body_bytes));
+                      static_cast<std::uint64_t>(header.points) * header.point_bytes, body_bytes));
     }
     const auto value = [&](const char* point, int field) {
       const PcdField& f = header.fields[static_cast<std::size_t>(field)];
@@ -289,21 +312,38 @@ CloudReadResult ReadPcd(const std::string& path, std::string_view bytes) {
       return f.size == 4 ? static_cast<double>(internal::LoadScalar<float>(point + f.byte_offset, false))
                          : internal::LoadScalar<double>(point + f.byte_offset, false);
     };
-    for (std::int64_t i = 0; i < header.points; ++i) {
-      const char* point = bytes.data() + header.body_offset + static_cast<std::size_t>(i) * header.point_bytes;
-      std::array<double, 3> p{}, nrm{};
-      for (std::size_t k = 0; k < 3; ++k) {
-        p[k] = value(point, xyz[k]);
-        if (has_normals) nrm[k] = value(point, normal[k]);
+    // Whole points in blocks of about 1 MiB.
+    const std::size_t stride = std::max<std::size_t>(header.point_bytes, 1);
+    const std::size_t block_points = std::max<std::size_t>(1, (std::size_t{1} << 20) / stride);
+    for (std::int64_t i = 0; i < header.points;) {
+      const auto points = static_cast<std::size_t>(std::min<std::int64_t>(header.points - i, block_points));
+      const std::string_view window = stream.Peek(points * header.point_bytes);
+      if (window.size() < points * header.point_bytes) {  // the file shrank after it was opened
+        throw FileError(fmt::format("{}: binary PCD body is truncated: point {} of {} runs past the end of the file",
+                                    path, i + static_cast<std::int64_t>(window.size() / stride), header.points));
       }
-      add_point(i, p, nrm, "");
+      const char* point = window.data();
+      for (std::size_t j = 0; j < points; ++j, ++i, point += header.point_bytes) {
+        std::array<double, 3> p{}, nrm{};
+        for (std::size_t k = 0; k < 3; ++k) {
+          p[k] = value(point, xyz[k]);
+          if (has_normals) nrm[k] = value(point, normal[k]);
+        }
+        add_point(i, p, nrm, 0);
+      }
+      stream.Consume(points * header.point_bytes);
     }
   } else {
-    LineCursor cursor(bytes, header.body_offset, header.body_first_line);
+    // Which of the six values (x y z, normal_x normal_y normal_z) each token of a line is, or -1.
+    std::vector<int> slot_of_token(header.point_tokens, -1);
+    for (std::size_t k = 0; k < 3; ++k) {
+      slot_of_token[header.fields[static_cast<std::size_t>(xyz[k])].token_offset] = static_cast<int>(k);
+      if (has_normals) slot_of_token[header.fields[static_cast<std::size_t>(normal[k])].token_offset] = static_cast<int>(3 + k);
+    }
     std::string_view line;
     for (std::int64_t i = 0; i < header.points; ++i) {
       bool found = false;
-      while (cursor.Next(line)) {
+      while (stream.NextLine(line)) {
         if (!Trim(line).empty()) {
           found = true;
           break;
@@ -312,65 +352,75 @@ CloudReadResult ReadPcd(const std::string& path, std::string_view bytes) {
       if (!found) {
         throw FileError(
             fmt::format("{}: ascii PCD data ends after line {} with {} of the {} points the header declares", path,
-                        cursor.line_number(), i, header.points));
+                        stream.line_number(), i, header.points));
       }
-      const int n = cursor.line_number();
-      const auto tokens = SplitTokens(line);
-      if (tokens.size() != header.point_tokens) {
+      const int n = stream.line_number();
+      std::array<std::string_view, 6> wanted_tokens{};
+      TokenCursor tokens(line);
+      std::string_view token;
+      std::size_t count = 0;
+      while (tokens.Next(token)) {
+        if (count < slot_of_token.size() && slot_of_token[count] >= 0) {
+          wanted_tokens[static_cast<std::size_t>(slot_of_token[count])] = token;
+        }
+        ++count;
+      }
+      if (count != header.point_tokens) {
         throw FileError(fmt::format("{}: line {}: point {} has {} values; expected {} (one per FIELDS entry and COUNT)",
-                                    path, n, i, tokens.size(), header.point_tokens));
+                                    path, n, i, count, header.point_tokens));
       }
-      const auto value = [&](int field) {
+      const auto value = [&](int field, std::size_t slot) {
         const PcdField& f = header.fields[static_cast<std::size_t>(field)];
-        const std::string_view token = tokens[f.token_offset];
+        const std::string_view text = wanted_tokens[slot];
         double v = 0.0;
         float single = 0.0f;
-        const bool ok = f.size == 4 ? ParseFloat(token, single) : ParseDouble(token, v);
+        const bool ok = f.size == 4 ? ParseFloat(text, single) : ParseDouble(text, v);
         if (!ok) {
           throw FileError(fmt::format("{}: line {}: point {} field '{}' is {}; expected a number", path, n, i, f.name,
-                                      Quote(token)));
+                                      Quote(text)));
         }
         return f.size == 4 ? static_cast<double>(single) : v;
       };
       std::array<double, 3> p{}, nrm{};
       for (std::size_t k = 0; k < 3; ++k) {
-        p[k] = value(xyz[k]);
-        if (has_normals) nrm[k] = value(normal[k]);
+        p[k] = value(xyz[k], k);
+        if (has_normals) nrm[k] = value(normal[k], 3 + k);
       }
-      add_point(i, p, nrm, fmt::format("line {}: ", n));
+      add_point(i, p, nrm, n);
     }
   }
-  result.cloud = ToCloud(coordinates, normals);
+  result.cloud = builder.Finish();
   return result;
 }
 
 // ---------------------------------------------------------------- XYZ
 
-CloudReadResult ReadXyz(const std::string& path, std::string_view bytes) {
+CloudReadResult ReadXyz(const std::string& path, ByteStream& stream) {
   CloudReadResult result;
   result.format = CloudFormat::kXyz;
-  std::vector<double> coordinates;
-  std::vector<double> no_normals;
-  LineCursor cursor(bytes);
+  // No count is declared: a first guess of ~40 bytes a line, grown by doubling.
+  CloudBuilder builder(static_cast<Eigen::Index>(std::min<std::uint64_t>(stream.remaining_estimate() / 40 + 1, 1 << 20)),
+                       /*normals=*/false);
   std::string_view line;
   bool first_line = true;
-  while (cursor.Next(line)) {
-    const int n = cursor.line_number();
+  while (stream.NextLine(line)) {
+    const int n = stream.line_number();
     const std::size_t hash = line.find('#');
     if (hash != std::string_view::npos) line = line.substr(0, hash);
     if (Trim(line).empty()) {
       first_line = false;
       continue;
     }
-    const auto tokens = SplitTokens(line, /*commas=*/true);
+    TokenCursor tokens(line, /*commas=*/true);
     std::array<double, 3> p{};
     for (std::size_t k = 0; k < 3; ++k) {
-      if (k >= tokens.size()) {
-        throw FileError(fmt::format("{}: line {}: point has {} value{}; expected at least 3 (x y z)", path, n,
-                                    tokens.size(), tokens.size() == 1 ? "" : "s"));
+      std::string_view token;
+      if (tokens.AtEnd()) {
+        throw FileError(fmt::format("{}: line {}: point has {} value{}; expected at least 3 (x y z)", path, n, k,
+                                    k == 1 ? "" : "s"));
       }
-      if (!ParseDouble(tokens[k], p[k])) {
-        throw FileError(fmt::format("{}: line {}: {} is {}; expected a number{}", path, n, "xyz"[k], Quote(tokens[k]),
+      if (!tokens.NextNumber(p[k], token)) {
+        throw FileError(fmt::format("{}: line {}: {} is {}; expected a number{}", path, n, "xyz"[k], Quote(token),
                                     first_line ? " (is this an XYZ text file?)" : ""));
       }
       if (!std::isfinite(p[k])) {
@@ -378,9 +428,9 @@ CloudReadResult ReadXyz(const std::string& path, std::string_view bytes) {
       }
     }
     first_line = false;
-    coordinates.insert(coordinates.end(), p.begin(), p.end());
+    builder.Add(p.data(), nullptr);
   }
-  result.cloud = ToCloud(coordinates, no_normals);
+  result.cloud = builder.Finish();
   result.declared_points = result.cloud.size();
   return result;
 }
@@ -478,14 +528,15 @@ CloudReadResult ReadPointCloudDetailed(const std::filesystem::path& path) {
       }
     };
   }
-  const std::string bytes = internal::ReadFileBytes(path, "point-cloud", limits);
+  // Read as it is parsed, a chunk at a time: the file's bytes are never held whole.
+  ByteStream stream(path, "point-cloud", limits);
   switch (format) {
     case CloudFormat::kPly:
-      return ReadPly(name, bytes);
+      return ReadPly(name, stream);
     case CloudFormat::kPcd:
-      return ReadPcd(name, bytes);
+      return ReadPcd(name, stream);
     case CloudFormat::kXyz:
-      return ReadXyz(name, bytes);
+      return ReadXyz(name, stream);
   }
   throw FileError(fmt::format("{}: unknown point-cloud format", name));
 }

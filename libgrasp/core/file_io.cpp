@@ -16,12 +16,14 @@
 #include <system_error>
 
 #include "grasp/core/error.hpp"
+#include "io_util.hpp"
 
 namespace grasp {
 namespace {
 
 constexpr std::size_t kHeadBytes = 64 * 1024;
 constexpr std::size_t kChunkBytes = 64 * 1024;  // per read of a pipe or device
+constexpr std::size_t kStreamChunkBytes = 1 << 20;  // per read of internal::ByteStream
 
 std::string ErrnoText(int error) { return std::generic_category().message(error); }
 
@@ -155,6 +157,128 @@ bool SyncFile(const std::filesystem::path& path) {
 
 }  // namespace internal
 
+namespace internal {
+
+ByteStream::ByteStream(std::string_view bytes)
+    : memory_(bytes.data() != nullptr ? bytes : std::string_view("", 0)), end_(bytes.size()), size_(bytes.size()) {}
+
+ByteStream::ByteStream(const std::filesystem::path& path, const char* what, const FileReadLimits& limits)
+    : max_bytes_(limits.max_bytes), at_end_(false), name_(path.string()), what_(what) {
+  Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+  if (file.fd < 0) {
+    const int error = errno;
+    throw FileError(fmt::format("{}: cannot open {} file ({})", name_, what, ErrnoText(error)));
+  }
+  struct stat st {};
+  if (::fstat(file.fd, &st) != 0) throw FileError(fmt::format("{}: cannot read {} file", name_, what));
+  if (S_ISDIR(st.st_mode)) throw FileError(fmt::format("{}: cannot open {} file: it is a directory", name_, what));
+  if (!S_ISREG(st.st_mode)) {
+    // A pipe or a device: its size is unknown, so read it whole, by ReadFileBytes' rules.
+    ::close(file.fd);
+    file.fd = -1;
+    buffer_ = grasp::ReadFileBytes(path, what, limits);
+    end_ = buffer_.size();
+    size_ = read_ = buffer_.size();
+    at_end_ = true;
+    return;
+  }
+  if (static_cast<std::uint64_t>(st.st_size) > limits.max_bytes) {
+    throw FileError(
+        fmt::format("{}: {} file is larger than the limit of {}", name_, what, FormatBytes(limits.max_bytes)));
+  }
+  size_ = static_cast<std::uint64_t>(st.st_size);
+  fd_ = file.fd;
+  file.fd = -1;
+  buffer_.resize(std::max(kStreamChunkBytes, kHeadBytes));
+  // The head first, checked before anything else is read.
+  while (end_ < kHeadBytes && Fill(kHeadBytes - end_)) {
+  }
+  if (end_ == 0) throw FileError(fmt::format("{}: {} file is empty (0 bytes)", name_, what));
+  const std::string_view head(buffer_.data(), std::min(end_, kHeadBytes));
+  if (limits.text && head.find('\0') != std::string_view::npos) {
+    throw FileError(fmt::format("{}: not a {} text file: it holds binary data (a NUL byte at offset {})", name_, what,
+                                head.find('\0')));
+  }
+  if (limits.check_head) limits.check_head(head);
+}
+
+ByteStream::~ByteStream() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool ByteStream::Fill(std::size_t want) {
+  if (at_end_) return false;
+  if (begin_ > 0 && buffer_.size() - end_ < want) {  // move the window to the front
+    std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+    end_ -= begin_;
+    begin_ = 0;
+  }
+  if (buffer_.size() - end_ < want) buffer_.resize(end_ + std::max(want, kStreamChunkBytes));
+  while (true) {
+    const ssize_t n = ::read(fd_, buffer_.data() + end_, buffer_.size() - end_);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      throw FileError(fmt::format("{}: cannot read {} file ({})", name_, what_, ErrnoText(error)));
+    }
+    if (n == 0) {
+      at_end_ = true;
+      size_ = read_;  // the file's true size, if it changed since it was opened
+      ::close(fd_);
+      fd_ = -1;
+      return false;
+    }
+    end_ += static_cast<std::size_t>(n);
+    read_ += static_cast<std::uint64_t>(n);
+    if (read_ > max_bytes_) {
+      throw FileError(
+          fmt::format("{}: {} file is larger than the limit of {}", name_, what_, FormatBytes(max_bytes_)));
+    }
+    return true;
+  }
+}
+
+std::string_view ByteStream::Peek(std::size_t n) {
+  while (end_ - begin_ < n && Fill(n - (end_ - begin_))) {
+  }
+  return {data() + begin_, end_ - begin_};
+}
+
+std::uint64_t ByteStream::Skip(std::uint64_t n) {
+  std::uint64_t skipped = 0;
+  while (skipped < n) {
+    const std::string_view window = Peek(1);
+    if (window.empty()) break;
+    const auto take = static_cast<std::size_t>(std::min<std::uint64_t>(window.size(), n - skipped));
+    Consume(take);
+    skipped += take;
+  }
+  return skipped;
+}
+
+bool ByteStream::NextLine(std::string_view& line) {
+  std::size_t searched = 0;  // bytes of the window known to hold no '\n'
+  while (true) {
+    const char* base = data() + begin_;
+    const std::size_t available = end_ - begin_;
+    const void* found = searched < available ? std::memchr(base + searched, '\n', available - searched) : nullptr;
+    if (found != nullptr || (!Fill(kStreamChunkBytes) && (end_ - begin_) == available)) {
+      base = data() + begin_;  // Fill may have moved the window
+      if (found == nullptr && available == 0) return false;
+      const std::size_t length =
+          found != nullptr ? static_cast<std::size_t>(static_cast<const char*>(found) - base) : available;
+      line = std::string_view(base, length);
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      Consume(found != nullptr ? length + 1 : length);
+      ++line_number_;
+      return true;
+    }
+    searched = available;
+  }
+}
+
+}  // namespace internal
+
 std::string ReadFileBytes(const std::filesystem::path& path, const char* what, const FileReadLimits& limits) {
   const std::string name = path.string();
   Fd file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
@@ -191,7 +315,11 @@ std::string ReadFileBytes(const std::filesystem::path& path, const char* what, c
     if (head_checked) {
       const std::size_t remaining =
           regular && static_cast<std::size_t>(st.st_size) > bytes.size() ? static_cast<std::size_t>(st.st_size) - bytes.size() : 0;
-      want = std::max(remaining + 1, kChunkBytes);
+      // The one byte more that was reserved sees the end of a regular file
+      // without growing the string (a 64 KiB read there used to double its
+      // capacity and copy the whole file).
+      const bool room = bytes.size() < bytes.capacity();
+      want = remaining > 0 ? remaining + 1 : regular && room ? bytes.capacity() - bytes.size() : kChunkBytes;
     }
     const std::size_t old_size = bytes.size();
     bytes.resize(old_size + want);

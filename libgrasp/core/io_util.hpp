@@ -1,16 +1,22 @@
 #pragma once
 // Private helpers shared by the file readers and writers of grasp::core
 // (cloud_io.cpp, mesh_io.cpp, ply_format.cpp): whole-file reading and writing
-// with path-first error messages, a line cursor that counts lines, strict
-// number parsing and endian-aware binary scalars. Not installed.
+// with path-first error messages, a stream that reads a file front to back in
+// chunks (the cloud readers: the file is never held whole), a line cursor that
+// counts lines, strict number parsing and endian-aware binary scalars. Not
+// installed.
 #include <array>
 #include <bit>
+#include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <type_traits>
 #include <vector>
 
 #include "grasp/core/file_io.hpp"
@@ -23,6 +29,135 @@ std::string ReadFileBytes(const std::filesystem::path& path, const char* what, c
 
 /// grasp::WriteFileAtomically: temporary, fsync, rename; FileError naming the path.
 void WriteFileBytes(const std::filesystem::path& path, std::string_view bytes, const char* what);
+
+/// A file read front to back through a window of at most a few MiB (plus the
+/// longest line or record asked for), or bytes already in memory, with the
+/// same rules as grasp::ReadFileBytes: the size limit before reading, the head
+/// (first 64 KiB) checked before anything else is read, the same FileError
+/// messages. A pipe or device is read whole first (its size is unknown).
+/// Views returned by Peek and NextLine stay valid until the next call that
+/// takes bytes (Peek, NextLine, Skip).
+class ByteStream {
+ public:
+  /// Over `bytes` (not copied: they must outlive the stream).
+  explicit ByteStream(std::string_view bytes);
+  /// Opens and checks `path`; `what` names the kind of file ("point-cloud").
+  ByteStream(const std::filesystem::path& path, const char* what, const FileReadLimits& limits);
+  ~ByteStream();
+  ByteStream(const ByteStream&) = delete;
+  ByteStream& operator=(const ByteStream&) = delete;
+
+  /// The unconsumed bytes, at least `n` of them unless fewer remain.
+  std::string_view Peek(std::size_t n);
+  /// Drops `n` bytes of the window (n <= the last Peek's size).
+  void Consume(std::size_t n) {
+    begin_ += n;
+    offset_ += n;
+  }
+  /// Skips up to `n` bytes; returns how many there were.
+  std::uint64_t Skip(std::uint64_t n);
+  /// The next line without its terminator (and a '\r' before it); false at the end.
+  bool NextLine(std::string_view& line);
+  /// Number of the line last returned by NextLine (1-based).
+  [[nodiscard]] int line_number() const { return line_number_; }
+  /// Bytes consumed so far (by lines, Consume and Skip).
+  [[nodiscard]] std::uint64_t offset() const { return offset_; }
+  /// Bytes after offset() by the file's size when it was opened (a regular
+  /// file that changes while it is read may hold more or fewer).
+  [[nodiscard]] std::uint64_t remaining_estimate() const { return size_ > offset_ ? size_ - offset_ : 0; }
+  /// Bytes the source held, once Peek or NextLine has met its end.
+  [[nodiscard]] std::uint64_t size() const { return size_; }
+
+ private:
+  // Reads more into the window; false at the end of the file.
+  bool Fill(std::size_t want);
+  [[nodiscard]] const char* data() const { return memory_.data() != nullptr ? memory_.data() : buffer_.data(); }
+
+  std::string_view memory_;  // the bytes of an in-memory stream
+  std::string buffer_;       // the window of a file stream
+  std::size_t begin_ = 0;    // window: [begin_, end_) of data()
+  std::size_t end_ = 0;
+  std::uint64_t offset_ = 0;  // bytes consumed
+  std::uint64_t size_ = 0;    // the file's size at open (updated at the end)
+  std::uint64_t read_ = 0;    // bytes read from the file
+  std::uint64_t max_bytes_ = 0;
+  int fd_ = -1;
+  bool at_end_ = true;
+  int line_number_ = 0;
+  std::string name_;
+  const char* what_ = "";
+};
+
+/// Walks the tokens of one line, split like SplitTokens, without allocating.
+class TokenCursor {
+ public:
+  explicit TokenCursor(std::string_view line, bool commas = false) : line_(line), commas_(commas) {}
+  /// The next token; false when the line has no more.
+  bool Next(std::string_view& token) {
+    std::size_t i = position_;
+    while (i < line_.size() && IsSeparator(line_[i])) ++i;
+    if (i == line_.size()) {
+      position_ = i;
+      return false;
+    }
+    const std::size_t start = i;
+    while (i < line_.size() && !IsSeparator(line_[i])) ++i;
+    token = line_.substr(start, i - start);
+    position_ = i;
+    return true;
+  }
+  /// Parses the next token as a T in one pass (std::from_chars finds where the
+  /// number ends; a leading '+' is accepted, as in ParseDouble): true with
+  /// `token` the number's text, or false with `token` the whole token when it
+  /// is not entirely a T or is out of range — exactly ParseDouble,
+  /// ParseFloat and ParseInt64 on the token. Call only when a token is left
+  /// (not AtEnd()).
+  template <typename T>
+  bool NextNumber(T& value, std::string_view& token) {
+    std::size_t i = position_;
+    while (i < line_.size() && IsSeparator(line_[i])) ++i;
+    const char* begin = line_.data() + i;
+    const char* end = line_.data() + line_.size();
+    const char* digits = begin;
+    bool ok = true;
+    if (digits != end && *digits == '+') {
+      ++digits;
+      ok = digits != end && *digits != '+' && *digits != '-' && !IsSeparator(*digits);
+    }
+    if (ok) {
+      std::from_chars_result result{};
+      if constexpr (std::is_floating_point_v<T>) {
+        result = std::from_chars(digits, end, value, std::chars_format::general);
+      } else {
+        result = std::from_chars(digits, end, value);
+      }
+      ok = result.ec == std::errc() && (result.ptr == end || IsSeparator(*result.ptr));
+      if (ok) {
+        token = std::string_view(begin, static_cast<std::size_t>(result.ptr - begin));
+        position_ = static_cast<std::size_t>(result.ptr - line_.data());
+        return true;
+      }
+    }
+    const char* stop = begin;
+    while (stop != end && !IsSeparator(*stop)) ++stop;
+    token = std::string_view(begin, static_cast<std::size_t>(stop - begin));
+    position_ = static_cast<std::size_t>(stop - line_.data());
+    return false;
+  }
+  /// True when only separators are left.
+  [[nodiscard]] bool AtEnd() const {
+    for (std::size_t i = position_; i < line_.size(); ++i) {
+      if (!IsSeparator(line_[i])) return false;
+    }
+    return true;
+  }
+
+ private:
+  [[nodiscard]] bool IsSeparator(char c) const { return c == ' ' || c == '\t' || (commas_ && c == ','); }
+  std::string_view line_;
+  std::size_t position_ = 0;
+  bool commas_;
+};
 
 /// Iterates over the lines of a buffer from a byte offset, with 1-based line
 /// numbers; a trailing '\r' is removed from each line (Windows line ends).

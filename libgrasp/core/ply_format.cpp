@@ -91,14 +91,11 @@ struct Element {
 struct Header {
   PlyEncoding encoding = PlyEncoding::kAscii;
   std::vector<Element> elements;
-  std::size_t body_offset = 0;
-  int body_first_line = 0;
 };
 
-Header ParseHeader(const std::string& path, std::string_view bytes) {
-  LineCursor cursor(bytes);
+Header ParseHeader(const std::string& path, ByteStream& stream) {
   std::string_view line;
-  cursor.Next(line);
+  stream.NextLine(line);
   if (Trim(line) != "ply") {
     throw FileError(
         fmt::format("{}: line 1: not a PLY file: expected the magic line 'ply', found {}", path, Quote(line)));
@@ -106,8 +103,8 @@ Header ParseHeader(const std::string& path, std::string_view bytes) {
   Header header;
   bool have_format = false;
   bool have_end = false;
-  while (cursor.Next(line)) {
-    const int n = cursor.line_number();
+  while (stream.NextLine(line)) {
+    const int n = stream.line_number();
     const auto tokens = SplitTokens(line);
     if (tokens.empty()) continue;
     const std::string_view keyword = tokens[0];
@@ -199,8 +196,6 @@ Header ParseHeader(const std::string& path, std::string_view bytes) {
   }
   if (!have_end) throw FileError(fmt::format("{}: PLY header has no 'end_header' line", path));
   if (!have_format) throw FileError(fmt::format("{}: PLY header has no 'format' line", path));
-  header.body_offset = cursor.offset();
-  header.body_first_line = cursor.line_number() + 1;
   return header;
 }
 
@@ -327,17 +322,39 @@ bool ParseAsciiValue(std::string_view token, PlyType type, double& value) {
 }
 
 // Collects the wanted values while the body is walked element by element.
+// "line 12: " for a value read from a text line, "" (line 0) for binary.
+std::string Where(int line) { return line > 0 ? fmt::format("line {}: ", line) : std::string(); }
+
+// The next token of a text line as a value of the declared type, in one pass
+// (TokenCursor::NextNumber); the same values and failures as ParseAsciiValue.
+bool NextAsciiValue(TokenCursor& tokens, PlyType type, double& value, std::string_view& token) {
+  if (type == PlyType::kFloat64) return tokens.NextNumber(value, token);
+  if (type == PlyType::kFloat32) {
+    float f = 0.0f;
+    if (!tokens.NextNumber(f, token)) return false;
+    value = f;
+    return true;
+  }
+  std::int64_t i = 0;
+  if (!tokens.NextNumber(i, token) || !InRange(i, type)) return false;
+  value = static_cast<double>(i);
+  return true;
+}
+
+// Collects the wanted values while the body is walked element by element:
+// the points and normals go straight into their 3 x N matrices.
 class Collector {
  public:
+  // `min_vertex_bytes`: the fewest bytes one vertex can take in the body, so
+  // that a header that lies about its count makes us allocate no more than
+  // the body could hold.
   Collector(const std::string& path, const Header& header, const Layout& layout, bool read_faces,
-            std::size_t body_bytes)
+            std::uint64_t body_bytes, std::uint64_t min_vertex_bytes)
       : path_(path), layout_(layout), read_faces_(read_faces) {
     const auto& vertex = header.elements[static_cast<std::size_t>(layout.vertex_element)];
     vertex_count_ = vertex.count;
-    // Reserve no more than the body could hold (a lying header must not make us allocate).
-    const auto reserve = static_cast<std::size_t>(std::min<std::int64_t>(vertex.count, body_bytes / 3 + 1));
-    coordinates_.reserve(3 * reserve);
-    if (layout.normal[0] >= 0) normals_.reserve(3 * reserve);
+    const std::uint64_t bound = body_bytes / std::max<std::uint64_t>(min_vertex_bytes, 1) + 1;
+    Reserve(static_cast<Eigen::Index>(std::min<std::uint64_t>(static_cast<std::uint64_t>(vertex.count), bound)));
   }
 
   [[nodiscard]] bool IsWanted(int element) const {
@@ -347,38 +364,50 @@ class Collector {
     const int last = read_faces_ ? std::max(layout_.vertex_element, layout_.face_element) : layout_.vertex_element;
     return element >= last;
   }
+  [[nodiscard]] bool has_normals() const { return layout_.normal[0] >= 0; }
 
-  // One finished vertex; `values` holds every property's scalar value.
-  void AddVertex(std::int64_t index, const std::vector<double>& values, const std::string& where) {
+  // One finished vertex: its position p and normal n (ignored without
+  // normals). `line`: the text line it came from, 0 for binary.
+  void AddVertex(std::int64_t index, const double* p, const double* n, int line) {
     for (int k = 0; k < 3; ++k) {
-      const double v = values[static_cast<std::size_t>(layout_.xyz[static_cast<std::size_t>(k)])];
-      if (!std::isfinite(v)) {
-        throw FileError(
-            fmt::format("{}: {}vertex {} has {} = {}; expected finite coordinates", path_, where, index, "xyz"[k], v));
+      if (!std::isfinite(p[k])) {
+        throw FileError(fmt::format("{}: {}vertex {} has {} = {}; expected finite coordinates", path_, Where(line),
+                                    index, "xyz"[k], p[k]));
       }
-      coordinates_.push_back(v);
     }
-    if (layout_.normal[0] >= 0) {
+    if (has_normals()) {
       for (int k = 0; k < 3; ++k) {
-        const double v = values[static_cast<std::size_t>(layout_.normal[static_cast<std::size_t>(k)])];
-        if (!std::isfinite(v)) {
-          throw FileError(
-              fmt::format("{}: {}vertex {} has n{} = {}; expected a finite normal", path_, where, index, "xyz"[k], v));
+        if (!std::isfinite(n[k])) {
+          throw FileError(fmt::format("{}: {}vertex {} has n{} = {}; expected a finite normal", path_, Where(line),
+                                      index, "xyz"[k], n[k]));
         }
-        normals_.push_back(v);
       }
     }
+    if (size_ == points_.cols()) Reserve(std::max<Eigen::Index>(1024, 2 * size_));  // only when the file grew
+    points_.col(size_) << p[0], p[1], p[2];
+    if (has_normals()) normals_.col(size_) << n[0], n[1], n[2];
+    ++size_;
   }
 
-  void AddFace(std::int64_t index, const std::vector<std::int64_t>& polygon, const std::string& where) {
+  // One vertex from the values of all the vertex element's properties.
+  void AddVertex(std::int64_t index, const std::vector<double>& values, int line) {
+    std::array<double, 3> p{}, n{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      p[k] = values[static_cast<std::size_t>(layout_.xyz[k])];
+      if (has_normals()) n[k] = values[static_cast<std::size_t>(layout_.normal[k])];
+    }
+    AddVertex(index, p.data(), n.data(), line);
+  }
+
+  void AddFace(std::int64_t index, const std::vector<std::int64_t>& polygon, int line) {
     if (polygon.size() < 3) {
-      throw FileError(
-          fmt::format("{}: {}face {} has {} vertex indices; expected at least 3", path_, where, index, polygon.size()));
+      throw FileError(fmt::format("{}: {}face {} has {} vertex indices; expected at least 3", path_, Where(line), index,
+                                  polygon.size()));
     }
     for (const std::int64_t v : polygon) {
       if (v < 0 || v >= vertex_count_) {
-        throw FileError(fmt::format("{}: {}face {} uses vertex index {}; expected 0 to {}", path_, where, index, v,
-                                    vertex_count_ - 1));
+        throw FileError(fmt::format("{}: {}face {} uses vertex index {}; expected 0 to {}", path_, Where(line), index,
+                                    v, vertex_count_ - 1));
       }
     }
     for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
@@ -389,9 +418,13 @@ class Collector {
 
   PlyContents Finish() {
     PlyContents contents;
-    const auto n = static_cast<Eigen::Index>(coordinates_.size() / 3);
-    contents.points = Eigen::Map<const Eigen::Matrix3Xd>(coordinates_.data(), 3, n);
-    if (!normals_.empty()) contents.normals = Eigen::Map<const Eigen::Matrix3Xd>(normals_.data(), 3, n);
+    // Shrinking in place (realloc) when fewer vertices came than were allocated for.
+    if (points_.cols() != size_) points_.conservativeResize(3, size_);
+    contents.points = std::move(points_);
+    if (has_normals()) {
+      if (normals_.cols() != size_) normals_.conservativeResize(3, size_);
+      contents.normals = std::move(normals_);
+    }
     contents.triangles = std::move(triangles_);
     return contents;
   }
@@ -401,23 +434,88 @@ class Collector {
   [[nodiscard]] int vertex_element() const { return layout_.vertex_element; }
 
  private:
+  void Reserve(Eigen::Index columns) {
+    points_.conservativeResize(3, columns);
+    if (has_normals()) normals_.conservativeResize(3, columns);
+  }
+
   const std::string& path_;
   const Layout& layout_;
   bool read_faces_;
   std::int64_t vertex_count_ = 0;
-  std::vector<double> coordinates_;
-  std::vector<double> normals_;
+  Eigen::Index size_ = 0;
+  Eigen::Matrix3Xd points_;
+  Eigen::Matrix3Xd normals_;
   std::vector<std::array<int, 3>> triangles_;
 };
 
-void ReadBinaryBody(const std::string& path, std::string_view bytes, const Header& header, Collector& collector) {
+// The fewest body bytes one item of `element` takes: binary, its scalars and
+// list counts; text, one character and a separator per scalar or list count.
+std::uint64_t MinItemBytes(const Element& element, bool binary) {
+  std::uint64_t bytes = 0;
+  for (const Property& p : element.properties) {
+    bytes += binary ? static_cast<std::uint64_t>(TypeSize(p.is_list ? p.count_type : p.type)) : 2;
+  }
+  return bytes;
+}
+
+// Where one scalar of an all-scalar element sits in its binary record.
+struct BinaryField {
+  std::size_t offset = 0;
+  PlyType type = PlyType::kFloat32;
+};
+
+// The vertex element without list properties, in blocks of whole records:
+// the coordinates (and normals) decoded at their offsets, nothing else.
+void ReadScalarVertices(const std::string& path, ByteStream& stream, const Element& element, bool big_endian,
+                        Collector& collector, const Layout& layout) {
+  const auto stride = static_cast<std::size_t>(element.ScalarStride());
+  std::array<BinaryField, 6> fields{};
+  std::size_t offset = 0;
+  for (std::size_t k = 0; k < element.properties.size(); ++k) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      if (layout.xyz[c] == static_cast<int>(k)) fields[c] = {offset, element.properties[k].type};
+      if (layout.normal[c] == static_cast<int>(k)) fields[3 + c] = {offset, element.properties[k].type};
+    }
+    offset += static_cast<std::size_t>(TypeSize(element.properties[k].type));
+  }
+  const std::size_t values = collector.has_normals() ? 6 : 3;
+  const std::size_t block_items = std::max<std::size_t>(1, (std::size_t{1} << 20) / std::max<std::size_t>(stride, 1));
+  std::array<double, 6> v{};
+  for (std::int64_t item = 0; item < element.count;) {
+    const std::size_t items = static_cast<std::size_t>(std::min<std::int64_t>(element.count - item, block_items));
+    const std::string_view window = stream.Peek(items * stride);
+    if (window.size() < items * stride) {  // the file shrank after it was opened
+      throw FileError(
+          fmt::format("{}: binary PLY body is truncated: element '{}' item {} of {} runs past the end of "
+                      "the file ({} bytes)",
+                      path, element.name, item + static_cast<std::int64_t>(window.size() / stride), element.count,
+                      stream.size()));
+    }
+    const char* record = window.data();
+    for (std::size_t i = 0; i < items; ++i, ++item, record += stride) {
+      for (std::size_t k = 0; k < values; ++k) v[k] = DecodeBinary(record + fields[k].offset, fields[k].type, big_endian);
+      collector.AddVertex(item, v.data(), v.data() + 3, 0);
+    }
+    stream.Consume(items * stride);
+  }
+}
+
+void ReadBinaryBody(const std::string& path, ByteStream& stream, const Header& header, const Layout& layout,
+                    Collector& collector) {
   const bool big_endian = header.encoding == PlyEncoding::kBinaryBigEndian;
-  std::size_t pos = header.body_offset;
   const auto truncated = [&](const Element& element, std::int64_t item) {
     return FileError(
         fmt::format("{}: binary PLY body is truncated: element '{}' item {} of {} runs past the end of "
                     "the file ({} bytes)",
-                    path, element.name, item, element.count, bytes.size()));
+                    path, element.name, item, element.count, stream.size()));
+  };
+  // `size` bytes at the front of the stream, or nullptr when the file ends first.
+  const auto take = [&](std::size_t size) -> const char* {
+    const std::string_view window = stream.Peek(size);
+    if (window.size() < size) return nullptr;
+    stream.Consume(size);
+    return window.data();
   };
   std::vector<double> values;
   std::vector<std::int64_t> polygon;
@@ -426,16 +524,23 @@ void ReadBinaryBody(const std::string& path, std::string_view bytes, const Heade
     const int element_index = static_cast<int>(e);
     const bool wanted = collector.IsWanted(element_index);
     if (element.AllScalar()) {
-      const auto stride = static_cast<std::size_t>(element.ScalarStride());
-      const std::size_t remaining = bytes.size() - pos;
-      if (stride > 0 && static_cast<std::size_t>(element.count) > remaining / stride) {
+      const auto stride = static_cast<std::uint64_t>(element.ScalarStride());
+      const std::uint64_t remaining = stream.remaining_estimate();
+      if (stride > 0 && static_cast<std::uint64_t>(element.count) > remaining / stride) {
         throw FileError(fmt::format(
             "{}: binary PLY body is truncated: element '{}' declares {} items of {} bytes "
             "({} bytes) but only {} bytes follow the header",
-            path, element.name, element.count, stride, static_cast<std::size_t>(element.count) * stride, remaining));
+            path, element.name, element.count, stride, static_cast<std::uint64_t>(element.count) * stride, remaining));
       }
       if (!wanted) {
-        pos += static_cast<std::size_t>(element.count) * stride;
+        const std::uint64_t bytes = static_cast<std::uint64_t>(element.count) * stride;
+        const std::uint64_t skipped = stream.Skip(bytes);
+        if (skipped < bytes) throw truncated(element, static_cast<std::int64_t>(skipped / stride));
+        continue;
+      }
+      if (element_index == collector.vertex_element()) {
+        ReadScalarVertices(path, stream, element, big_endian, collector, layout);
+        if (collector.DoneAfter(element_index)) return;
         continue;
       }
     }
@@ -444,46 +549,45 @@ void ReadBinaryBody(const std::string& path, std::string_view bytes, const Heade
       for (std::size_t k = 0; k < element.properties.size(); ++k) {
         const Property& p = element.properties[k];
         if (!p.is_list) {
-          const auto size = static_cast<std::size_t>(TypeSize(p.type));
-          if (bytes.size() - pos < size) throw truncated(element, item);
-          if (wanted) values[k] = DecodeBinary(bytes.data() + pos, p.type, big_endian);
-          pos += size;
+          const char* data = take(static_cast<std::size_t>(TypeSize(p.type)));
+          if (data == nullptr) throw truncated(element, item);
+          if (wanted) values[k] = DecodeBinary(data, p.type, big_endian);
           continue;
         }
-        const auto count_size = static_cast<std::size_t>(TypeSize(p.count_type));
-        if (bytes.size() - pos < count_size) throw truncated(element, item);
-        const double count_value = DecodeBinary(bytes.data() + pos, p.count_type, big_endian);
-        pos += count_size;
+        const char* count_data = take(static_cast<std::size_t>(TypeSize(p.count_type)));
+        if (count_data == nullptr) throw truncated(element, item);
+        const double count_value = DecodeBinary(count_data, p.count_type, big_endian);
         if (count_value < 0) {
           throw FileError(fmt::format("{}: element '{}' item {}: list '{}' has negative length {}", path, element.name,
                                       item, p.name, count_value));
         }
         const auto count = static_cast<std::size_t>(count_value);
         const auto item_size = static_cast<std::size_t>(TypeSize(p.type));
-        if (count > (bytes.size() - pos) / item_size) throw truncated(element, item);
+        const char* list = take(count * item_size);
+        if (list == nullptr) throw truncated(element, item);
         if (wanted && element_index == collector.face_element() &&
             static_cast<int>(k) == collector.face_index_property()) {
           polygon.resize(count);
           for (std::size_t j = 0; j < count; ++j) {
-            polygon[j] =
-                static_cast<std::int64_t>(DecodeBinary(bytes.data() + pos + j * item_size, p.type, big_endian));
+            polygon[j] = static_cast<std::int64_t>(DecodeBinary(list + j * item_size, p.type, big_endian));
           }
         }
-        pos += count * item_size;
       }
       if (!wanted) continue;
       if (element_index == collector.vertex_element()) {
-        collector.AddVertex(item, values, "");
+        collector.AddVertex(item, values, 0);
       } else {
-        collector.AddFace(item, polygon, "");
+        collector.AddFace(item, polygon, 0);
       }
     }
     if (collector.DoneAfter(element_index)) return;
   }
 }
 
-void ReadAsciiBody(const std::string& path, std::string_view bytes, const Header& header, Collector& collector) {
-  LineCursor cursor(bytes, header.body_offset, header.body_first_line);
+// The number of tokens of a line, for error messages.
+std::size_t CountTokens(std::string_view line) { return SplitTokens(line).size(); }
+
+void ReadAsciiBody(const std::string& path, ByteStream& stream, const Header& header, Collector& collector) {
   std::vector<double> values;
   std::vector<std::int64_t> polygon;
   std::string_view line;
@@ -497,7 +601,7 @@ void ReadAsciiBody(const std::string& path, std::string_view bytes, const Header
     values.assign(element.properties.size(), 0.0);
     for (std::int64_t item = 0; item < element.count; ++item) {
       bool found = false;
-      while (cursor.Next(line)) {
+      while (stream.NextLine(line)) {
         if (!Trim(line).empty()) {
           found = true;
           break;
@@ -507,30 +611,33 @@ void ReadAsciiBody(const std::string& path, std::string_view bytes, const Header
         throw FileError(
             fmt::format("{}: ascii PLY body ends after line {}: element '{}' has {} of the {} items the "
                         "header declares",
-                        path, cursor.line_number(), element.name, item, element.count));
+                        path, stream.line_number(), element.name, item, element.count));
       }
       if (!wanted) continue;  // one item per line; the content of unwanted elements is not needed
-      const int n = cursor.line_number();
-      const auto tokens = SplitTokens(line);
-      std::size_t t = 0;
+      const int n = stream.line_number();
+      TokenCursor tokens(line);
+      std::size_t t = 0;  // tokens taken
+      std::string_view token;
       const auto next_token = [&](const Property& p) {
-        if (t >= tokens.size()) {
+        if (!tokens.Next(token)) {
           throw FileError(fmt::format("{}: line {}: {} {} has {} values; property '{}' is missing", path, n,
-                                      element.name, item, tokens.size(), p.name));
+                                      element.name, item, CountTokens(line), p.name));
         }
-        return tokens[t++];
+        ++t;
+        return token;
       };
-      const auto bad_value = [&](const Property& p, std::string_view token, PlyType type) {
+      const auto bad_value = [&](const Property& p, std::string_view bad, PlyType type) {
         return FileError(fmt::format(
             "{}: line {}: {} {} property '{}' is {}; expected a{} {} value", path, n, element.name, item, p.name,
-            Quote(token), type == PlyType::kInt8 || type == PlyType::kInt16 || type == PlyType::kInt32 ? "n" : "",
+            Quote(bad), type == PlyType::kInt8 || type == PlyType::kInt16 || type == PlyType::kInt32 ? "n" : "",
             NameOf(type)));
       };
       for (std::size_t k = 0; k < element.properties.size(); ++k) {
         const Property& p = element.properties[k];
         if (!p.is_list) {
-          const std::string_view token = next_token(p);
-          if (!ParseAsciiValue(token, p.type, values[k])) throw bad_value(p, token, p.type);
+          if (tokens.AtEnd()) next_token(p);  // throws: the value is missing
+          ++t;
+          if (!NextAsciiValue(tokens, p.type, values[k], token)) throw bad_value(p, token, p.type);
           continue;
         }
         const std::string_view count_token = next_token(p);
@@ -539,47 +646,54 @@ void ReadAsciiBody(const std::string& path, std::string_view bytes, const Header
           throw bad_value(p, count_token, p.count_type);
         }
         const auto count = static_cast<std::size_t>(count_value);
-        if (count > tokens.size() - t) {
+        const std::size_t more = CountTokens(line) - t;
+        if (count > more) {
           throw FileError(fmt::format("{}: line {}: {} {} list '{}' declares {} values but the line has {} more", path,
-                                      n, element.name, item, p.name, count, tokens.size() - t));
+                                      n, element.name, item, p.name, count, more));
         }
         const bool is_face_list =
             element_index == collector.face_element() && static_cast<int>(k) == collector.face_index_property();
         if (is_face_list) polygon.resize(count);
         for (std::size_t j = 0; j < count; ++j) {
-          const std::string_view token = tokens[t++];
+          tokens.Next(token);
+          ++t;
           double value = 0.0;
           if (!ParseAsciiValue(token, p.type, value)) throw bad_value(p, token, p.type);
           if (is_face_list) polygon[j] = static_cast<std::int64_t>(value);
         }
       }
-      if (t != tokens.size()) {
+      if (!tokens.AtEnd()) {
         throw FileError(fmt::format("{}: line {}: {} {} has {} values; the header declares {}", path, n, element.name,
-                                    item, tokens.size(), t));
+                                    item, CountTokens(line), t));
       }
-      const std::string where = fmt::format("line {}: ", n);
       if (element_index == collector.vertex_element()) {
-        collector.AddVertex(item, values, where);
+        collector.AddVertex(item, values, n);
       } else {
-        collector.AddFace(item, polygon, where);
+        collector.AddFace(item, polygon, n);
       }
     }
     if (collector.DoneAfter(element_index)) return;
   }
 }
-
 }  // namespace
 
-PlyContents ParsePly(const std::string& path, std::string_view bytes, bool read_faces) {
-  const Header header = ParseHeader(path, bytes);
+PlyContents ParsePly(const std::string& path, ByteStream& stream, bool read_faces) {
+  const Header header = ParseHeader(path, stream);
   const Layout layout = FindLayout(path, header, read_faces);
-  Collector collector(path, header, layout, read_faces, bytes.size() - header.body_offset);
-  if (header.encoding == PlyEncoding::kAscii) {
-    ReadAsciiBody(path, bytes, header, collector);
+  const bool binary = header.encoding != PlyEncoding::kAscii;
+  const Element& vertex = header.elements[static_cast<std::size_t>(layout.vertex_element)];
+  Collector collector(path, header, layout, read_faces, stream.remaining_estimate(), MinItemBytes(vertex, binary));
+  if (binary) {
+    ReadBinaryBody(path, stream, header, layout, collector);
   } else {
-    ReadBinaryBody(path, bytes, header, collector);
+    ReadAsciiBody(path, stream, header, collector);
   }
   return collector.Finish();
+}
+
+PlyContents ParsePly(const std::string& path, std::string_view bytes, bool read_faces) {
+  ByteStream stream(bytes);
+  return ParsePly(path, stream, read_faces);
 }
 
 std::string FormatPly(const PlyWriteRequest& request, const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd* normals,

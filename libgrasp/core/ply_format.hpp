@@ -9,6 +9,8 @@
 
 namespace grasp::internal {
 
+class ByteStream;
+
 struct PlyContents {
   /// x, y, z of the "vertex" element, one point per column.
   Eigen::Matrix3Xd points;
@@ -22,6 +24,8 @@ struct PlyContents {
 /// (FileError). With `read_faces` the file must have a "face" element with a
 /// list property vertex_indices (or vertex_index) of integer type.
 PlyContents ParsePly(const std::string& path, std::string_view bytes, bool read_faces);
+/// The same, reading the file as it goes (io_util.hpp): the file is never held whole.
+PlyContents ParsePly(const std::string& path, ByteStream& stream, bool read_faces);
 
 enum class PlyEncoding { kAscii, kBinaryLittleEndian, kBinaryBigEndian };
 

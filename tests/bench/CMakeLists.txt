@@ -1,6 +1,7 @@
 find_package(benchmark 1.7 REQUIRED)
 grasp_add_benchmark(NAME bench_hull SRCS bench_hull.cpp LIBS grasp::hull grasp::core)
 grasp_add_benchmark(NAME bench_planner SRCS bench_planner.cpp LIBS grasp::planner grasp::hull grasp::core)
+grasp_add_benchmark(NAME bench_io SRCS bench_io.cpp LIBS grasp::core)
 if(GRASP_BUILD_CAMERA)
   grasp_add_benchmark(NAME bench_camera SRCS bench_camera.cpp LIBS grasp::camera grasp::core)
   grasp_add_benchmark(NAME bench_laser SRCS bench_laser.cpp LIBS grasp::carving grasp::camera grasp::core)

@@ -1,6 +1,7 @@
 grasp_add_test(NAME test_core
   SRCS
     cloud_io_test.cpp
+    cloud_read_stream_test.cpp
     file_io_test.cpp
     geometry_test.cpp
     mesh_test.cpp

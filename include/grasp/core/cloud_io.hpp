@@ -17,6 +17,10 @@
 // says what was expected ("cloud.ply: line 9: vertex 3 has 2 values; property
 // 'z' is missing"). A NaN or infinite coordinate in PLY or XYZ is an error
 // naming the vertex or line.
+// Memory: a regular file is parsed as it is read, through a window of about
+// 1 MiB, into the cloud's matrices sized once from the declared count (never
+// more than the file could hold), so reading needs the cloud plus about 1 MiB,
+// not the file's bytes as well; a pipe or device is read whole first.
 //
 //   grasp::PointCloud cloud = grasp::ReadPointCloud("scan.pcd");
 //   grasp::WritePointCloud("scan.ply", cloud, {.binary = true});
