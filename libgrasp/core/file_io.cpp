@@ -172,25 +172,16 @@ ByteStream::ByteStream(const std::filesystem::path& path, const char* what, cons
   struct stat st {};
   if (::fstat(file.fd, &st) != 0) throw FileError(fmt::format("{}: cannot read {} file", name_, what));
   if (S_ISDIR(st.st_mode)) throw FileError(fmt::format("{}: cannot open {} file: it is a directory", name_, what));
-  if (!S_ISREG(st.st_mode)) {
-    // A pipe or a device: its size is unknown, so read it whole, by ReadFileBytes' rules.
-    ::close(file.fd);
-    file.fd = -1;
-    buffer_ = grasp::ReadFileBytes(path, what, limits);
-    end_ = buffer_.size();
-    size_ = read_ = buffer_.size();
-    at_end_ = true;
-    return;
-  }
-  if (static_cast<std::uint64_t>(st.st_size) > limits.max_bytes) {
+  const bool regular = S_ISREG(st.st_mode);
+  if (regular && static_cast<std::uint64_t>(st.st_size) > limits.max_bytes) {
     throw FileError(
         fmt::format("{}: {} file is larger than the limit of {}", name_, what, FormatBytes(limits.max_bytes)));
   }
-  size_ = static_cast<std::uint64_t>(st.st_size);
+  size_ = regular ? static_cast<std::uint64_t>(st.st_size) : 0;  // a pipe or device: unknown until its end
   fd_ = file.fd;
   file.fd = -1;
-  buffer_.resize(std::max(kStreamChunkBytes, kHeadBytes));
   // The head first, checked before anything else is read.
+  buffer_.resize(regular ? static_cast<std::size_t>(std::min<std::uint64_t>(kHeadBytes, size_ + 1)) : kHeadBytes);
   while (end_ < kHeadBytes && Fill(kHeadBytes - end_)) {
   }
   if (end_ == 0) throw FileError(fmt::format("{}: {} file is empty (0 bytes)", name_, what));
@@ -200,6 +191,16 @@ ByteStream::ByteStream(const std::filesystem::path& path, const char* what, cons
                                 head.find('\0')));
   }
   if (limits.check_head) limits.check_head(head);
+  if (regular) {
+    // Then a window of kStreamChunkBytes, or of the file's size (+1 byte to see its end) when that is smaller.
+    buffer_.resize(
+        std::max(buffer_.size(), static_cast<std::size_t>(std::min<std::uint64_t>(kStreamChunkBytes, size_ + 1))));
+  } else {
+    // A pipe or device is read whole now (from the descriptor already open:
+    // reopening a FIFO would lose its writer), so that its size is known.
+    while (Fill(kStreamChunkBytes)) {
+    }
+  }
 }
 
 ByteStream::~ByteStream() {
@@ -213,7 +214,11 @@ bool ByteStream::Fill(std::size_t want) {
     end_ -= begin_;
     begin_ = 0;
   }
-  if (buffer_.size() - end_ < want) buffer_.resize(end_ + std::max(want, kStreamChunkBytes));
+  // Grow only when the room left holds neither `want` nor the rest of the
+  // file by its size at open (+1 byte to see its end).
+  const std::size_t room = buffer_.size() - end_;
+  const std::uint64_t unread = size_ > read_ ? size_ - read_ : 0;
+  if (room < want && room < unread + 1) buffer_.resize(end_ + std::max(want, kStreamChunkBytes));
   while (true) {
     const ssize_t n = ::read(fd_, buffer_.data() + end_, buffer_.size() - end_);
     if (n < 0) {

@@ -321,7 +321,6 @@ bool ParseAsciiValue(std::string_view token, PlyType type, double& value) {
   return true;
 }
 
-// Collects the wanted values while the body is walked element by element.
 // "line 12: " for a value read from a text line, "" (line 0) for binary.
 std::string Where(int line) { return line > 0 ? fmt::format("line {}: ", line) : std::string(); }
 
