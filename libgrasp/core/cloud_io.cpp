@@ -355,13 +355,29 @@ CloudReadResult ReadPcd(const std::string& path, ByteStream& stream) {
                         stream.line_number(), i, header.points));
       }
       const int n = stream.line_number();
-      std::array<std::string_view, 6> wanted_tokens{};
+      // One pass over the line: the wanted values parsed where they stand; the
+      // errors then in the old order (the count first, then x, normal_x, y, …).
+      std::array<double, 6> values{};
+      std::array<std::string_view, 6> bad_tokens{};
+      std::array<bool, 6> parsed{};
       TokenCursor tokens(line);
       std::string_view token;
       std::size_t count = 0;
-      while (tokens.Next(token)) {
-        if (count < slot_of_token.size() && slot_of_token[count] >= 0) {
-          wanted_tokens[static_cast<std::size_t>(slot_of_token[count])] = token;
+      while (!tokens.AtEnd()) {
+        const int slot = count < slot_of_token.size() ? slot_of_token[count] : -1;
+        if (slot < 0) {
+          tokens.Next(token);
+        } else {
+          const auto s = static_cast<std::size_t>(slot);
+          const PcdField& f = header.fields[static_cast<std::size_t>(s < 3 ? xyz[s] : normal[s - 3])];
+          if (f.size == 4) {
+            float single = 0.0f;
+            parsed[s] = tokens.NextNumber(single, token);
+            values[s] = single;
+          } else {
+            parsed[s] = tokens.NextNumber(values[s], token);
+          }
+          bad_tokens[s] = token;
         }
         ++count;
       }
@@ -370,16 +386,11 @@ CloudReadResult ReadPcd(const std::string& path, ByteStream& stream) {
                                     path, n, i, count, header.point_tokens));
       }
       const auto value = [&](int field, std::size_t slot) {
-        const PcdField& f = header.fields[static_cast<std::size_t>(field)];
-        const std::string_view text = wanted_tokens[slot];
-        double v = 0.0;
-        float single = 0.0f;
-        const bool ok = f.size == 4 ? ParseFloat(text, single) : ParseDouble(text, v);
-        if (!ok) {
-          throw FileError(fmt::format("{}: line {}: point {} field '{}' is {}; expected a number", path, n, i, f.name,
-                                      Quote(text)));
+        if (!parsed[slot]) {
+          throw FileError(fmt::format("{}: line {}: point {} field '{}' is {}; expected a number", path, n, i,
+                                      header.fields[static_cast<std::size_t>(field)].name, Quote(bad_tokens[slot])));
         }
-        return f.size == 4 ? static_cast<double>(single) : v;
+        return values[slot];
       };
       std::array<double, 3> p{}, nrm{};
       for (std::size_t k = 0; k < 3; ++k) {
