@@ -3,6 +3,7 @@ grasp_add_benchmark(NAME bench_hull SRCS bench_hull.cpp LIBS grasp::hull grasp::
 grasp_add_benchmark(NAME bench_planner SRCS bench_planner.cpp LIBS grasp::planner grasp::hull grasp::core)
 # Its own main(): it runs itself as the cold child process (bench_cold.cpp).
 grasp_add_benchmark(NAME bench_cold SRCS bench_cold.cpp LIBS grasp::planner grasp::hull grasp::core fmt::fmt)
+grasp_add_benchmark(NAME bench_io SRCS bench_io.cpp LIBS grasp::core)
 if(GRASP_BUILD_CAMERA)
   grasp_add_benchmark(NAME bench_camera SRCS bench_camera.cpp LIBS grasp::camera grasp::core)
   grasp_add_benchmark(NAME bench_laser SRCS bench_laser.cpp LIBS grasp::carving grasp::camera grasp::core)
