@@ -89,6 +89,10 @@ void ValidateRenderOptions(const RenderOptions& options) {
   if (!(options.ambient >= 0.0) || !std::isfinite(options.ambient)) {
     throw InvalidArgumentError(fmt::format("options.ambient = {}: expected a finite value >= 0", options.ambient));
   }
+  if (!(options.interleaved_shadow_radius_m >= 0.0) || !std::isfinite(options.interleaved_shadow_radius_m)) {
+    throw InvalidArgumentError(fmt::format("options.interleaved_shadow_radius_m = {}: expected a finite value >= 0 m",
+                                           options.interleaved_shadow_radius_m));
+  }
   if (!(options.pixel_noise_stddev >= 0.0) || !std::isfinite(options.pixel_noise_stddev)) {
     throw InvalidArgumentError(fmt::format("options.pixel_noise_stddev = {}: expected a finite value >= 0 grey levels",
                                            options.pixel_noise_stddev));

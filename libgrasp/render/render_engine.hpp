@@ -64,6 +64,12 @@ inline constexpr double kMaxFootprintM = 1.0;
 inline constexpr int kMaxBoxCells = 16;
 /// Sphere candidates gathered for one packet (more fall back to ray-by-ray tests). [count]
 inline constexpr int kMaxShadowCandidates = 64;
+/// Interleaved shadows (RenderOptions::interleaved_shadow_radius_m): a pixel takes a light's visibility from another
+/// pixel of its packet only if both hit the same primitive with facing normals within 10° (cos 10° = 0.985) and
+/// their shadow-ray origins are at most 5 mm apart — 3 px of the packet are 1.1 mm at 0.3 m and ~3 mm on the table
+/// at a grazing 60°; beyond that the two points are on different parts of the surface (a depth step, a fold). [] / [m]
+inline constexpr double kShadowShareMinCos = 0.985;
+inline constexpr double kShadowShareMaxDistanceM = 5e-3;
 /// Rows per task of the row scheduler. [rows]
 inline constexpr int kRowsPerTask = 2;
 
@@ -226,6 +232,9 @@ struct Frame {
   std::uint64_t noise_seed;
   Eigen::Vector3d light_centroid = Eigen::Vector3d::Zero();  ///< mean light position (the shadow bundle's axis)
   double light_rho_m = 0.0;                                  ///< largest light distance from it [m]
+  /// One shadow ray per sample, the other lights' visibility borrowed within the packet
+  /// (RenderOptions::interleaved_shadow_radius_m).
+  bool interleaved_shadows = false;
 };
 
 /// The scene as the ray caster holds it, and every query on it. Renderer::Impl is this (renderer.cpp).
@@ -344,9 +353,10 @@ struct RenderEngine {
   double LaserIrradiance(const Frame& frame, const LaneState& lane) const;
   bool NeedsFootprint(const Frame& frame, const SurfaceHit& h) const;
   /// Primary hits, footprints, albedos and point-light irradiance of `count` samples at pixels (x0 + k, y) + offset.
-  void ShadePacket(const Frame& frame, int x0, int y, int count, double ox, double oy,
+  /// `phase` (row + sample index) picks each lane's light under interleaved shadows.
+  void ShadePacket(const Frame& frame, int x0, int y, int count, double ox, double oy, int phase,
                    std::array<LaneState, kPacket>& lanes, char* lit) const;
-  void ShadowPacket(const Frame& frame, int count, const std::array<LaneState, kPacket>& lanes,
+  void ShadowPacket(const Frame& frame, int count, int phase, const std::array<LaneState, kPacket>& lanes,
                     const std::array<Eigen::Vector3d, kPacket>& starts, char* lit) const;
 
   // ---- the frame driver (renderer.cpp)

@@ -167,7 +167,7 @@ bool RenderEngine::NeedsFootprint(const Frame& frame, const SurfaceHit& h) const
 
 /// Primary hits, footprints, albedos and point-light irradiance of `count` samples at pixels (x0 + k, y) + offset.
 /// `lit` is scratch space of kPacket × lights flags.
-void RenderEngine::ShadePacket(const Frame& frame, int x0, int y, int count, double ox, double oy,
+void RenderEngine::ShadePacket(const Frame& frame, int x0, int y, int count, double ox, double oy, int phase,
                                std::array<LaneState, kPacket>& lanes, char* lit) const {
   const CameraRays& rays = *frame.rays;
   const Eigen::Vector3d& o = rays.origin_W;
@@ -211,7 +211,7 @@ void RenderEngine::ShadePacket(const Frame& frame, int x0, int y, int count, dou
       lane_lit[l] = lane.facing_n_W.dot(frame.lights[l].position_W - starts[s]) > 0.0;
     }
   }
-  if (frame.options->shadows && nl > 0) ShadowPacket(frame, count, lanes, starts, lit);
+  if (frame.options->shadows && nl > 0) ShadowPacket(frame, count, phase, lanes, starts, lit);
   for (int k = 0; k < count; ++k) {
     const std::size_t s = static_cast<std::size_t>(k);
     LaneState& lane = lanes[s];
@@ -234,21 +234,30 @@ void RenderEngine::ShadePacket(const Frame& frame, int x0, int y, int count, dou
 /// sphere candidates near the packet's bundles are gathered once per packet (neighbouring pixels' bundles
 /// overlap), culled per lane, then tested exactly per light; a long or crowded packet goes segment by segment
 /// (SegmentOccluded).
-void RenderEngine::ShadowPacket(const Frame& frame, int count, const std::array<LaneState, kPacket>& lanes,
+///
+/// Interleaved shadows (frame.interleaved_shadows, docs/render.md): lane k traces light (k + phase) mod lights only
+/// (its bundle is that segment: rho 0), and takes every other light's visibility from the two lanes around it that
+/// traced that light if both are on its run (consecutive lanes on the same surface) and agree, or from the one that
+/// is (at the packet's ends); it traces its own segment where they disagree or neither is on its run.
+void RenderEngine::ShadowPacket(const Frame& frame, int count, int phase, const std::array<LaneState, kPacket>& lanes,
                                 const std::array<Eigen::Vector3d, kPacket>& starts, char* lit) const {
   const std::size_t nl = frame.lights.size();
-  const double rho = frame.light_rho_m;
+  const bool interleaved = frame.interleaved_shadows;
+  // Lane k's own light under interleaved shadows: its bundle is that one segment (rho 0).
+  const auto own_light = [&](int k) { return static_cast<std::size_t>((k + phase) % static_cast<int>(nl)); };
+  const double rho = interleaved ? 0.0 : frame.light_rho_m;
   std::array<Eigen::Vector3d, kPacket> d, inv_d;
   std::array<double, kPacket> inv_dd{}, delta{};
-  std::array<bool, kPacket> active{};
+  std::array<bool, kPacket> active{};  // has a light to test (interleaved: its own light)
   Eigen::AlignedBox2d box;
   for (int k = 0; k < count; ++k) {
     const std::size_t s = static_cast<std::size_t>(k);
     if (lanes[s].hit.kind == Kind::kNone) continue;
     const char* lane_lit = lit + s * nl;
-    active[s] = std::any_of(lane_lit, lane_lit + nl, [](char c) { return c != 0; });
+    active[s] =
+        interleaved ? lane_lit[own_light(k)] != 0 : std::any_of(lane_lit, lane_lit + nl, [](char c) { return c != 0; });
     if (!active[s]) continue;
-    d[s] = frame.light_centroid - starts[s];
+    d[s] = (interleaved ? frame.lights[own_light(k)].position_W : frame.light_centroid) - starts[s];
     inv_d[s] = Reciprocal(d[s]);
     inv_dd[s] = 1.0 / d[s].squaredNorm();
     if (scene.spheres.empty()) continue;
@@ -263,6 +272,7 @@ void RenderEngine::ShadowPacket(const Frame& frame, int count, const std::array<
   }
   std::array<std::uint32_t, kMaxShadowCandidates> candidates;  // only [0, num) is read
   int num = 0;
+  bool segment_by_segment = false;  // a long or crowded bundle: through the DDA (SegmentOccluded)
   if (!box.isEmpty()) {
     bool overflow = false;
     const bool gathered = ForSpheresReaching(box.min(), box.max(), [&](std::uint32_t i) {
@@ -272,24 +282,20 @@ void RenderEngine::ShadowPacket(const Frame& frame, int count, const std::array<
         candidates[static_cast<std::size_t>(num++)] = i;
       }
     });
-    if (!gathered || overflow) {  // a long or crowded bundle: segment by segment, through the DDA
-      for (int k = 0; k < count; ++k) {
-        const std::size_t s = static_cast<std::size_t>(k);
-        char* lane_lit = lit + s * nl;
-        for (std::size_t l = 0; l < nl && active[s]; ++l) {
-          if (lane_lit[l] != 0) lane_lit[l] = !SegmentOccluded(starts[s], frame.lights[l].position_W, lanes[s].hit);
-        }
-      }
-      return;
-    }
+    segment_by_segment = !gathered || overflow;
   }
-  for (int k = 0; k < count; ++k) {
-    const std::size_t s = static_cast<std::size_t>(k);
-    if (!active[s]) continue;
+
+  // The occluders near lane s's bundle (the spheres and meshes the culling keeps), then the exact test of a segment
+  // from its point against them.
+  std::array<std::uint32_t, kMaxShadowCandidates> near_spheres;  // only [0, num_spheres) is read
+  std::array<std::uint32_t, 8> near_meshes{};
+  int num_spheres = 0, num_meshes = 0;
+  bool many_meshes = false;
+  const auto gather_near = [&](std::size_t s) {
     const Eigen::Vector3d& from = starts[s];
     const SurfaceHit& own = lanes[s].hit;
-    std::array<std::uint32_t, kMaxShadowCandidates> near_spheres;  // only [0, num_spheres) is read
-    int num_spheres = 0;
+    num_spheres = num_meshes = 0;
+    many_meshes = false;
     for (int j = 0; j < num; ++j) {
       const std::uint32_t i = candidates[static_cast<std::size_t>(j)];
       if (own.kind == Kind::kSphere && own.index == static_cast<int>(i)) continue;  // convex: no self-shadow
@@ -298,9 +304,6 @@ void RenderEngine::ShadowPacket(const Frame& frame, int count, const std::array<
       if (SegmentDistance2(from, d[s], inv_dd[s], sp.centre_W) > reach * reach) continue;
       near_spheres[static_cast<std::size_t>(num_spheres++)] = i;
     }
-    std::array<std::uint32_t, 8> near_meshes{};
-    int num_meshes = 0;
-    bool many_meshes = false;
     for (std::size_t i = 0; i < meshes.size() && !many_meshes; ++i) {
       const MeshData& md = meshes[i];
       if (md.scene == nullptr || (own.kind == Kind::kMesh && own.index == static_cast<int>(i) && md.convex)) continue;
@@ -315,21 +318,92 @@ void RenderEngine::ShadowPacket(const Frame& frame, int count, const std::array<
         near_meshes[static_cast<std::size_t>(num_meshes++)] = static_cast<std::uint32_t>(i);
       }
     }
+  };
+  const auto near_blocks = [&](std::size_t s, const Eigen::Vector3d& to) {
+    const Eigen::Vector3d& from = starts[s];
+    const SurfaceHit& own = lanes[s].hit;
+    if (segment_by_segment || many_meshes) return SegmentOccluded(from, to, own);
+    const Eigen::Vector3d dl = to - from;
+    bool blocked = TableBlocks(from, to) || SegmentMeetsSpheres(from, dl, own, near_spheres.data(), num_spheres) ||
+                   CardsBlock(from, to, own);
+    for (int m = 0; m < num_meshes && !blocked; ++m) {
+      blocked = MeshBlocks(near_meshes[static_cast<std::size_t>(m)], from, dl);
+    }
+    return blocked;
+  };
+
+  if (!interleaved) {
+    for (int k = 0; k < count; ++k) {
+      const std::size_t s = static_cast<std::size_t>(k);
+      if (!active[s]) continue;
+      if (!segment_by_segment) gather_near(s);
+      char* lane_lit = lit + s * nl;
+      for (std::size_t l = 0; l < nl; ++l) {
+        if (lane_lit[l] != 0) lane_lit[l] = !near_blocks(s, frame.lights[l].position_W);
+      }
+    }
+    return;
+  }
+
+  // Interleaved: each lane traces its own light ...
+  std::array<std::size_t, kPacket> own{};
+  std::array<bool, kPacket> visible{};
+  bool all_visible = true;
+  for (int k = 0; k < count; ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    own[s] = static_cast<std::size_t>((k + phase) % static_cast<int>(nl));
+    if (!active[s]) continue;
+    if (!segment_by_segment) gather_near(s);
+    visible[s] = !near_blocks(s, frame.lights[own[s]].position_W);
+    all_visible = all_visible && visible[s];
+  }
+  // ... and borrows the others' from the lanes of its run (consecutive lanes on the same surface: the same
+  // primitive, facing normals within kShadowShareMinCos, points within kShadowShareMaxDistanceM) that traced them.
+  std::array<int, kPacket> run{};
+  bool one_run = true;
+  for (int k = 1; k < count; ++k) {
+    const std::size_t a = static_cast<std::size_t>(k - 1), b = static_cast<std::size_t>(k);
+    const SurfaceHit& ha = lanes[a].hit;
+    const SurfaceHit& hb = lanes[b].hit;
+    const bool same = hb.kind != Kind::kNone && ha.kind == hb.kind && ha.index == hb.index &&
+                      lanes[a].facing_n_W.dot(lanes[b].facing_n_W) >= kShadowShareMinCos &&
+                      (starts[a] - starts[b]).squaredNorm() <= kShadowShareMaxDistanceM * kShadowShareMaxDistanceM;
+    run[b] = same ? run[a] : run[a] + 1;
+    one_run = one_run && same;
+  }
+  // The common case: one surface, every lane traced its light and saw it — every light is visible everywhere (the
+  // flags stay as they are).
+  const bool all_active = std::all_of(active.begin(), active.begin() + count, [](bool a) { return a; });
+  if (all_visible && one_run && all_active && count >= static_cast<int>(nl)) return;
+  const int num_lights = static_cast<int>(nl);
+  for (int k = 0; k < count; ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    if (lanes[s].hit.kind == Kind::kNone) continue;
     char* lane_lit = lit + s * nl;
     for (std::size_t l = 0; l < nl; ++l) {
       if (lane_lit[l] == 0) continue;
-      const Eigen::Vector3d& to = frame.lights[l].position_W;
-      if (many_meshes) {
-        lane_lit[l] = !SegmentOccluded(from, to, own);
+      if (l == own[s]) {
+        lane_lit[l] = visible[s];
         continue;
       }
-      const Eigen::Vector3d dl = to - from;
-      bool blocked = TableBlocks(from, to) || SegmentMeetsSpheres(from, dl, own, near_spheres.data(), num_spheres) ||
-                     CardsBlock(from, to, own);
-      for (int m = 0; m < num_meshes && !blocked; ++m) {
-        blocked = MeshBlocks(near_meshes[static_cast<std::size_t>(m)], from, dl);
+      // The lanes that traced light l are j ≡ l − phase (mod lights). The two around this lane, if in its run, lend
+      // their visibility if they agree, the one in its run if only one is (at the packet's ends); if they disagree,
+      // a shadow edge of light l lies between them, and a lane with neither (a depth step, an edge) traces its own
+      // segment too, outside its bundle.
+      const int left = k - ((k - static_cast<int>(l) + phase) % num_lights + num_lights) % num_lights;  // < k
+      const int right = left + num_lights;
+      const auto lends = [&](int j) {
+        return j >= 0 && j < count && active[static_cast<std::size_t>(j)] && run[static_cast<std::size_t>(j)] == run[s];
+      };
+      const bool from_left = lends(left), from_right = lends(right);
+      if (from_left &&
+          (!from_right || visible[static_cast<std::size_t>(left)] == visible[static_cast<std::size_t>(right)])) {
+        lane_lit[l] = visible[static_cast<std::size_t>(left)];
+      } else if (from_right && !from_left) {
+        lane_lit[l] = visible[static_cast<std::size_t>(right)];
+      } else {
+        lane_lit[l] = !SegmentOccluded(starts[s], frame.lights[l].position_W, lanes[s].hit);
       }
-      lane_lit[l] = !blocked;
     }
   }
 }

@@ -89,7 +89,7 @@ void RenderEngine::RenderRow(const Frame& frame, int y, std::uint8_t* out) const
       for (int sx = 0; sx < n; ++sx) {
         // A regular n × n grid of sample centres inside the pixel [x − ½, x + ½) × [y − ½, y + ½).
         const double ox = (sx + 0.5) * frame.step - 0.5, oy = (sy + 0.5) * frame.step - 0.5;
-        ShadePacket(frame, x0, y, count, ox, oy, lanes, lit.data());
+        ShadePacket(frame, x0, y, count, ox, oy, y + sy * n + sx, lanes, lit.data());
         for (int k = 0; k < count; ++k) {
           const LaneState& lane = lanes[static_cast<std::size_t>(k)];
           Rgb value;
@@ -231,6 +231,9 @@ Image Renderer::Render(const TsaiCamera& camera, std::span<const PointLight> lig
   for (const PointLight& light : lights) {
     frame.light_rho_m = std::max(frame.light_rho_m, (light.position_W - frame.light_centroid).norm());
   }
+  frame.interleaved_shadows = options.shadows && options.interleaved_shadow_radius_m > 0.0 && lights.size() >= 2 &&
+                              lights.size() <= static_cast<std::size_t>(internal::kPacket) &&
+                              frame.light_rho_m <= options.interleaved_shadow_radius_m;
   if (options.pixel_noise_stddev > 0.0) frame.noise_seed = rng->NextU64();  // one draw per frame
 
   Image image;

@@ -1,8 +1,9 @@
 // Speed of grasp::Renderer (docs/render.md records the numbers): one 648 × 488 frame of the thesis block on the
 // playfield (~100 spherical bumps, §3.1, Figure 3-2) under the ring light, seen by the eye-in-hand camera from a
 // slanted viewpoint (§5.2.2), plain, with the laser stripe (§5.3), 2 × 2 supersampled, its labels, the BVH build,
-// and a SetMeshPose + render. Times are wall-clock (UseRealTime) with the process's CPU time alongside
-// (MeasureProcessCPUTime), because the machine may be shared.
+// and a SetMeshPose + render; the ring light's shadows interleaved (the default) and exact (a ray per LED). Times are
+// wall-clock (UseRealTime) with the process's CPU time alongside (MeasureProcessCPUTime), because the machine may be
+// shared.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -88,6 +89,33 @@ void BM_RenderFrame(benchmark::State& state) {
 }
 // (laser, samples per axis, threads)
 BENCHMARK(BM_RenderFrame)
+    ->ArgNames({"laser", "spp_axis", "threads"})
+    ->Args({0, 1, 1})
+    ->Args({0, 1, 2})
+    ->Args({1, 1, 2})
+    ->Args({0, 2, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+
+void BM_RenderFrameExactShadows(benchmark::State& state) {
+  // The same frames with a shadow ray per LED and sample (interleaved_shadow_radius_m = 0), today's default before
+  // interleaved shadows: the two models side by side in one run.
+  const Renderer renderer(WorkcellScene());
+  const TsaiCamera camera = SlantedCamera();
+  const std::vector<PointLight> lights = RingLight(camera);
+  const LaserSheet laser = ScanLaser();
+  RenderOptions options;
+  options.interleaved_shadow_radius_m = 0.0;
+  options.samples_per_axis = static_cast<int>(state.range(1));
+  options.threads = static_cast<int>(state.range(2));
+  const bool with_laser = state.range(0) != 0;
+  for (auto _ : state) {
+    Image image = renderer.Render(camera, lights, with_laser ? &laser : nullptr, options);
+    benchmark::DoNotOptimize(image.data.data());
+  }
+}
+BENCHMARK(BM_RenderFrameExactShadows)
     ->ArgNames({"laser", "spp_axis", "threads"})
     ->Args({0, 1, 1})
     ->Args({0, 1, 2})

@@ -139,6 +139,13 @@ TEST(RenderBadInput, ThrowsNamingTheField) {
   options.exposure = NAN;
   ExpectThrowNaming([&] { (void)renderer.Render(camera, lights, nullptr, options); }, "options.exposure");
   options = {};
+  options.interleaved_shadow_radius_m = -0.01;
+  ExpectThrowNaming([&] { (void)renderer.Render(camera, lights, nullptr, options); },
+                    "options.interleaved_shadow_radius_m");
+  options.interleaved_shadow_radius_m = NAN;
+  ExpectThrowNaming([&] { (void)renderer.Render(camera, lights, nullptr, options); },
+                    "options.interleaved_shadow_radius_m");
+  options = {};
   options.threads = -2;
   ExpectThrowNaming([&] { (void)renderer.Render(camera, lights, nullptr, options); }, "options.threads");
   TsaiCamera no_size = camera;

@@ -19,8 +19,8 @@
 //   v = exposure · [ ρ ⊙ (ambient + Σ_lights V · I · max(0, n·l) / d²)
 //                    + max(ρ, laser.albedo_floor) ⊙ laser.colour · E_laser ],
 //   E_laser = laser.intensity · max(0, n·ω) / d_e · g(s),
-// with V the point-light shadow test, l the unit vector to a light at d, ω
-// the unit vector to the laser emitter at d_e, s the signed distance to the
+// with V the point-light shadow test (RenderOptions::interleaved_shadow_radius_m), l the unit vector to a light at
+// d, ω the unit vector to the laser emitter at d_e, s the signed distance to the
 // laser plane and g the stripe's Gaussian profile of full width at half
 // maximum w, g(s) = exp(−4 ln 2 s²/w²), averaged over the sample's footprint.
 // The laser term needs the emitter visible from the point (the stripe breaks
@@ -138,8 +138,17 @@ struct RenderOptions {
   int samples_per_axis = 1;
   /// Ambient irradiance added to every surface (unshadowed), ≥ 0. [full scale]
   double ambient = 0.05;
-  /// Whether point lights cast shadows (one shadow ray per light and sample). []
+  /// Whether point lights cast shadows. []
   bool shadows = true;
+  /// Interleaved shadows (docs/render.md, "Shadows"): when 2 … 8 lights all lie within this distance of their
+  /// centroid (the ring light's LEDs, 0.03 m from the lens), each sample traces a shadow ray to one of them only —
+  /// light (k + row + sample index) mod lights for the k-th pixel of its packet of 8 — and takes each other light's
+  /// visibility from the two pixels of its packet around it that traced that light, if they lie on the same surface
+  /// and agree (from the one that does, at the packet's ends); it traces its own ray where they disagree (a shadow
+  /// edge between them) or neither is on its surface. A shadow edge within 3 px of a packet's end can move by up to
+  /// 3 px along the row; elsewhere the image is the exact model's. 0 = a shadow ray per light and sample (the exact
+  /// model). ≥ 0; the default keeps the pose camera's halogen lights (far apart) exact. [m]
+  double interleaved_shadow_radius_m = 0.05;
   /// Standard deviation of the Gaussian noise added to every channel of every pixel, ≥ 0; > 0 needs an Rng.
   /// [grey levels]
   double pixel_noise_stddev = 0.0;
