@@ -27,7 +27,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -35,13 +34,10 @@
 #include <fmt/format.h>
 
 #include "grasp/core/cloud_io.hpp"
-#include "grasp/core/random.hpp"
-#include "grasp/core/resting_pose.hpp"
-#include "grasp/core/surface_sampling.hpp"
-#include "grasp/core/thesis_objects.hpp"
 #include "grasp/hull/convex_hull.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 #include "grasp/planner/planner_options.hpp"
+#include "bench_clouds.hpp"
 
 extern char** environ;
 
@@ -88,18 +84,7 @@ int RunChild(const char* cloud_path) {
 }
 
 const char* kObjects[] = {"block", "hex_nut"};
-
-grasp::PointCloud MakeCloud(int object, std::size_t n) {
-  const grasp::ObjectModel model =
-      grasp::MakeThesisObject(object == 0 ? grasp::ThesisObject::kRectangularBlock : grasp::ThesisObject::kHexNut);
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  const Eigen::Isometry3d X_WO = grasp::TiltedPose(model.mesh, 25 * kDeg, 10 * kDeg, 30 * kDeg);
-  grasp::Rng rng(42);
-  grasp::SurfaceSamplingOptions options;
-  options.num_points = n;
-  options.noise = grasp::SurfaceNoise::kUniform;
-  return grasp::SampleSurface(grasp::TransformMesh(X_WO, model.mesh), options, rng);
-}
+const grasp::ThesisObject kThesisObjects[] = {grasp::ThesisObject::kRectangularBlock, grasp::ThesisObject::kHexNut};
 
 // The cloud's file, written on first use (binary PLY: reading it is not timed either way).
 std::string CloudFile(int object, std::size_t n) {
@@ -109,7 +94,7 @@ std::string CloudFile(int object, std::size_t n) {
     return std::filesystem::path(pattern);
   }();
   const std::filesystem::path path = folder / fmt::format("{}_{}.ply", kObjects[object], n);
-  if (!std::filesystem::exists(path)) grasp::WritePointCloud(path, MakeCloud(object, n), {.binary = true});
+  if (!std::filesystem::exists(path)) grasp::WritePointCloud(path, grasp::bench::TiltedThesisCloud(kThesisObjects[object], n), {.binary = true});
   return path.string();
 }
 

@@ -29,15 +29,11 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <numbers>
 #include <string>
 
 #include "grasp/core/cloud_io.hpp"
 #include "grasp/core/file_io.hpp"
-#include "grasp/core/random.hpp"
-#include "grasp/core/resting_pose.hpp"
-#include "grasp/core/surface_sampling.hpp"
-#include "grasp/core/thesis_objects.hpp"
+#include "bench_clouds.hpp"
 
 namespace {
 
@@ -80,14 +76,7 @@ const fs::path& Folder() {
 }
 
 grasp::PointCloud Sample(std::size_t n) {
-  const grasp::ObjectModel model = grasp::MakeThesisObject(grasp::ThesisObject::kRectangularBlock);
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  const Eigen::Isometry3d X_WO = grasp::TiltedPose(model.mesh, 25 * kDeg, 10 * kDeg, 30 * kDeg);
-  grasp::Rng rng(42);
-  grasp::SurfaceSamplingOptions options;
-  options.num_points = n;
-  options.noise = grasp::SurfaceNoise::kUniform;
-  grasp::PointCloud cloud = grasp::SampleSurface(grasp::TransformMesh(X_WO, model.mesh), options, rng);
+  grasp::PointCloud cloud = grasp::bench::TiltedThesisCloud(grasp::ThesisObject::kRectangularBlock, n);
   cloud.normals.resize(3, 0);
   return cloud;
 }

@@ -3,34 +3,23 @@
 //   bench_planner --benchmark_filter=HullAndPlan
 #include <fstream>
 #include <map>
-#include <numbers>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
-#include "grasp/core/random.hpp"
-#include "grasp/core/resting_pose.hpp"
-#include "grasp/core/surface_sampling.hpp"
-#include "grasp/core/thesis_objects.hpp"
+#include "bench_clouds.hpp"
 #include "grasp/hull/convex_hull.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 
 namespace {
 
-// The thesis block, tilted as on the playfield, with ±0.5 mm noise; or the hex nut.
+// The thesis block or the hex nut, tilted as on the playfield, with ±0.5 mm noise (bench_clouds.hpp).
 const grasp::PointCloud& Cloud(grasp::ThesisObject object, std::size_t n) {
   static std::map<std::pair<int, std::size_t>, grasp::PointCloud> cache;
   auto key = std::make_pair(static_cast<int>(object), n);
   auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  const grasp::ObjectModel model = grasp::MakeThesisObject(object);
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  const Eigen::Isometry3d X_WO = grasp::TiltedPose(model.mesh, 25 * kDeg, 10 * kDeg, 30 * kDeg);
-  grasp::Rng rng(42);
-  grasp::SurfaceSamplingOptions options;
-  options.num_points = n;
-  options.noise = grasp::SurfaceNoise::kUniform;
-  grasp::PointCloud cloud = grasp::SampleSurface(grasp::TransformMesh(X_WO, model.mesh), options, rng);
+  grasp::PointCloud cloud = grasp::bench::TiltedThesisCloud(object, n);
   return cache.emplace(key, std::move(cloud)).first->second;
 }
 
