@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <string_view>
+#include <utility>
 
 #include "grasp/core/error.hpp"
 #include "io_util.hpp"
@@ -335,10 +337,14 @@ CloudReadResult ReadPcd(const std::string& path, ByteStream& stream) {
     }
   } else {
     // Which of the six values (x y z, normal_x normal_y normal_z) each token of a line is, or -1.
-    std::vector<int> slot_of_token(header.point_tokens, -1);
+    // (At most six (token, slot) pairs: the header's token count sizes nothing, however large it claims.)
+    std::array<std::pair<std::size_t, int>, 6> wanted{};
+    std::size_t num_wanted = 0;
     for (std::size_t k = 0; k < 3; ++k) {
-      slot_of_token[header.fields[static_cast<std::size_t>(xyz[k])].token_offset] = static_cast<int>(k);
-      if (has_normals) slot_of_token[header.fields[static_cast<std::size_t>(normal[k])].token_offset] = static_cast<int>(3 + k);
+      wanted[num_wanted++] = {header.fields[static_cast<std::size_t>(xyz[k])].token_offset, static_cast<int>(k)};
+      if (has_normals) {
+        wanted[num_wanted++] = {header.fields[static_cast<std::size_t>(normal[k])].token_offset, static_cast<int>(3 + k)};
+      }
     }
     std::string_view line;
     for (std::int64_t i = 0; i < header.points; ++i) {
@@ -364,7 +370,10 @@ CloudReadResult ReadPcd(const std::string& path, ByteStream& stream) {
       std::string_view token;
       std::size_t count = 0;
       while (!tokens.AtEnd()) {
-        const int slot = count < slot_of_token.size() ? slot_of_token[count] : -1;
+        int slot = -1;
+        for (std::size_t w = 0; w < num_wanted; ++w) {
+          if (wanted[w].first == count) slot = wanted[w].second;
+        }
         if (slot < 0) {
           tokens.Next(token);
         } else {

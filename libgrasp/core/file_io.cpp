@@ -180,6 +180,18 @@ ByteStream::ByteStream(const std::filesystem::path& path, const char* what, cons
   size_ = regular ? static_cast<std::uint64_t>(st.st_size) : 0;  // a pipe or device: unknown until its end
   fd_ = file.fd;
   file.fd = -1;
+  // From here the stream owns the descriptor; a constructor that throws runs no destructor.
+  try {
+    ReadHead(regular, limits);
+  } catch (...) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    throw;
+  }
+}
+
+void ByteStream::ReadHead(bool regular, const FileReadLimits& limits) {
+  const char* what = what_;
   // The head first, checked before anything else is read.
   buffer_.resize(regular ? static_cast<std::size_t>(std::min<std::uint64_t>(kHeadBytes, size_ + 1)) : kHeadBytes);
   while (end_ < kHeadBytes && Fill(kHeadBytes - end_)) {

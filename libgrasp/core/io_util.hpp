@@ -69,6 +69,8 @@ class ByteStream {
   [[nodiscard]] std::uint64_t size() const { return size_; }
 
  private:
+  // Reads and checks the head of a file stream, then sizes its window (the constructor's second half).
+  void ReadHead(bool regular, const FileReadLimits& limits);
   // Reads more into the window; false at the end of the file.
   bool Fill(std::size_t want);
   [[nodiscard]] const char* data() const { return memory_.data() != nullptr ? memory_.data() : buffer_.data(); }

@@ -560,8 +560,12 @@ void ReadBinaryBody(const std::string& path, ByteStream& stream, const Header& h
           throw FileError(fmt::format("{}: element '{}' item {}: list '{}' has negative length {}", path, element.name,
                                       item, p.name, count_value));
         }
-        const auto count = static_cast<std::size_t>(count_value);
         const auto item_size = static_cast<std::size_t>(TypeSize(p.type));
+        // A count the rest of the file cannot hold is a truncated body (and must not size a read).
+        if (count_value * static_cast<double>(item_size) > static_cast<double>(stream.remaining_estimate())) {
+          throw truncated(element, item);
+        }
+        const auto count = static_cast<std::size_t>(count_value);
         const char* list = take(count * item_size);
         if (list == nullptr) throw truncated(element, item);
         if (wanted && element_index == collector.face_element() &&

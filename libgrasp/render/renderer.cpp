@@ -231,8 +231,10 @@ Image Renderer::Render(const TsaiCamera& camera, std::span<const PointLight> lig
   for (const PointLight& light : lights) {
     frame.light_rho_m = std::max(frame.light_rho_m, (light.position_W - frame.light_centroid).norm());
   }
+  // At most half a packet of lights, so that every light is traced by two lanes of a packet around each lane
+  // that borrows it (with more, one lane alone would decide a light for the whole packet).
   frame.interleaved_shadows = options.shadows && options.interleaved_shadow_radius_m > 0.0 && lights.size() >= 2 &&
-                              lights.size() <= static_cast<std::size_t>(internal::kPacket) &&
+                              lights.size() <= static_cast<std::size_t>(internal::kPacket / 2) &&
                               frame.light_rho_m <= options.interleaved_shadow_radius_m;
   if (options.pixel_noise_stddev > 0.0) frame.noise_seed = rng->NextU64();  // one draw per frame
 

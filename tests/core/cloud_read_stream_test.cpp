@@ -8,12 +8,14 @@
 // vertices with a list property in the element).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -331,6 +333,56 @@ TEST(ReadCloudWindow, LyingCountFailsOnTheData) {
                 "declares");
   ExpectMessage("lying.pcd", "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nWIDTH 2000000000\nDATA ascii\n1 2 3\n",
                 "ascii PCD data ends after line 6 with 1 of the 2000000000 points the header declares");
+}
+
+// Hostile sizes found in review: none may size an allocation, and every one is a FileError.
+TEST(ReadCloudWindow, AHugeBinaryListCountIsATruncatedBody) {
+  // Over 1 MiB, so that the window does not already hold the rest of the file: the list count
+  // 0xFFFFFFFF would have had the window grow to 16 GiB.
+  const int pad = 400000;
+  const std::string header = "ply\nformat binary_little_endian 1.0\nelement pad " + std::to_string(pad) +
+                             "\nproperty float v\nelement vertex 1\nproperty float x\nproperty float y\n"
+                             "property float z\nproperty list uint int extra\nend_header\n";
+  std::string body(static_cast<std::size_t>(pad) * 4, '\0');
+  for (const float v : {1.0f, 2.0f, 3.0f}) Put(body, v, false);
+  Put<std::uint32_t>(body, 0xFFFFFFFFu, false);
+  const std::string file = header + body + std::string(64, '\0');
+  ExpectMessage("huge_list.ply", file,
+                "binary PLY body is truncated: element 'vertex' item 0 of 1 runs past the end of the file (" +
+                    std::to_string(file.size()) + " bytes)");
+}
+
+TEST(ReadCloudWindow, AHugeAsciiPcdCountSizesNothing) {
+  // 200 fields of COUNT 1000000 each: 2·10^8 tokens per point, claimed by a header of a few kB.
+  // A table of one int per token would take 800 MB (and raise the peak resident set by as much).
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  std::string fields = "FIELDS x y z", sizes = "SIZE 4 4 4", types = "TYPE F F F", counts = "COUNT 1 1 1";
+  for (int k = 0; k < 200; ++k) {
+    fields += " f" + std::to_string(k);
+    sizes += " 4";
+    types += " F";
+    counts += " 1000000";
+  }
+  ExpectMessage("huge_count.pcd", fields + "\n" + sizes + "\n" + types + "\n" + counts + "\nWIDTH 1\nDATA ascii\n1 2 3\n",
+                "line 7: point 0 has 3 values; expected 200000003 (one per FIELDS entry and COUNT)");
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 100L * 1024) << "kB";  // the peak grew by less than 100 MiB
+}
+
+TEST(ReadCloudWindow, ARejectedFileLeavesNoDescriptorOpen) {
+  // Rejected by its head after the stream had opened it (a 200 kB file, so not read to its end).
+  const auto path = ScratchDir() / "not_a_cloud.ply";
+  WriteBytes(path, "solid cube\n" + std::string(200000, 'x'));
+  auto open_descriptors = [] {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+    return n;
+  };
+  const std::size_t before = open_descriptors();
+  for (int k = 0; k < 20; ++k) EXPECT_THROW(ReadPointCloud(path), FileError);
+  EXPECT_EQ(open_descriptors(), before);
 }
 
 }  // namespace

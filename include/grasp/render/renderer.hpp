@@ -140,7 +140,7 @@ struct RenderOptions {
   double ambient = 0.05;
   /// Whether point lights cast shadows. []
   bool shadows = true;
-  /// Interleaved shadows (docs/render.md, "Shadows"): when 2 … 8 lights all lie within this distance of their
+  /// Interleaved shadows (docs/render.md, "Shadows"): when 2 … 4 lights all lie within this distance of their
   /// centroid (the ring light's LEDs, 0.03 m from the lens), each sample traces a shadow ray to one of them only —
   /// light (k + row + sample index) mod lights for the k-th pixel of its packet of 8 — and takes each other light's
   /// visibility from the two pixels of its packet around it that traced that light, if they lie on the same surface
