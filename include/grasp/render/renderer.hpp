@@ -146,7 +146,9 @@ struct RenderOptions {
   /// visibility from the two pixels of its packet around it that traced that light, if they lie on the same surface
   /// and agree (from the one that does, at the packet's ends); it traces its own ray where they disagree (a shadow
   /// edge between them) or neither is on its surface. A shadow edge within 3 px of a packet's end can move by up to
-  /// 3 px along the row; elsewhere the image is the exact model's. 0 = a shadow ray per light and sample (the exact
+  /// 3 px along the row, and a shadow of one light narrower than the spacing of its tracing pixels (4 px with 4
+  /// lights) can fall between them unseen; where no pixel within 3 px is shadowed the image is the exact model's. 0 =
+  /// a shadow ray per light and sample (the exact
   /// model). ≥ 0; the default keeps the pose camera's halogen lights (far apart) exact. [m]
   double interleaved_shadow_radius_m = 0.05;
   /// Standard deviation of the Gaussian noise added to every channel of every pixel, ≥ 0; > 0 needs an Rng.
