@@ -37,7 +37,7 @@
 #include "grasp/hull/convex_hull.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 #include "grasp/planner/planner_options.hpp"
-#include "bench_clouds.hpp"
+#include "bench_common.hpp"
 
 extern char** environ;
 

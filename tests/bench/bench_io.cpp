@@ -33,7 +33,7 @@
 
 #include "grasp/core/cloud_io.hpp"
 #include "grasp/core/file_io.hpp"
-#include "bench_clouds.hpp"
+#include "bench_common.hpp"
 
 namespace {
 
@@ -119,16 +119,6 @@ const fs::path& File(const Format& format, std::size_t n) {
   return files.emplace(key, path).first->second;
 }
 
-// Peak resident memory of this process so far (VmHWM), MiB.
-double PeakRssMiB() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  }
-  return 0.0;
-}
-
 // ReadPointCloud: open, read, parse, the PointCloud returned.
 void BM_ReadCloud(benchmark::State& state, const Format& format) {
   const auto n = static_cast<std::size_t>(state.range(0));
@@ -143,7 +133,7 @@ void BM_ReadCloud(benchmark::State& state, const Format& format) {
   state.SetBytesProcessed(state.iterations() * bytes);
   state.counters["points"] = static_cast<double>(points);
   state.counters["file_MiB"] = static_cast<double>(bytes) / (1 << 20);
-  state.counters["peak_rss_MiB"] = PeakRssMiB();
+  state.counters["peak_rss_MiB"] = grasp::bench::PeakRssMiB();
 }
 
 // The file's bytes alone (grasp::ReadFileBytes, the page cache warm): the

@@ -7,13 +7,13 @@
 
 #include <benchmark/benchmark.h>
 
-#include "bench_clouds.hpp"
+#include "bench_common.hpp"
 #include "grasp/hull/convex_hull.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 
 namespace {
 
-// The thesis block or the hex nut, tilted as on the playfield, with ±0.5 mm noise (bench_clouds.hpp).
+// The thesis block or the hex nut, tilted as on the playfield, with ±0.5 mm noise (bench_common.hpp).
 const grasp::PointCloud& Cloud(grasp::ThesisObject object, std::size_t n) {
   static std::map<std::pair<int, std::size_t>, grasp::PointCloud> cache;
   auto key = std::make_pair(static_cast<int>(object), n);
@@ -21,17 +21,6 @@ const grasp::PointCloud& Cloud(grasp::ThesisObject object, std::size_t n) {
   if (it != cache.end()) return it->second;
   grasp::PointCloud cloud = grasp::bench::TiltedThesisCloud(object, n);
   return cache.emplace(key, std::move(cloud)).first->second;
-}
-
-// Peak resident memory of this process so far (VmHWM), MiB; run one size per
-// process to read it per size.
-double PeakRssMiB() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  }
-  return 0.0;
 }
 
 void Run(benchmark::State& state, grasp::ThesisObject object, bool include_hull) {
@@ -53,7 +42,7 @@ void Run(benchmark::State& state, grasp::ThesisObject object, bool include_hull)
   state.SetComplexityN(state.range(0));
   state.counters["facets"] = static_cast<double>(hull.facets.size());
   state.counters["feasible"] = static_cast<double>(feasible);
-  state.counters["peak_rss_MiB"] = PeakRssMiB();
+  state.counters["peak_rss_MiB"] = grasp::bench::PeakRssMiB();
 }
 
 void BM_HullAndPlan_Block(benchmark::State& s) { Run(s, grasp::ThesisObject::kRectangularBlock, true); }
