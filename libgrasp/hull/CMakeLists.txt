@@ -9,5 +9,6 @@ grasp_add_library(NAME hull
     facet_merging.cpp
     hull_prefilter.cpp
     qhull_hull.cpp
+    quickhull.cpp
   PUBLIC_LINK_LIBS grasp::core
   PRIVATE_LINK_LIBS CGAL::CGAL Qhull::qhull_r fmt::fmt)

@@ -133,16 +133,14 @@ HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points) {
   // where its data structure happened to allocate its faces: the same cloud
   // can come back in another order from call to call in one process. Every
   // sum downstream (facet areas, centroids) depends on the order in its last
-  // bits, so put the triangles in a canonical order: each rotated to start at
-  // its smallest index (orientation kept), then the list sorted.
-  for (auto& t : result.triangles) {
-    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
-  }
-  std::sort(result.triangles.begin(), result.triangles.end());
-  result.vertex_indices.reserve(hull_ids.size());
-  for (const Index id : hull_ids) result.vertex_indices.push_back(static_cast<int>(id));
-  std::sort(result.vertex_indices.begin(), result.vertex_indices.end());
+  // bits, so the triangles are put in a canonical order.
+  CanonicalOrder(result);
   return result;
+}
+
+int ExactOrientation(const double* a, const double* b, const double* c, const double* d) {
+  const HullKernel::Point_3 pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]), pc(c[0], c[1], c[2]), pd(d[0], d[1], d[2]);
+  return static_cast<int>(CGAL::orientation(pa, pb, pc, pd));
 }
 
 }  // namespace grasp::internal

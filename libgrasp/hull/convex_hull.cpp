@@ -127,7 +127,7 @@ OptionGroup DescribeHullOptions(HullOptions& options) {
                    "a facet vertex may lie this far off the facet's plane (thesis §6.2.3: 2 mm)"),
        MovedField("min_point_height_m", "planner.min_point_height_m"),
        ChoiceField("backend", options.backend, {"cgal", "qhull"},
-                   "hull algorithm: cgal (CGAL + our merging) or qhull (Qhull C-<allowance>)")}};
+                   "hull algorithm: cgal (exact quickhull on CGAL's predicates + our merging) or qhull (Qhull C-<allowance>)")}};
 }
 
 HullBackend HullBackendFromName(const std::string& name) {
@@ -182,14 +182,14 @@ ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& 
   const double allowance = options.off_plane_allowance_m + internal::kRoundoffRelative * length_scale;
 
   if (options.backend == HullBackend::kCgal) {
-    // CGAL on the points that may be hull vertices only (interior culling).
+    // The exact quickhull on the points that may be hull vertices only (interior culling).
     const std::vector<int> candidates = internal::HullVertexCandidates(hull.points, length_scale);
     Eigen::Matrix3Xd candidate_points(3, static_cast<Eigen::Index>(candidates.size()));
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       candidate_points.col(static_cast<Eigen::Index>(k)) = hull.points.col(candidates[k]);
     }
     CheckSpansThreeDimensions(candidate_points, hull.points.cols(), length_scale);
-    const internal::HullTriangles mesh = internal::CgalConvexHull(candidate_points);
+    const internal::HullTriangles mesh = internal::QuickHull(candidate_points);
     hull.vertex_indices.reserve(mesh.vertex_indices.size());
     for (const int v : mesh.vertex_indices) hull.vertex_indices.push_back(candidates[static_cast<std::size_t>(v)]);
     hull.triangles.reserve(mesh.triangles.size());

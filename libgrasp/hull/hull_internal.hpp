@@ -44,9 +44,30 @@ struct HullTriangles {
   std::vector<std::array<int, 3>> triangles;    ///< outward (counter-clockwise seen from outside)
 };
 
-/// CGAL convex_hull_3 (exact predicates, inexact constructions) of a cloud
-/// that is known not to be degenerate (cgal_hull.cpp).
+/// The triangulated convex hull of a cloud that is known to span 3-D (e.g. by
+/// CheckSpansThreeDimensions), by our quickhull with exact decisions
+/// (quickhull.cpp). Triangles outward, in CanonicalOrder. Points exactly on
+/// the hull but not extreme (on a face or an edge) may or may not be vertices.
+HullTriangles QuickHull(const Eigen::Matrix3Xd& points);
+
+/// The same by CGAL's convex_hull_3 (exact predicates, inexact constructions;
+/// cgal_hull.cpp): the independent method the tests compare QuickHull with.
 HullTriangles CgalConvexHull(const Eigen::Matrix3Xd& points);
+
+/// Rotates each triangle to start at its smallest index (orientation kept),
+/// sorts the list, and sets vertex_indices to the triangles' vertices: the
+/// result no longer depends on the order a hull algorithm made them in.
+void CanonicalOrder(HullTriangles& hull);
+
+/// The sign (+1, 0, −1) of det[b − a, c − a, d − a], exactly (CGAL's
+/// orientation predicate; cgal_hull.cpp): +1 when d lies on the side of
+/// (b − a) × (c − a). Each argument points to x, y, z.
+int ExactOrientation(const double* a, const double* b, const double* c, const double* d);
+
+/// Whether p lies strictly on the side of (b − a) × (c − a) of the plane
+/// through a, b, c: ExactOrientation(a, b, c, p) > 0, decided in doubles
+/// where Shewchuk's error bound allows (quickhull.cpp; the QuickHull predicate).
+bool StrictlyAbove(const double* a, const double* b, const double* c, const double* p);
 
 /// Indices (ascending) of the points that may be vertices of their convex
 /// hull: all points except those certainly strictly inside the hull of a

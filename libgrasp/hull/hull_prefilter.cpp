@@ -1,9 +1,9 @@
-// Interior-point culling before CGAL (an Akl–Toussaint style heuristic).
+// Interior-point culling before the quickhull (an Akl–Toussaint style heuristic).
 //
-// CGAL's quickhull costs ~0.45 µs per input point (its filtered predicates),
-// but a surface scan has few hull vertices (a few hundred of 10⁶ points). So:
-// take an evenly strided subsample S of the candidates, compute its hull with
-// CGAL, and drop every candidate that lies strictly inside conv(S) by a safe
+// The quickhull costs ~0.1–0.2 µs per input point, but a surface scan has few
+// hull vertices (a few hundred of 10⁶ points). So, for large clouds:
+// take an evenly strided subsample S of the candidates, compute its hull (QuickHull),
+// and drop every candidate that lies strictly inside conv(S) by a safe
 // margin: such a point is interior to conv(all points) and cannot be a hull
 // vertex, so the hull of the survivors is exactly the hull of the cloud.
 // Repeat while it removes enough. The interior test uses an octree over the
@@ -28,8 +28,10 @@ namespace grasp::internal {
 namespace {
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-/// Stop culling once at most this many candidates remain (CGAL is then ~0.1 ms).
-constexpr std::size_t kDirectCandidates = 400;
+/// Stop culling once at most this many candidates remain. On a surface scan
+/// every point lies near the hull, so culling a small cloud costs more than it
+/// saves (bench_hull at 1k–10k points, with 400: +18 % at 1k and 2.7k, equal at 10k).
+constexpr std::size_t kDirectCandidates = 20000;
 
 struct CullPlane {
   Eigen::Vector3d normal;  ///< unit
@@ -198,7 +200,7 @@ std::vector<int> HullVertexCandidates(const Eigen::Matrix3Xd& points, double len
   const double max_coordinate = points.cwiseAbs().maxCoeff();
   while (candidates.size() > kDirectCandidates) {
     // Subsample: a quarter of small sets, 1/64 (at least 4000) of large ones,
-    // so one CGAL call on the subsample stays cheap next to the culling.
+    // so one hull of the subsample stays cheap next to the culling.
     const std::size_t c = candidates.size();
     const std::size_t wanted = c <= 16000 ? c / 4 : std::max<std::size_t>(4000, c / 64);
     const std::size_t stride = std::max<std::size_t>(1, c / wanted);
@@ -207,7 +209,7 @@ std::vector<int> HullVertexCandidates(const Eigen::Matrix3Xd& points, double len
       subsample.col(static_cast<Eigen::Index>(j)) = points.col(candidates[k]);
     }
     if (!ClearlyThreeDimensional(subsample, length_scale)) break;
-    const HullTriangles hull = CgalConvexHull(subsample);
+    const HullTriangles hull = QuickHull(subsample);
     std::vector<CullPlane> planes = PlanesOf(subsample, hull, length_scale, max_coordinate);
     if (planes.empty()) break;
     const InteriorCuller culler(points, candidates, std::move(planes));

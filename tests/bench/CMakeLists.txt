@@ -1,5 +1,6 @@
 find_package(benchmark 1.7 REQUIRED)
 grasp_add_benchmark(NAME bench_hull SRCS bench_hull.cpp LIBS grasp::hull grasp::core)
+target_include_directories(bench_hull PRIVATE "${PROJECT_SOURCE_DIR}/libgrasp")  # hull/hull_internal.hpp
 grasp_add_benchmark(NAME bench_planner SRCS bench_planner.cpp LIBS grasp::planner grasp::hull grasp::core)
 # Its own main(): it runs itself as the cold child process (bench_cold.cpp).
 grasp_add_benchmark(NAME bench_cold SRCS bench_cold.cpp LIBS grasp::planner grasp::hull grasp::core fmt::fmt)

@@ -3,6 +3,8 @@
 // 20 mm high), from 1k to 1M points, with the thesis options (2 mm
 // allowance, 5 mm height filter). docs/performance.md records the
 // numbers. The clouds are generated here (benchmarks link only the library).
+// BM_HullTriangles times the triangulated hull alone, before culling and
+// merging: our quickhull against CGAL's convex_hull_3 on the same cloud.
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -13,6 +15,7 @@
 
 #include "grasp/core/random.hpp"
 #include "grasp/hull/convex_hull.hpp"
+#include "hull/hull_internal.hpp"
 
 namespace {
 
@@ -118,6 +121,30 @@ void Sizes(benchmark::internal::Benchmark* b) {
   for (const int n : {1000, 2700, 10000, 100000, 1000000}) b->Arg(n);
   b->Unit(benchmark::kMillisecond)->Complexity(benchmark::oN);
 }
+
+enum Triangulator { kQuickHull = 0, kCgalQuickhull = 1 };
+
+void BM_HullTriangles(benchmark::State& state, Triangulator triangulator, Shape shape) {
+  const int count = static_cast<int>(state.range(0));
+  const Eigen::Matrix3Xd& points = Cloud(shape, count);
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const grasp::internal::HullTriangles hull = triangulator == kQuickHull ? grasp::internal::QuickHull(points)
+                                                                           : grasp::internal::CgalConvexHull(points);
+    triangles = hull.triangles.size();
+    benchmark::DoNotOptimize(hull.triangles.data());
+  }
+  state.SetComplexityN(count);
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.counters["us_per_point"] =
+      benchmark::Counter(static_cast<double>(count), benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+}
+
+BENCHMARK_CAPTURE(BM_HullTriangles, ours_block, kQuickHull, kBlock)->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_HullTriangles, cgal_block, kCgalQuickhull, kBlock)->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_HullTriangles, ours_hex_prism, kQuickHull, kHexPrism)->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_HullTriangles, cgal_hex_prism, kCgalQuickhull, kHexPrism)->Apply(Sizes);
 
 BENCHMARK_CAPTURE(BM_ComputeConvexHull, cgal_block, grasp::HullBackend::kCgal, kBlock)->Apply(Sizes);
 BENCHMARK_CAPTURE(BM_ComputeConvexHull, qhull_block, grasp::HullBackend::kQhull, kBlock)->Apply(Sizes);

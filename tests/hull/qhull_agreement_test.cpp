@@ -240,8 +240,10 @@ TEST(QhullAgreement, LargeFacetsAgreeAtTwoMillimetres) {
 }
 
 TEST(InteriorCulling, KeepsEveryHullVertex) {
-  // ComputeConvexHull runs CGAL only on the points not certainly inside the
-  // hull of a subsample (hull_prefilter.cpp); that must not lose a vertex.
+  // ComputeConvexHull runs the quickhull only on the points not certainly
+  // inside the hull of a subsample (hull_prefilter.cpp); that must not lose a
+  // vertex. Clouds of up to 20,000 points are not culled (it costs more than
+  // it saves on a surface scan).
   Rng rng(80);
   std::vector<NamedCloud> clouds;
   for (const int n : {3000, 30000, 200000}) {
@@ -256,7 +258,11 @@ TEST(InteriorCulling, KeepsEveryHullVertex) {
     SCOPED_TRACE(cloud.name);
     const double diagonal = (cloud.points.rowwise().maxCoeff() - cloud.points.rowwise().minCoeff()).norm();
     const std::vector<int> candidates = internal::HullVertexCandidates(cloud.points, diagonal);
-    EXPECT_LT(candidates.size(), static_cast<std::size_t>(cloud.points.cols()) / 2) << "culling culls";
+    if (cloud.points.cols() <= 20000) {
+      EXPECT_EQ(candidates.size(), static_cast<std::size_t>(cloud.points.cols())) << "a small cloud is not culled";
+    } else {
+      EXPECT_LT(candidates.size(), static_cast<std::size_t>(cloud.points.cols()) / 2) << "culling culls";
+    }
     EXPECT_EQ(ComputeConvexHull(cloud.points, test::NoFilter()).vertex_indices,
               internal::CgalConvexHull(cloud.points).vertex_indices);
   }

@@ -5,7 +5,9 @@
 // with Qhull's qconvex and an off-plane allowance: a point up to 2 mm off a
 // facet's plane still belongs to that facet (§6.2.3), so the flat faces of a
 // noisy box become one polygon each instead of dozens of slivers. libgrasp
-// computes the hull with CGAL (exact predicates) and then merges adjacent
+// computes the exact hull (its own quickhull; every decision exact, by a
+// filtered orientation test with CGAL's exact predicate behind it; CGAL's
+// convex_hull_3 is the tests' independent check) and then merges adjacent
 // triangles into convex polygonal facets whose vertices all lie within the
 // allowance of the facet's plane; Qhull's `C-0.002` is the independent check
 // in the tests (and an optional backend).
@@ -46,7 +48,7 @@
 namespace grasp {
 
 enum class HullBackend {
-  kCgal,   ///< CGAL convex_hull_3 + our coplanar merging (default, design card)
+  kCgal,   ///< exact quickhull on CGAL's predicates + our coplanar merging (default, design card)
   kQhull,  ///< Qhull qconvex with "C-<allowance>" (the thesis's own tool, §6.2.4)
 };
 

@@ -1,0 +1,335 @@
+// Our quickhull (Barber, Dobkin & Huhdanpaa 1996) of a 3-D cloud, with every
+// combinatorial decision — is point p strictly outside triangle (a, b, c)? —
+// made exactly: a floating-point orientation determinant with Shewchuk's
+// static error bound (Shewchuk 1997, orient3d's `o3derrboundA`), and where the
+// bound cannot decide the sign, CGAL's exact predicate (ExactOrientation,
+// cgal_hull.cpp). The floating-point distances only choose which outside point
+// is inserted next (the farthest), never what the hull is.
+//
+// Why exact decisions make the simple algorithm correct (no merging, no
+// thick facets, unlike Qhull's floating-point quickhull):
+// - A point on the plane of a facet is not outside it, so the hull is the
+//   exact convex hull of the points inserted, triangulated: adjacent
+//   triangles may be coplanar (sampled faces of a box often are), never
+//   folded.
+// - The facets visible from an outside point ("eye") of a convex polytope form
+//   a disk, so its horizon is one cycle of edges; each horizon edge with the
+//   eye makes a new triangle, and the new triangles link up in a cone.
+// - An outside point of a removed facet that is outside the new hull is
+//   outside one of the new triangles (the segment from the removed facet to the
+//   point leaves the new hull above the removed facet's plane, where only new
+//   triangles are), so the outside points are re-assigned among the new
+//   triangles only, as in Qhull.
+//
+// Cost: the CGAL quickhull it replaces (its filtered predicates and its
+// triangulation data structure) took ~1.1 µs per input point at 2.7k points;
+// this one ~0.1 µs (bench_hull: BM_HullTriangles, docs/performance.md).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "grasp/core/error.hpp"
+#include "hull_internal.hpp"
+
+namespace grasp::internal {
+namespace {
+
+/// Shewchuk's ε (half an ulp of 1) and the error bound of his orient3d
+/// evaluated in doubles from double inputs: |det − exact| ≤ kOrientBound·permanent
+/// (Shewchuk 1997, "Adaptive precision floating-point arithmetic and fast
+/// robust geometric predicates", o3derrboundA).
+constexpr double kHalfUlp = 0.5 * std::numeric_limits<double>::epsilon();
+constexpr double kOrientBound = (7.0 + 56.0 * kHalfUlp) * kHalfUlp;
+/// Below this permanent the products may underflow and the bound does not hold.
+constexpr double kTinyPermanent = 1e-250;
+
+/// A hull triangle with its plane prepared for the exact side test: the same
+/// determinant, det[b − a, c − a, p − a] = (p − a)·n with n = (b − a) × (c − a),
+/// evaluated in the same tree of operations as Shewchuk's orient3d (nine
+/// differences, six products, three minors, three products, two sums; here
+/// expanded along p − a instead of along z), so his bound holds with the
+/// permanent Σ_i |p − a|_i m_i, m_i = |u_j v_k| + |u_k v_j|.
+struct Face {
+  std::array<int, 3> v{};   ///< point indices, counter-clockwise seen from outside
+  std::array<int, 3> nb{};  ///< nb[i]: the face across the edge v[i] → v[i+1]
+  Eigen::Vector3d origin;   ///< the point v[0]
+  Eigen::Vector3d normal;   ///< n = (v1 − v0) × (v2 − v0) in doubles, not normalised
+  Eigen::Vector3d minors;   ///< m: the absolute products of each component of n
+  int outside = -1;         ///< first point of the outside list (linked through next_)
+  int farthest = -1;        ///< the outside point farthest from the plane
+  double farthest_distance = 0.0;  ///< its (p − a)·n
+  int mark = 0;             ///< epoch of the last visibility test against an eye
+  bool visible = false;     ///< its result (valid when mark is the current epoch)
+  bool alive = true;
+};
+
+/// Sets the face's origin a, n and m for the triangle (a, b, c).
+void PreparePlane(Face& face, const double* a, const double* b, const double* c) {
+  face.origin = Eigen::Vector3d(a[0], a[1], a[2]);
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  face.normal = Eigen::Vector3d(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx);
+  face.minors = Eigen::Vector3d(std::abs(uy * vz) + std::abs(uz * vy), std::abs(uz * vx) + std::abs(ux * vz),
+                                std::abs(ux * vy) + std::abs(uy * vx));
+}
+
+/// Whether p is strictly above the face's triangle (a, b, c) (exact);
+/// `distance` is (p − a)·n in doubles.
+inline bool PlaneAbove(const Face& face, const double* a, const double* b, const double* c, const double* p,
+                       double& distance) {
+  const double wx = p[0] - face.origin.x(), wy = p[1] - face.origin.y(), wz = p[2] - face.origin.z();
+  distance = wx * face.normal.x() + wy * face.normal.y() + wz * face.normal.z();
+  const double permanent =
+      std::abs(wx) * face.minors.x() + std::abs(wy) * face.minors.y() + std::abs(wz) * face.minors.z();
+  if (permanent > kTinyPermanent) {
+    const double bound = kOrientBound * permanent;
+    if (distance > bound) return true;
+    if (distance < -bound) return false;
+  }
+  return ExactOrientation(a, b, c, p) > 0;
+}
+
+class QuickHullBuilder {
+ public:
+  explicit QuickHullBuilder(const Eigen::Matrix3Xd& points)
+      : data_(points.data()), n_(static_cast<int>(points.cols())) {
+    next_.assign(static_cast<std::size_t>(n_), -1);
+    faces_.reserve(256);
+  }
+
+  HullTriangles Run() {
+    InitialSimplex();
+    // A face gets outside points only when it is made; the work stack holds
+    // the faces made with some (an entry may be stale: its slot removed, or
+    // reused by a face without outside points).
+    while (!work_.empty()) {
+      const int f = work_.back();
+      work_.pop_back();
+      if (faces_[static_cast<std::size_t>(f)].alive && faces_[static_cast<std::size_t>(f)].outside >= 0) AddPoint(f);
+    }
+    return Result();
+  }
+
+ private:
+  [[nodiscard]] const double* P(int i) const { return data_ + 3 * static_cast<std::ptrdiff_t>(i); }
+  [[nodiscard]] Eigen::Map<const Eigen::Vector3d> Col(int i) const { return Eigen::Map<const Eigen::Vector3d>(P(i)); }
+
+  /// Whether the point is strictly above the face (exact); `distance` is (p − a)·n.
+  [[nodiscard]] bool IsAbove(const Face& face, int point, double& distance) const {
+    return PlaneAbove(face, P(face.v[0]), P(face.v[1]), P(face.v[2]), P(point), distance);
+  }
+
+  /// A new face (a, b, c), in the slot of a removed one if there is one.
+  int MakeFace(int a, int b, int c) {
+    Face face;
+    face.v = {a, b, c};
+    PreparePlane(face, P(a), P(b), P(c));
+    if (free_.empty()) {
+      faces_.push_back(face);
+      return static_cast<int>(faces_.size()) - 1;
+    }
+    const int slot = free_.back();
+    free_.pop_back();
+    face.mark = faces_[static_cast<std::size_t>(slot)].mark;
+    faces_[static_cast<std::size_t>(slot)] = face;
+    return slot;
+  }
+
+  /// Puts the point on the outside list of the first of the faces that it is
+  /// strictly above; false if none (it is inside or on the hull).
+  bool Assign(int point, const std::vector<std::pair<int, int>>& faces) {
+    for (const auto& [key, f] : faces) {
+      Face& face = faces_[static_cast<std::size_t>(f)];
+      double distance = 0.0;
+      if (!IsAbove(face, point, distance)) continue;
+      next_[static_cast<std::size_t>(point)] = face.outside;
+      face.outside = point;
+      if (face.farthest < 0 || distance > face.farthest_distance) {
+        face.farthest = point;
+        face.farthest_distance = distance;
+      }
+      return true;
+    }
+    return false;
+  }
+
+  // Four points that span 3-D: the same choice as MeasureSpread (so a cloud
+  // that CheckSpansThreeDimensions passed gives a tetrahedron of volume far
+  // above rounding), then the tetrahedron's faces, outward.
+  void InitialSimplex() {
+    auto farthest = [&](auto&& distance) {
+      int best = 0;
+      double best_distance = -1.0;
+      for (int i = 0; i < n_; ++i) {
+        const double d = distance(Col(i));
+        if (d > best_distance) {
+          best_distance = d;
+          best = i;
+        }
+      }
+      return best;
+    };
+    const Eigen::Vector3d p0 = Col(0);
+    const int a = farthest([&](const auto& p) { return (p - p0).squaredNorm(); });
+    const int b = farthest([&](const auto& p) { return (p - Col(a)).squaredNorm(); });
+    const Eigen::Vector3d axis = (Col(b) - Col(a)).normalized();
+    const int c = farthest([&](const auto& p) { return (p - Col(a) - axis * axis.dot(p - Col(a))).squaredNorm(); });
+    const Eigen::Vector3d normal = axis.cross(Col(c) - Col(a)).normalized();
+    const int d = farthest([&](const auto& p) { return std::abs(normal.dot(p - Col(a))); });
+    const int orientation = ExactOrientation(P(a), P(b), P(c), P(d));
+    GRASP_CHECK(orientation != 0, "QuickHull needs a cloud that spans 3-D (check it first)");
+    // (a, b, c) outward: d below it.
+    const int b1 = orientation > 0 ? c : b;
+    const int c1 = orientation > 0 ? b : c;
+    const std::array<std::array<int, 3>, 4> tetra = {{{a, b1, c1}, {a, d, b1}, {b1, d, c1}, {a, c1, d}}};
+    cone_.clear();
+    for (const auto& t : tetra) cone_.push_back({0, MakeFace(t[0], t[1], t[2])});
+    LinkByEdges(0, 4);
+    for (int i = 0; i < n_; ++i) {
+      if (i != a && i != b && i != c && i != d) Assign(i, cone_);
+    }
+    for (int f = 3; f >= 0; --f) {
+      if (faces_[static_cast<std::size_t>(f)].outside >= 0) work_.push_back(f);
+    }
+  }
+
+  /// Sets the neighbours of faces [first, end) among themselves by matching
+  /// edges (only for the tetrahedron: 12 edges).
+  void LinkByEdges(std::size_t first, std::size_t end) {
+    for (std::size_t f = first; f < end; ++f) {
+      for (int i = 0; i < 3; ++i) {
+        const int u = faces_[f].v[static_cast<std::size_t>(i)], w = faces_[f].v[static_cast<std::size_t>((i + 1) % 3)];
+        for (std::size_t g = first; g < end; ++g) {
+          for (int j = 0; j < 3; ++j) {
+            if (faces_[g].v[static_cast<std::size_t>(j)] == w && faces_[g].v[static_cast<std::size_t>((j + 1) % 3)] == u) {
+              faces_[f].nb[static_cast<std::size_t>(i)] = static_cast<int>(g);
+            }
+          }
+        }
+      }
+    }
+  }
+
+  // Inserts the farthest outside point of face `start`: the faces it sees
+  // (a walk over neighbours from `start`), the horizon, the cone of new faces
+  // (in the slots of the removed ones), and the outside points of the removed
+  // faces re-assigned among the new ones.
+  void AddPoint(int start) {
+    const int eye = faces_[static_cast<std::size_t>(start)].farthest;
+    ++epoch_;
+    visible_.clear();
+    horizon_.clear();
+    faces_[static_cast<std::size_t>(start)].mark = epoch_;
+    faces_[static_cast<std::size_t>(start)].visible = true;
+    visible_.push_back(start);
+    for (std::size_t k = 0; k < visible_.size(); ++k) {
+      const Face& face = faces_[static_cast<std::size_t>(visible_[k])];
+      for (std::size_t i = 0; i < 3; ++i) {
+        Face& other = faces_[static_cast<std::size_t>(face.nb[i])];
+        if (other.mark != epoch_) {
+          other.mark = epoch_;
+          double distance = 0.0;
+          other.visible = IsAbove(other, eye, distance);
+          if (other.visible) visible_.push_back(face.nb[i]);
+        }
+        if (!other.visible) horizon_.push_back({face.v[i], face.v[(i + 1) % 3], face.nb[i]});
+      }
+    }
+    // Remove the visible faces, keeping their outside points (but the eye).
+    orphans_.clear();
+    for (const int f : visible_) {
+      Face& old = faces_[static_cast<std::size_t>(f)];
+      for (int p = old.outside; p >= 0; p = next_[static_cast<std::size_t>(p)]) {
+        if (p != eye) orphans_.push_back(p);
+      }
+      old.alive = false;
+      old.outside = -1;
+      free_.push_back(f);
+    }
+    // The cone: new face (u, w, eye) for each horizon edge u → w, linked to
+    // the face g beyond the edge and to the new faces beside it: the one
+    // whose horizon edge starts at w (across w → eye) and the one whose edge
+    // ends at u (across eye → u).
+    cone_.clear();
+    for (const HorizonEdge& edge : horizon_) {
+      const int made = MakeFace(edge.from, edge.to, eye);
+      faces_[static_cast<std::size_t>(made)].nb[0] = edge.beyond;
+      Face& outer = faces_[static_cast<std::size_t>(edge.beyond)];
+      for (std::size_t j = 0; j < 3; ++j) {
+        if (outer.v[j] == edge.to) outer.nb[j] = made;  // its edge w → u
+      }
+      cone_.push_back({edge.from, made});
+    }
+    std::sort(cone_.begin(), cone_.end());
+    for (std::size_t k = 1; k < cone_.size(); ++k) {
+      GRASP_CHECK(cone_[k - 1].first != cone_[k].first, "QuickHull: the horizon passes a vertex twice");
+    }
+    for (const auto& [from, f] : cone_) {
+      const int to = faces_[static_cast<std::size_t>(f)].v[1];
+      const auto after = std::lower_bound(cone_.begin(), cone_.end(), std::pair<int, int>(to, -1));
+      GRASP_CHECK(after != cone_.end() && after->first == to, "QuickHull: the horizon is not closed");
+      faces_[static_cast<std::size_t>(f)].nb[1] = after->second;                     // across w → eye
+      faces_[static_cast<std::size_t>(after->second)].nb[2] = f;                     // its edge eye → w
+    }
+    for (const int p : orphans_) Assign(p, cone_);
+    for (const auto& [from, f] : cone_) {
+      if (faces_[static_cast<std::size_t>(f)].outside >= 0) work_.push_back(f);
+    }
+  }
+
+  [[nodiscard]] HullTriangles Result() const {
+    HullTriangles hull;
+    for (const Face& face : faces_) {
+      if (face.alive) hull.triangles.push_back(face.v);
+    }
+    CanonicalOrder(hull);
+    return hull;
+  }
+
+  const double* data_;
+  int n_;
+  struct HorizonEdge {
+    int from, to;  ///< the edge from → to of a visible face
+    int beyond;    ///< the face across it (not visible)
+  };
+
+  std::vector<Face> faces_;   ///< live faces and free slots (alive = false)
+  std::vector<int> free_;     ///< slots of removed faces
+  std::vector<int> work_;     ///< faces that were made with outside points
+  std::vector<int> next_;     ///< outside lists: the next point of the same face, -1 at the end
+  std::vector<int> visible_;  ///< during one insertion: the faces the eye sees
+  std::vector<HorizonEdge> horizon_;
+  std::vector<std::pair<int, int>> cone_;  ///< the new faces: (start vertex, face)
+  std::vector<int> orphans_;  ///< the outside points of the removed faces
+  int epoch_ = 0;
+};
+
+}  // namespace
+
+bool StrictlyAbove(const double* a, const double* b, const double* c, const double* p) {
+  Face face;
+  PreparePlane(face, a, b, c);
+  double distance = 0.0;
+  return PlaneAbove(face, a, b, c, p, distance);
+}
+
+void CanonicalOrder(HullTriangles& hull) {
+  // Each triangle rotated to start at its smallest index (orientation kept),
+  // then the list sorted: the order no longer depends on how it was built.
+  for (auto& t : hull.triangles) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+  std::sort(hull.triangles.begin(), hull.triangles.end());
+  hull.vertex_indices.clear();
+  for (const auto& t : hull.triangles) hull.vertex_indices.insert(hull.vertex_indices.end(), t.begin(), t.end());
+  std::sort(hull.vertex_indices.begin(), hull.vertex_indices.end());
+  hull.vertex_indices.erase(std::unique(hull.vertex_indices.begin(), hull.vertex_indices.end()),
+                            hull.vertex_indices.end());
+}
+
+HullTriangles QuickHull(const Eigen::Matrix3Xd& points) {
+  GRASP_CHECK(points.cols() >= 4, "QuickHull needs at least 4 points");
+  return QuickHullBuilder(points).Run();
+}
+
+}  // namespace grasp::internal
