@@ -171,12 +171,18 @@ PolygonAreaCentroid FanAreaCentroid(const std::vector<Eigen::Vector3d>& vertices
   return result;
 }
 
-ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& options) {
+namespace {
+
+/// Checks the options and the points, before the points are copied or moved.
+void CheckHullInput(const Eigen::Matrix3Xd& points, const HullOptions& options) {
   ValidateHullOptions(options);
   if (!points.allFinite()) CheckFinite(points, "ComputeConvexHull: cloud");  // throws, naming the point
+}
 
-  ConvexHull hull;
-  hull.points = points;  // exactly the points given: every index below is a column of the input
+/// The body shared by both overloads: `hull.points` holds exactly the points
+/// given (copied or moved there, already checked by CheckHullInput), and
+/// every index below is a column of it.
+void BuildHull(ConvexHull& hull, const HullOptions& options) {
   const double length_scale = CheckCountAndSize(hull.points);
   // The allowance of §6.2.3 plus a roundoff slack (see hull_internal.hpp).
   const double allowance = options.off_plane_allowance_m + internal::kRoundoffRelative * length_scale;
@@ -216,6 +222,23 @@ ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& 
   GRASP_CHECK(hull.area > 0.0, "the merged hull has no area");
   hull.surface_centroid = moment / hull.area;
   SolidVolumeAndCentroid(hull.points, hull.vertex_indices, hull.triangles, hull.volume, hull.solid_centroid);
+}
+
+}  // namespace
+
+ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& options) {
+  CheckHullInput(points, options);
+  ConvexHull hull;
+  hull.points = points;  // the hull's own copy
+  BuildHull(hull, options);
+  return hull;
+}
+
+ConvexHull ComputeConvexHull(Eigen::Matrix3Xd&& points, const HullOptions& options) {
+  CheckHullInput(points, options);
+  ConvexHull hull;
+  hull.points = std::move(points);  // no copy: the caller's buffer becomes the hull's, `points` is left empty
+  BuildHull(hull, options);
   return hull;
 }
 

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <span>
+#include <utility>
 
 #include "grasp/core/error.hpp"
 
@@ -161,6 +163,28 @@ Eigen::Matrix3Xd SelectPoints(const Eigen::Matrix3Xd& points, const std::vector<
     }
     selected.col(static_cast<Eigen::Index>(k)) = points.col(i);
   }
+  return selected;
+}
+
+Eigen::Matrix3Xd SelectPoints(Eigen::Matrix3Xd&& points, const std::vector<int>& indices) {
+  const bool ascending =
+      std::adjacent_find(indices.begin(), indices.end(), [](int a, int b) { return a >= b; }) == indices.end();
+  const bool in_range = indices.empty() || (indices.front() >= 0 && indices.back() < points.cols());
+  if (!ascending || !in_range) {
+    Eigen::Matrix3Xd selected = SelectPoints(std::as_const(points), indices);  // throws for an index out of range
+    points.resize(3, 0);
+    return selected;
+  }
+  // indices[k] >= k, and every column read is at or after the one written,
+  // so no column is overwritten before it is read.
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(indices[k]);
+    const auto to = static_cast<Eigen::Index>(k);
+    if (i != to) points.col(to) = points.col(i);
+  }
+  // Shrinks the buffer (realloc: in place, or a remap of its pages), no copy.
+  points.conservativeResize(3, static_cast<Eigen::Index>(indices.size()));
+  Eigen::Matrix3Xd selected = std::move(points);
   return selected;
 }
 

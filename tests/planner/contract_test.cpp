@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "grasp/core/error.hpp"
@@ -260,6 +262,104 @@ TEST(HullInputFilter, HullIndicesIndexTheFilteredCloud) {
       EXPECT_LE(std::abs(facet.normal.dot(cloud.col(m)) + facet.offset), 0.002 + 1e-9);
     }
   }
+}
+
+TEST(HullInputFilter, SelectingFromAMovedCloudGivesTheCopysResult) {
+  Eigen::Matrix3Xd points(3, 6);
+  for (int i = 0; i < 6; ++i) points.col(i) = Eigen::Vector3d(0.1 * i, 1.0 + i, -2.0 * i);
+  const std::vector<std::vector<int>> selections = {
+      {2, 3, 5}, {0, 1, 2, 3, 4, 5}, {1, 4}, {5}, {}, {5, 3}, {3, 3, 4}, {0, 5, 1}};
+  for (const auto& indices : selections) {
+    const Eigen::Matrix3Xd copied = SelectPoints(points, indices);
+    Eigen::Matrix3Xd cloud = points;
+    const Eigen::Matrix3Xd moved = SelectPoints(std::move(cloud), indices);
+    ASSERT_EQ(moved.cols(), static_cast<Eigen::Index>(indices.size()));
+    EXPECT_TRUE(moved == copied) << ::testing::PrintToString(indices);
+    EXPECT_EQ(cloud.cols(), 0) << ::testing::PrintToString(indices);
+  }
+  // Out of range: the same error as the copy, and the cloud is left as given.
+  for (const std::vector<int>& bad : {std::vector<int>{2, 6}, std::vector<int>{-1, 2}}) {
+    Eigen::Matrix3Xd cloud = points;
+    EXPECT_THROW((void)SelectPoints(std::move(cloud), bad), InvalidArgumentError);
+    EXPECT_TRUE(cloud == points);
+  }
+}
+
+// Everything ComputeConvexHull returns, compared exactly: the moved and the
+// copied points go through the same code.
+void ExpectSameHull(const ConvexHull& a, const ConvexHull& b) {
+  EXPECT_TRUE(a.points == b.points);
+  EXPECT_EQ(a.vertex_indices, b.vertex_indices);
+  EXPECT_EQ(a.triangles, b.triangles);
+  ASSERT_EQ(a.facets.size(), b.facets.size());
+  for (std::size_t f = 0; f < a.facets.size(); ++f) {
+    EXPECT_EQ(a.facets[f].vertices, b.facets[f].vertices) << "facet " << f;
+    EXPECT_TRUE(a.facets[f].normal == b.facets[f].normal) << "facet " << f;
+    EXPECT_EQ(a.facets[f].offset, b.facets[f].offset) << "facet " << f;
+    EXPECT_EQ(a.facets[f].area, b.facets[f].area) << "facet " << f;
+    EXPECT_TRUE(a.facets[f].centroid == b.facets[f].centroid) << "facet " << f;
+    EXPECT_EQ(a.facets[f].member_points, b.facets[f].member_points) << "facet " << f;
+  }
+  EXPECT_EQ(a.area, b.area);
+  EXPECT_EQ(a.volume, b.volume);
+  EXPECT_TRUE(a.surface_centroid == b.surface_centroid);
+  EXPECT_TRUE(a.solid_centroid == b.solid_centroid);
+}
+
+TEST(HullInputFilter, AMovedCloudGivesTheSameHullAsACopiedOne) {
+  // A box on a 2 mm grid, tilted 0.3 rad through the 5 mm plane: the filter
+  // drops the points below it, scattered through the cloud's order.
+  const Eigen::Isometry3d X_WO = testing::FlatPose() * Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX());
+  const ConvexHull box = testing::BoxHull(kBlock, X_WO, 0.002);
+  const std::vector<int> kept = PointsAboveSupport(box.points, PlannerOptions{});
+  ASSERT_LT(kept.size(), static_cast<std::size_t>(box.points.cols()));
+  ASSERT_GT(kept.size(), 100u);
+  for (const HullBackend backend : {HullBackend::kCgal, HullBackend::kQhull}) {
+    SCOPED_TRACE(HullBackendName(backend));
+    HullOptions options;
+    options.backend = backend;
+    const Eigen::Matrix3Xd filtered = SelectPoints(box.points, kept);
+    const ConvexHull copied = ComputeConvexHull(filtered, options);  // the const& overload
+    EXPECT_TRUE(copied.points == filtered);
+    Eigen::Matrix3Xd cloud = box.points;
+    const ConvexHull moved = ComputeConvexHull(SelectPoints(std::move(cloud), kept), options);
+    EXPECT_EQ(cloud.cols(), 0);
+    ExpectSameHull(moved, copied);
+    Eigen::Matrix3Xd again = filtered;
+    ExpectSameHull(ComputeConvexHull(std::move(again), options), copied);
+    EXPECT_EQ(again.cols(), 0);
+  }
+}
+
+TEST(HullInputFilter, AMovedFromOrRejectedCloudIsReportedNotUsed) {
+  Eigen::Matrix3Xd tetrahedron(3, 4);
+  tetrahedron << 0, 0.03, 0, 0,  //
+      0, 0, 0.03, 0,             //
+      0, 0, 0, 0.03;
+  Eigen::Matrix3Xd points = tetrahedron;
+  const ConvexHull hull = ComputeConvexHull(std::move(points));
+  EXPECT_TRUE(hull.points == tetrahedron);
+  EXPECT_EQ(hull.facets.size(), 4u);
+  // The moved-from matrix is empty: given again, it is a cloud of 0 points.
+  ASSERT_EQ(points.cols(), 0);
+  try {
+    (void)ComputeConvexHull(std::move(points));
+    ADD_FAILURE() << "a moved-from cloud was accepted";
+  } catch (const DegenerateInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cloud has 0 points"), std::string::npos) << e.what();
+  }
+  // Invalid options and NaN are reported before the move: the points stay the caller's.
+  HullOptions bad;
+  bad.off_plane_allowance_m = -1.0;
+  points = tetrahedron;
+  EXPECT_THROW((void)ComputeConvexHull(std::move(points), bad), InvalidArgumentError);
+  EXPECT_TRUE(points == tetrahedron);
+  Eigen::Matrix3Xd with_nan = tetrahedron;
+  with_nan(2, 3) = std::numeric_limits<double>::quiet_NaN();
+  points = with_nan;
+  EXPECT_THROW((void)ComputeConvexHull(std::move(points)), DegenerateInputError);
+  ASSERT_EQ(points.cols(), 4);
+  EXPECT_TRUE(std::isnan(points(2, 3)));
 }
 
 TEST(PlannerOptionsYaml, MovedKeysNameTheirNewPlace) {

@@ -107,8 +107,9 @@ enum class CentreOfMass {
 };
 
 struct ConvexHull {
-  /// A copy of the points given, in their order: column i is input point i,
-  /// and every index in this struct refers to it. [m]
+  /// The points given (a copy, or the points themselves when moved in), in
+  /// their order: column i is input point i, and every index in this struct
+  /// refers to it. [m]
   Eigen::Matrix3Xd points;
   /// Indices into the input of the hull's vertices (ascending).
   std::vector<int> vertex_indices;
@@ -137,5 +138,10 @@ struct ConvexHull {
 /// coplanar, when all are duplicates of one point, or on NaN/Inf coordinates;
 /// InvalidArgumentError for invalid options.
 ConvexHull ComputeConvexHull(const Eigen::Matrix3Xd& points, const HullOptions& options = {});
+/// The same hull, with the points moved into ConvexHull::points instead of
+/// copied (at 1M points: 24 MB less alive while the hull is built). On
+/// return `points` is empty; after an exception its contents are
+/// unspecified (invalid options and NaN/Inf are reported before the move).
+ConvexHull ComputeConvexHull(Eigen::Matrix3Xd&& points, const HullOptions& options = {});
 
 }  // namespace grasp

@@ -293,5 +293,11 @@ std::vector<int> PointsAboveSupport(const Eigen::Matrix3Xd& points_W, const Plan
 
 /// The selected points, as PointsAboveSupport's caller keeps them.
 Eigen::Matrix3Xd SelectPoints(const Eigen::Matrix3Xd& points, const std::vector<int>& indices);
+/// The same selection from points the caller no longer needs: when the
+/// indices ascend strictly (PointsAboveSupport's do) the columns are moved
+/// down in place and the buffer shrunk and returned, with no second copy of
+/// the cloud; otherwise it copies as above. Same result and same errors as
+/// the copying overload; on return `points` is empty.
+Eigen::Matrix3Xd SelectPoints(Eigen::Matrix3Xd&& points, const std::vector<int>& indices);
 
 }  // namespace grasp
