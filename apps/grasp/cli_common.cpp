@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -150,8 +151,13 @@ nlohmann::json GraspJson(const PlannedGrasp& g, PlannerKind planner, const Conta
   return out;
 }
 
-PlanningHull ComputePlanningHull(const std::string& cloud_path, const Eigen::Matrix3Xd& points,
-                                 const PlanningConfig& config) {
+namespace {
+
+// Both overloads: `Points` is const Eigen::Matrix3Xd& (the filter copies the
+// points kept) or Eigen::Matrix3Xd (moved in: filtered in place). Either way
+// the filtered points are moved into the hull.
+template <typename Points>
+PlanningHull PlanningHullOf(const std::string& cloud_path, Points&& points, const PlanningConfig& config) {
   return WithErrorContext(cloud_path, [&] {
     PlanningHull planning;
     planning.points_in = static_cast<std::size_t>(points.cols());
@@ -163,9 +169,21 @@ PlanningHull ComputePlanningHull(const std::string& cloud_path, const Eigen::Mat
           "needs at least 4 non-coplanar points",
           planning.kept.size(), config.planner.min_point_height_m, planning.points_in));
     }
-    planning.hull = ComputeConvexHull(SelectPoints(points, planning.kept), config.hull);
+    planning.hull = ComputeConvexHull(SelectPoints(std::forward<Points>(points), planning.kept), config.hull);
     return planning;
   });
+}
+
+}  // namespace
+
+PlanningHull ComputePlanningHull(const std::string& cloud_path, const Eigen::Matrix3Xd& points,
+                                 const PlanningConfig& config) {
+  return PlanningHullOf(cloud_path, points, config);
+}
+
+PlanningHull ComputePlanningHull(const std::string& cloud_path, Eigen::Matrix3Xd&& points,
+                                 const PlanningConfig& config) {
+  return PlanningHullOf(cloud_path, std::move(points), config);
 }
 
 nlohmann::json HullSummaryJson(const PlanningHull& planning) {

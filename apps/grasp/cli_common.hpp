@@ -82,6 +82,13 @@ struct PlanningHull {
 /// pass it (prefixed with `cloud_path`, like every hull error).
 PlanningHull ComputePlanningHull(const std::string& cloud_path, const Eigen::Matrix3Xd& points,
                                  const PlanningConfig& config);
+/// The same, from points the caller no longer needs: the filter keeps the
+/// points in their own buffer, which becomes ConvexHull::points (no copy of
+/// the cloud at all; at 1M points 24 MB less alive while the hull is built
+/// than with the overload above, which holds the caller's cloud and the
+/// filtered copy). `points` is left empty.
+PlanningHull ComputePlanningHull(const std::string& cloud_path, Eigen::Matrix3Xd&& points,
+                                 const PlanningConfig& config);
 
 /// Defaults, overridden by the file when `path` is not empty. Throws FileError
 /// or InvalidArgumentError naming the file and key.

@@ -1,5 +1,7 @@
 // grasp hull CLOUD [--config FILE.yaml] [--mesh OUT.ply|OUT.obj] [--output FILE]
 // The merged convex hull of a cloud (thesis §6.2) as JSON, and optionally as a mesh.
+#include <utility>
+
 #include "cli_common.hpp"
 #include "grasp/core/cloud_io.hpp"
 #include "grasp/core/error.hpp"
@@ -25,8 +27,10 @@ int RunHull(const HullArgs& args) {
   const std::string output = outputs.Add(args.output, "--output").string();
   if (!args.mesh.empty()) MeshFormatFromPath(args.mesh);  // a bad extension fails before the work
   const PlanningConfig config = LoadPlanningConfig(args.config);
-  const PointCloud cloud = ReadPointCloud(args.cloud);
-  const PlanningHull planning = ComputePlanningHull(args.cloud, cloud.points, config);  // §6.4.5 filter, then the hull
+  const PlanningHull planning = [&] {
+    PointCloud cloud = ReadPointCloud(args.cloud);  // not needed after: its points become the hull's
+    return ComputePlanningHull(args.cloud, std::move(cloud.points), config);  // §6.4.5 filter, then the hull
+  }();
   const ConvexHull& hull = planning.hull;
   const double hull_s = SecondsSince(start);
 

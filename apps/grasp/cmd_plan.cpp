@@ -1,6 +1,8 @@
 // grasp plan CLOUD [--config FILE.yaml] [--top N] [--output FILE] [--planner thesis|antipodal|flat_face|contact]
 // Point cloud → merged convex hull → ranked grasps, as one JSON object (docs/cli.md).
 #include <map>
+#include <utility>
+#include <vector>
 
 #include "cli_common.hpp"
 #include "grasp/core/cloud_io.hpp"
@@ -38,13 +40,17 @@ int RunPlan(const PlanArgs& args) {
   config.planner.max_grasps = args.top;
   double hull_s = 0.0;
   const PlanningHull planning = [&] {
-    // The cloud is needed only until the hull is built (the hull keeps its own
-    // copy of the points it used), so it is freed before planning: at 1M
-    // points that is 24 MB less at the planner's peak.
-    const PointCloud cloud = ReadPointCloud(args.cloud);
+    // The cloud is not needed once the hull is built, so its points are
+    // moved in: filtered in place, they become the hull's points (one 24 MB
+    // buffer at 1M points instead of the cloud, the filtered copy and the
+    // hull's copy), and the rest of the cloud is freed before planning.
+    PointCloud cloud = ReadPointCloud(args.cloud);
     const auto hull_start = std::chrono::steady_clock::now();
-    PlanningHull built = ComputePlanningHull(args.cloud, cloud.points, config);  // §6.4.5 filter, then the hull
+    PlanningHull built = ComputePlanningHull(args.cloud, std::move(cloud.points), config);  // §6.4.5 filter, then the hull
     hull_s = SecondsSince(hull_start);
+    // Nothing below reads the filter's indices (4 MB at 1M points): freed
+    // before planning, like the cloud.
+    std::vector<int>().swap(built.kept);
     return built;
   }();
   const ConvexHull& hull = planning.hull;

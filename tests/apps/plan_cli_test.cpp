@@ -4,12 +4,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "grasp/core/cloud_io.hpp"
+#include "grasp/core/mesh.hpp"
 
 namespace grasp {
 namespace {
@@ -312,6 +316,45 @@ TEST(HullCli, PrintsFacetsAndWritesMeshes) {
     EXPECT_NEAR(j["volume_m3"].get<double>(), 0.085 * 0.057 * 0.035, 0.10 * 0.085 * 0.057 * 0.035);  // random samples miss the corners by ~1 mm
     EXPECT_GT(std::filesystem::file_size(mesh), 100u);
   }
+}
+
+// `grasp hull` and `grasp plan` filter the cloud in place (§6.4.5) and hand
+// that buffer to the hull: the hull's points (the --mesh vertices) must be
+// exactly the points at least 5 mm up, in the file's order, where the points
+// below are scattered through the file.
+TEST(HullCli, TheHullsPointsAreTheFilteredCloudInOrder) {
+  const auto dir = ScratchDir();
+  std::mt19937 engine(3);
+  std::uniform_real_distribution<double> xy(-0.03, 0.03);
+  std::uniform_real_distribution<double> z(0.0, 0.04);
+  PointCloud cloud;
+  cloud.points.resize(3, 500);
+  std::vector<Eigen::Vector3d> expected;
+  for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
+    cloud.points.col(i) = Eigen::Vector3d(xy(engine), xy(engine), z(engine));
+    if (cloud.points(2, i) >= 0.005) expected.push_back(cloud.points.col(i));
+  }
+  ASSERT_GT(expected.size(), 300u);
+  ASSERT_LT(expected.size(), 480u);
+  const auto cloud_path = (dir / "scattered.ply").string();
+  WritePointCloud(cloud_path, cloud);  // ascii, 17 digits: read back exactly
+  const auto mesh_path = dir / "scattered_hull.ply";
+  const auto r = RunCli({"hull", cloud_path, "--mesh", mesh_path.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points_in"], 500);
+  EXPECT_EQ(j["points_used"], expected.size());
+  const TriangleMesh mesh = ReadMesh(mesh_path);
+  ASSERT_EQ(mesh.vertices.cols(), static_cast<Eigen::Index>(expected.size()));
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    ASSERT_TRUE(mesh.vertices.col(static_cast<Eigen::Index>(k)) == expected[k]) << "point " << k;
+  }
+  const auto plan = RunCli({"plan", cloud_path});
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  const auto p = nlohmann::json::parse(plan.out);
+  EXPECT_EQ(p["hull"]["points_used"], expected.size());
+  EXPECT_EQ(p["hull"]["vertices"], j["vertices"]);
+  EXPECT_EQ(p["hull"]["volume_m3"], j["volume_m3"]);
 }
 
 }  // namespace
