@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numbers>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -83,7 +86,8 @@ struct PreparedFacet {
       Eigen::Vector3d::Zero();  // (6-44): the facet's lowest vertex, whose z is the tip height of §6.4.4.6
   std::optional<Constraint> pose_rejection;  // grasp angle / error band: the same for all its candidates
   Eigen::Matrix3d R_WG = Eigen::Matrix3d::Identity();  // gripper orientation, for the support collision
-  std::vector<int> members;      // facet.member_points, ascending, each once
+  std::span<const int> members;  // facet.member_points, ascending, each once (own_members if they were not)
+  std::vector<int> own_members;  // a sorted copy, only for a hull whose member lists are not ascending
   std::size_t next_member = 0;   // the first member not below the points visited so far
 };
 
@@ -436,9 +440,17 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   for (std::size_t i = 0; i < facets.size(); ++i) {
     const HullFacet& facet = facets[i];
     PreparedFacet& pf = prepared[i];
-    pf.members = facet.member_points;  // in ascending order (a caller's hull need not list them so)
-    if (!std::is_sorted(pf.members.begin(), pf.members.end())) std::sort(pf.members.begin(), pf.members.end());
-    pf.members.erase(std::unique(pf.members.begin(), pf.members.end()), pf.members.end());
+    // In ascending order, each once. ComputeConvexHull lists them so, and they are
+    // used in place (4 MB at 10^6 points); a caller's hull need not: sorted copy.
+    const std::vector<int>& given = facet.member_points;
+    if (std::adjacent_find(given.begin(), given.end(), std::greater_equal<int>()) == given.end()) {
+      pf.members = given;
+    } else {
+      pf.own_members = given;
+      std::sort(pf.own_members.begin(), pf.own_members.end());
+      pf.own_members.erase(std::unique(pf.own_members.begin(), pf.own_members.end()), pf.own_members.end());
+      pf.members = pf.own_members;
+    }
     const std::size_t count = n_points - pf.members.size();  // the CGF's candidates: opposite points not on it
     result.candidates += count;
     if (facet.area < options.min_facet_area_m2) {  // §6.4.4.2
