@@ -46,7 +46,8 @@ int RunPlan(const PlanArgs& args) {
     // hull's copy), and the rest of the cloud is freed before planning.
     PointCloud cloud = ReadPointCloud(args.cloud);
     const auto hull_start = std::chrono::steady_clock::now();
-    PlanningHull built = ComputePlanningHull(args.cloud, std::move(cloud.points), config);  // §6.4.5 filter, then the hull
+    // §6.4.5 filter, then the hull.
+    PlanningHull built = ComputePlanningHull(args.cloud, std::move(cloud.points), config);
     hull_s = SecondsSince(hull_start);
     // Nothing below reads the filter's indices (4 MB at 1M points): freed
     // before planning, like the cloud.
