@@ -190,18 +190,27 @@ void BuildHull(ConvexHull& hull, const HullOptions& options) {
   if (options.backend == HullBackend::kCgal) {
     // The exact quickhull on the points that may be hull vertices only (interior culling).
     const std::vector<int> candidates = internal::HullVertexCandidates(hull.points, length_scale);
-    Eigen::Matrix3Xd candidate_points(3, static_cast<Eigen::Index>(candidates.size()));
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      candidate_points.col(static_cast<Eigen::Index>(k)) = hull.points.col(candidates[k]);
-    }
-    CheckSpansThreeDimensions(candidate_points, hull.points.cols(), length_scale);
-    const internal::HullTriangles mesh = internal::QuickHull(candidate_points);
-    hull.vertex_indices.reserve(mesh.vertex_indices.size());
-    for (const int v : mesh.vertex_indices) hull.vertex_indices.push_back(candidates[static_cast<std::size_t>(v)]);
-    hull.triangles.reserve(mesh.triangles.size());
-    for (const auto& t : mesh.triangles) {
-      hull.triangles.push_back({candidates[static_cast<std::size_t>(t[0])], candidates[static_cast<std::size_t>(t[1])],
-                                candidates[static_cast<std::size_t>(t[2])]});
+    if (candidates.size() == static_cast<std::size_t>(hull.points.cols())) {
+      // Nothing culled (a small cloud): the hull of the points themselves, no copy.
+      CheckSpansThreeDimensions(hull.points, hull.points.cols(), length_scale);
+      internal::HullTriangles mesh = internal::QuickHull(hull.points);
+      hull.vertex_indices = std::move(mesh.vertex_indices);
+      hull.triangles = std::move(mesh.triangles);
+    } else {
+      Eigen::Matrix3Xd candidate_points(3, static_cast<Eigen::Index>(candidates.size()));
+      for (std::size_t k = 0; k < candidates.size(); ++k) {
+        candidate_points.col(static_cast<Eigen::Index>(k)) = hull.points.col(candidates[k]);
+      }
+      CheckSpansThreeDimensions(candidate_points, hull.points.cols(), length_scale);
+      const internal::HullTriangles mesh = internal::QuickHull(candidate_points);
+      hull.vertex_indices.reserve(mesh.vertex_indices.size());
+      for (const int v : mesh.vertex_indices) hull.vertex_indices.push_back(candidates[static_cast<std::size_t>(v)]);
+      hull.triangles.reserve(mesh.triangles.size());
+      for (const auto& t : mesh.triangles) {
+        hull.triangles.push_back({candidates[static_cast<std::size_t>(t[0])],
+                                  candidates[static_cast<std::size_t>(t[1])],
+                                  candidates[static_cast<std::size_t>(t[2])]});
+      }
     }
     hull.facets = internal::MergeCoplanarTriangles(hull.points, hull.triangles, allowance, length_scale);
   } else {

@@ -21,9 +21,13 @@
 //   triangles are), so the outside points are re-assigned among the new
 //   triangles only, as in Qhull.
 //
-// Cost: the CGAL quickhull it replaces (its filtered predicates and its
-// triangulation data structure) took ~1.1 µs per input point at 2.7k points;
-// this one ~0.1 µs (bench_hull: BM_HullTriangles, docs/performance.md).
+// The faces are processed farthest point first (a max-heap on the distance of
+// each face's farthest outside point): fewer inserted points are buried by
+// later ones than in last-made-first order, −30 to −45 % time at 2.7k points.
+//
+// Cost: ~0.06–0.1 µs per input point at 1k–10k points against ~0.35–0.4 µs
+// for CGAL's convex_hull_3 on the same clouds (bench_hull: BM_HullTriangles,
+// docs/performance.md).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -60,6 +64,7 @@ struct Face {
   int outside = -1;         ///< first point of the outside list (linked through next_)
   int farthest = -1;        ///< the outside point farthest from the plane
   double farthest_distance = 0.0;  ///< its (p − a)·n
+  int generation = 0;       ///< how many faces this slot has held (stale work entries)
   int mark = 0;             ///< epoch of the last visibility test against an eye
   bool visible = false;     ///< its result (valid when mark is the current epoch)
   bool alive = true;
@@ -101,13 +106,15 @@ class QuickHullBuilder {
 
   HullTriangles Run() {
     InitialSimplex();
-    // A face gets outside points only when it is made; the work stack holds
-    // the faces made with some (an entry may be stale: its slot removed, or
-    // reused by a face without outside points).
+    // A face gets outside points only when it is made; the work heap holds
+    // the faces made with some (an entry is stale when its slot was removed
+    // or now holds another face: another generation).
     while (!work_.empty()) {
-      const int f = work_.back();
+      std::pop_heap(work_.begin(), work_.end());
+      const Work next = work_.back();
       work_.pop_back();
-      if (faces_[static_cast<std::size_t>(f)].alive && faces_[static_cast<std::size_t>(f)].outside >= 0) AddPoint(f);
+      const Face& face = faces_[static_cast<std::size_t>(next.face)];
+      if (face.alive && face.generation == next.generation && face.outside >= 0) AddPoint(next.face);
     }
     return Result();
   }
@@ -133,6 +140,7 @@ class QuickHullBuilder {
     const int slot = free_.back();
     free_.pop_back();
     face.mark = faces_[static_cast<std::size_t>(slot)].mark;
+    face.generation = faces_[static_cast<std::size_t>(slot)].generation + 1;
     faces_[static_cast<std::size_t>(slot)] = face;
     return slot;
   }
@@ -190,9 +198,7 @@ class QuickHullBuilder {
     for (int i = 0; i < n_; ++i) {
       if (i != a && i != b && i != c && i != d) Assign(i, cone_);
     }
-    for (int f = 3; f >= 0; --f) {
-      if (faces_[static_cast<std::size_t>(f)].outside >= 0) work_.push_back(f);
-    }
+    for (int f = 0; f < 4; ++f) Schedule(f);
   }
 
   /// Sets the neighbours of faces [first, end) among themselves by matching
@@ -210,6 +216,16 @@ class QuickHullBuilder {
         }
       }
     }
+  }
+
+  /// Puts a face with outside points on the work heap, keyed by its farthest
+  /// point's distance from its plane: the farthest points of the whole hull
+  /// go first, so fewer inserted points are buried by later ones.
+  void Schedule(int f) {
+    const Face& face = faces_[static_cast<std::size_t>(f)];
+    if (face.outside < 0) return;
+    work_.push_back({face.farthest_distance / face.normal.norm(), f, face.generation});
+    std::push_heap(work_.begin(), work_.end());
   }
 
   // Inserts the farthest outside point of face `start`: the faces it sees
@@ -274,9 +290,7 @@ class QuickHullBuilder {
       faces_[static_cast<std::size_t>(after->second)].nb[2] = f;                     // its edge eye → w
     }
     for (const int p : orphans_) Assign(p, cone_);
-    for (const auto& [from, f] : cone_) {
-      if (faces_[static_cast<std::size_t>(f)].outside >= 0) work_.push_back(f);
-    }
+    for (const auto& [from, f] : cone_) Schedule(f);
   }
 
   [[nodiscard]] HullTriangles Result() const {
@@ -297,7 +311,16 @@ class QuickHullBuilder {
 
   std::vector<Face> faces_;   ///< live faces and free slots (alive = false)
   std::vector<int> free_;     ///< slots of removed faces
-  std::vector<int> work_;     ///< faces that were made with outside points
+  struct Work {
+    double distance;  ///< of the face's farthest outside point from its plane [m]
+    int face;
+    int generation;
+    bool operator<(const Work& other) const {
+      if (distance != other.distance) return distance < other.distance;
+      return face > other.face;
+    }
+  };
+  std::vector<Work> work_;    ///< a max-heap of the faces that were made with outside points
   std::vector<int> next_;     ///< outside lists: the next point of the same face, -1 at the end
   std::vector<int> visible_;  ///< during one insertion: the faces the eye sees
   std::vector<HorizonEdge> horizon_;
