@@ -18,41 +18,10 @@
 namespace grasp {
 namespace {
 
-// A box of grid points: every face exactly planar (coordinates are exact
-// multiples of the spacing), so many exactly coplanar quadruples.
-Eigen::Matrix3Xd GridBox(int nx, int ny, int nz, double spacing) {
-  std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i <= nx; ++i) {
-    for (int j = 0; j <= ny; ++j) {
-      for (int k = 0; k <= nz; ++k) {
-        const bool on_surface = i == 0 || i == nx || j == 0 || j == ny || k == 0 || k == nz;
-        if (on_surface) points.emplace_back(i * spacing, j * spacing, k * spacing);
-      }
-    }
-  }
-  Eigen::Matrix3Xd matrix(3, static_cast<Eigen::Index>(points.size()));
-  for (std::size_t p = 0; p < points.size(); ++p) matrix.col(static_cast<Eigen::Index>(p)) = points[p];
-  return matrix;
-}
 
 void ExpectSameHull(const ConvexHull& a, const ConvexHull& b, const std::string& what) {
   SCOPED_TRACE(what);
-  EXPECT_TRUE(a.points == b.points);
-  EXPECT_EQ(a.vertex_indices, b.vertex_indices);
-  EXPECT_EQ(a.triangles, b.triangles);
-  EXPECT_EQ(a.area, b.area);
-  EXPECT_EQ(a.volume, b.volume);
-  EXPECT_TRUE(a.solid_centroid == b.solid_centroid);
-  EXPECT_TRUE(a.surface_centroid == b.surface_centroid);
-  ASSERT_EQ(a.facets.size(), b.facets.size());
-  for (std::size_t f = 0; f < a.facets.size(); ++f) {
-    EXPECT_EQ(a.facets[f].vertices, b.facets[f].vertices) << "facet " << f;
-    EXPECT_TRUE(a.facets[f].normal == b.facets[f].normal) << "facet " << f;
-    EXPECT_EQ(a.facets[f].offset, b.facets[f].offset) << "facet " << f;
-    EXPECT_EQ(a.facets[f].area, b.facets[f].area) << "facet " << f;
-    EXPECT_TRUE(a.facets[f].centroid == b.facets[f].centroid) << "facet " << f;
-    EXPECT_EQ(a.facets[f].member_points, b.facets[f].member_points) << "facet " << f;
-  }
+  test::ExpectIdenticalHulls(a, b);
 }
 
 // Allocations of many sizes, every other one freed: later allocations land at
@@ -70,8 +39,8 @@ TEST(HullDeterminism, SameInputSameHullWhateverRanBefore) {
   sampling.face_points = 2700;
   sampling.noise = 0.0005;  // the thesis's ±0.5 mm scan noise
   const Eigen::Matrix3Xd noisy = test::SamplePrismSurface(test::BoxPrism(0.085, 0.057, 0.040), sampling, rng);
-  const Eigen::Matrix3Xd grid = GridBox(17, 11, 8, 0.005);
-  const Eigen::Matrix3Xd fine_grid = GridBox(40, 30, 20, 0.0025);  // > 400 candidates: the prefilter runs
+  const Eigen::Matrix3Xd grid = test::GridBoxSurface(17, 11, 8, 0.005);
+  const Eigen::Matrix3Xd fine_grid = test::GridBoxSurface(100, 80, 60, 0.001);  // 38k points > 20k: the prefilter runs
   const Eigen::Matrix3Xd other = test::SamplePrismSurface(test::RegularPrism(6, 0.03, 0.028), sampling, rng);
 
   HullOptions qhull;
@@ -86,7 +55,7 @@ TEST(HullDeterminism, SameInputSameHullWhateverRanBefore) {
     const auto churn = ChurnTheHeap(round);
     (void)ComputeConvexHull(other);
     std::vector<ConvexHull> keep_alive;  // CGAL's next blocks land elsewhere while these live
-    keep_alive.push_back(ComputeConvexHull(GridBox(9 + round, 7, 5, 0.004)));
+    keep_alive.push_back(ComputeConvexHull(test::GridBoxSurface(9 + round, 7, 5, 0.004)));
     const std::string r = "round " + std::to_string(round);
     if (round % 2 == 0) {
       ExpectSameHull(grid_first, ComputeConvexHull(grid), "grid, " + r);
@@ -108,11 +77,11 @@ TEST(HullDeterminism, SameInputSameHullWhateverRanBefore) {
 // The raw CGAL triangulation (before merging) of exactly coplanar points is
 // the place the history showed: compare it directly, after the heap changed.
 TEST(HullDeterminism, CgalTriangulationOfCoplanarFacesIsReproducible) {
-  const Eigen::Matrix3Xd grid = GridBox(12, 9, 6, 0.005);
+  const Eigen::Matrix3Xd grid = test::GridBoxSurface(12, 9, 6, 0.005);
   const internal::HullTriangles first = internal::CgalConvexHull(grid);
   for (int round = 0; round < 6; ++round) {
     const auto churn = ChurnTheHeap(100 + round);
-    const internal::HullTriangles other = internal::CgalConvexHull(GridBox(5 + round, 4, 3, 0.01));
+    const internal::HullTriangles other = internal::CgalConvexHull(test::GridBoxSurface(5 + round, 4, 3, 0.01));
     const internal::HullTriangles again = internal::CgalConvexHull(grid);
     EXPECT_EQ(again.triangles, first.triangles) << "round " << round;
     EXPECT_EQ(again.vertex_indices, first.vertex_indices) << "round " << round;

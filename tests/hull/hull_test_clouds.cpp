@@ -132,6 +132,22 @@ Eigen::Matrix3Xd SamplePrismSurface(const Prism& prism, const SurfaceSampling& s
   return points;
 }
 
+Eigen::Matrix3Xd GridBoxSurface(int nx, int ny, int nz, double spacing) {
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i <= nx; ++i) {
+    for (int j = 0; j <= ny; ++j) {
+      for (int k = 0; k <= nz; ++k) {
+        if (i == 0 || i == nx || j == 0 || j == ny || k == 0 || k == nz) {
+          points.emplace_back(i * spacing, j * spacing, k * spacing);
+        }
+      }
+    }
+  }
+  Eigen::Matrix3Xd matrix(3, static_cast<Eigen::Index>(points.size()));
+  for (std::size_t p = 0; p < points.size(); ++p) matrix.col(static_cast<Eigen::Index>(p)) = points[p];
+  return matrix;
+}
+
 Eigen::Matrix3Xd Transformed(const Eigen::Matrix3Xd& points, const Eigen::Isometry3d& X) {
   Eigen::Matrix3Xd out(3, points.cols());
   for (Eigen::Index i = 0; i < points.cols(); ++i) out.col(i) = X * Eigen::Vector3d(points.col(i));

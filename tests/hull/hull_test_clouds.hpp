@@ -42,6 +42,12 @@ struct SurfaceSampling {
 /// 3 x N surface samples of the prism, in the prism's frame.
 Eigen::Matrix3Xd SamplePrismSurface(const Prism& prism, const SurfaceSampling& sampling, Rng& rng);
 
+/// The surface points of a box of grid points (nx + 1) × (ny + 1) × (nz + 1)
+/// at `spacing`, from the origin: every face exactly planar (coordinates are
+/// exact multiples of the spacing), so many exactly coplanar quadruples and
+/// collinear triples. [m]
+Eigen::Matrix3Xd GridBoxSurface(int nx, int ny, int nz, double spacing);
+
 /// X * points, column by column.
 Eigen::Matrix3Xd Transformed(const Eigen::Matrix3Xd& points, const Eigen::Isometry3d& X);
 

@@ -31,6 +31,26 @@ inline HullOptions NoFilter(HullBackend backend = HullBackend::kCgal) {
   return options;
 }
 
+/// Everything ComputeConvexHull returns, compared exactly (bit for bit).
+inline void ExpectIdenticalHulls(const ConvexHull& a, const ConvexHull& b) {
+  EXPECT_TRUE(a.points == b.points);
+  EXPECT_EQ(a.vertex_indices, b.vertex_indices);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.area, b.area);
+  EXPECT_EQ(a.volume, b.volume);
+  EXPECT_TRUE(a.solid_centroid == b.solid_centroid);
+  EXPECT_TRUE(a.surface_centroid == b.surface_centroid);
+  ASSERT_EQ(a.facets.size(), b.facets.size());
+  for (std::size_t f = 0; f < a.facets.size(); ++f) {
+    EXPECT_EQ(a.facets[f].vertices, b.facets[f].vertices) << "facet " << f;
+    EXPECT_TRUE(a.facets[f].normal == b.facets[f].normal) << "facet " << f;
+    EXPECT_EQ(a.facets[f].offset, b.facets[f].offset) << "facet " << f;
+    EXPECT_EQ(a.facets[f].area, b.facets[f].area) << "facet " << f;
+    EXPECT_TRUE(a.facets[f].centroid == b.facets[f].centroid) << "facet " << f;
+    EXPECT_EQ(a.facets[f].member_points, b.facets[f].member_points) << "facet " << f;
+  }
+}
+
 /// Angle between two directions. [rad]
 inline double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));

@@ -57,23 +57,6 @@ void ExpectExactHullOf(const Eigen::Matrix3Xd& points, const internal::HullTrian
   EXPECT_GT(Volume(points, hull), 0.0);
 }
 
-// A box of grid points: every face exactly planar, many exactly coplanar
-// quadruples and collinear triples.
-Eigen::Matrix3Xd GridBox(int nx, int ny, int nz, double spacing) {
-  std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i <= nx; ++i) {
-    for (int j = 0; j <= ny; ++j) {
-      for (int k = 0; k <= nz; ++k) {
-        if (i == 0 || i == nx || j == 0 || j == ny || k == 0 || k == nz) {
-          points.emplace_back(i * spacing, j * spacing, k * spacing);
-        }
-      }
-    }
-  }
-  Eigen::Matrix3Xd matrix(3, static_cast<Eigen::Index>(points.size()));
-  for (std::size_t p = 0; p < points.size(); ++p) matrix.col(static_cast<Eigen::Index>(p)) = points[p];
-  return matrix;
-}
 
 TEST(QuickHull, StrictlyAboveAgreesWithTheExactPredicateOnNearlyCoplanarPoints) {
   // Points within a few ulps of the plane of a, b, c, where the double
@@ -135,10 +118,10 @@ TEST(QuickHull, GivesCgalsTrianglesOnCloudsInGeneralPosition) {
 
 TEST(QuickHull, IsTheExactHullOfCoplanarCollinearAndRepeatedPoints) {
   std::vector<std::pair<std::string, Eigen::Matrix3Xd>> clouds;
-  clouds.emplace_back("grid box", GridBox(12, 9, 6, 0.005));
-  clouds.emplace_back("thin grid slab", GridBox(20, 15, 1, 0.002));
+  clouds.emplace_back("grid box", test::GridBoxSurface(12, 9, 6, 0.005));
+  clouds.emplace_back("thin grid slab", test::GridBoxSurface(20, 15, 1, 0.002));
   // The grid box with every point twice, and its corners three times.
-  const Eigen::Matrix3Xd grid = GridBox(6, 5, 4, 0.01);
+  const Eigen::Matrix3Xd grid = test::GridBoxSurface(6, 5, 4, 0.01);
   Eigen::Matrix3Xd repeated(3, 2 * grid.cols());
   repeated << grid, grid.rowwise().reverse();
   clouds.emplace_back("grid box, every point twice", repeated);
@@ -187,10 +170,10 @@ TEST(QuickHull, DependsOnTheCloudOnly) {
   sampling.noise = 0.0005;
   const Eigen::Matrix3Xd cloud = test::SamplePrismSurface(test::BoxPrism(0.06, 0.04, 0.03), sampling, rng);
   const internal::HullTriangles first = internal::QuickHull(cloud);
-  const internal::HullTriangles grid_first = internal::QuickHull(GridBox(12, 9, 6, 0.005));
+  const internal::HullTriangles grid_first = internal::QuickHull(test::GridBoxSurface(12, 9, 6, 0.005));
   for (int round = 0; round < 3; ++round) {
     EXPECT_EQ(internal::QuickHull(cloud).triangles, first.triangles);
-    EXPECT_EQ(internal::QuickHull(GridBox(12, 9, 6, 0.005)).triangles, grid_first.triangles);
+    EXPECT_EQ(internal::QuickHull(test::GridBoxSurface(12, 9, 6, 0.005)).triangles, grid_first.triangles);
   }
 }
 

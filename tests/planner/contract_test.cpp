@@ -20,6 +20,7 @@
 #include "grasp/hull/convex_hull.hpp"
 #include "grasp/planner/grasp_planner.hpp"
 #include "grasp/planner/planner_options.hpp"
+#include "hull/hull_test_util.hpp"
 #include "test_shapes.hpp"
 
 namespace grasp {
@@ -285,26 +286,6 @@ TEST(HullInputFilter, SelectingFromAMovedCloudGivesTheCopysResult) {
   }
 }
 
-// Everything ComputeConvexHull returns, compared exactly: the moved and the
-// copied points go through the same code.
-void ExpectSameHull(const ConvexHull& a, const ConvexHull& b) {
-  EXPECT_TRUE(a.points == b.points);
-  EXPECT_EQ(a.vertex_indices, b.vertex_indices);
-  EXPECT_EQ(a.triangles, b.triangles);
-  ASSERT_EQ(a.facets.size(), b.facets.size());
-  for (std::size_t f = 0; f < a.facets.size(); ++f) {
-    EXPECT_EQ(a.facets[f].vertices, b.facets[f].vertices) << "facet " << f;
-    EXPECT_TRUE(a.facets[f].normal == b.facets[f].normal) << "facet " << f;
-    EXPECT_EQ(a.facets[f].offset, b.facets[f].offset) << "facet " << f;
-    EXPECT_EQ(a.facets[f].area, b.facets[f].area) << "facet " << f;
-    EXPECT_TRUE(a.facets[f].centroid == b.facets[f].centroid) << "facet " << f;
-    EXPECT_EQ(a.facets[f].member_points, b.facets[f].member_points) << "facet " << f;
-  }
-  EXPECT_EQ(a.area, b.area);
-  EXPECT_EQ(a.volume, b.volume);
-  EXPECT_TRUE(a.surface_centroid == b.surface_centroid);
-  EXPECT_TRUE(a.solid_centroid == b.solid_centroid);
-}
 
 TEST(HullInputFilter, AMovedCloudGivesTheSameHullAsACopiedOne) {
   // A box on a 2 mm grid, tilted 0.3 rad through the 5 mm plane: the filter
@@ -324,9 +305,9 @@ TEST(HullInputFilter, AMovedCloudGivesTheSameHullAsACopiedOne) {
     Eigen::Matrix3Xd cloud = box.points;
     const ConvexHull moved = ComputeConvexHull(SelectPoints(std::move(cloud), kept), options);
     EXPECT_EQ(cloud.cols(), 0);
-    ExpectSameHull(moved, copied);
+    test::ExpectIdenticalHulls(moved, copied);
     Eigen::Matrix3Xd again = filtered;
-    ExpectSameHull(ComputeConvexHull(std::move(again), options), copied);
+    test::ExpectIdenticalHulls(ComputeConvexHull(std::move(again), options), copied);
     EXPECT_EQ(again.cols(), 0);
   }
 }
