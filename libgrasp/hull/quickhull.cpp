@@ -163,9 +163,9 @@ class QuickHullBuilder {
     return false;
   }
 
-  // Four points that span 3-D: the same choice as MeasureSpread (so a cloud
-  // that CheckSpansThreeDimensions passed gives a tetrahedron of volume far
-  // above rounding), then the tetrahedron's faces, outward.
+  // Four points that span 3-D, chosen as MeasureSpread chooses them (so a
+  // cloud that CheckSpansThreeDimensions passed gives a tetrahedron of volume
+  // far above rounding), then the tetrahedron's faces, outward.
   void InitialSimplex() {
     auto farthest = [&](auto&& distance) {
       int best = 0;
@@ -185,8 +185,14 @@ class QuickHullBuilder {
     const Eigen::Vector3d axis = (Col(b) - Col(a)).normalized();
     const int c = farthest([&](const auto& p) { return (p - Col(a) - axis * axis.dot(p - Col(a))).squaredNorm(); });
     const Eigen::Vector3d normal = axis.cross(Col(c) - Col(a)).normalized();
-    const int d = farthest([&](const auto& p) { return std::abs(normal.dot(p - Col(a))); });
-    const int orientation = ExactOrientation(P(a), P(b), P(c), P(d));
+    int d = farthest([&](const auto& p) { return std::abs(normal.dot(p - Col(a))); });
+    int orientation = ExactOrientation(P(a), P(b), P(c), P(d));
+    // The choices above are made in doubles: on a cloud only just 3-D they
+    // could pick a d exactly in the plane abc; then any point off it will do.
+    for (int q = 0; orientation == 0 && q < n_; ++q) {
+      orientation = ExactOrientation(P(a), P(b), P(c), P(q));
+      if (orientation != 0) d = q;
+    }
     GRASP_CHECK(orientation != 0, "QuickHull needs a cloud that spans 3-D (check it first)");
     // (a, b, c) outward: d below it.
     const int b1 = orientation > 0 ? c : b;

@@ -22,10 +22,13 @@ namespace {
 
 const double* Col(const Eigen::Matrix3Xd& points, int i) { return points.data() + 3 * static_cast<std::ptrdiff_t>(i); }
 
+// Signed tetrahedra from a hull vertex (not from the origin: a cloud far from
+// the origin would lose the volume to cancellation).
 double Volume(const Eigen::Matrix3Xd& points, const internal::HullTriangles& hull) {
+  const Eigen::Vector3d o = points.col(hull.triangles.front()[0]);
   double volume6 = 0.0;
   for (const auto& t : hull.triangles) {
-    volume6 += points.col(t[0]).dot(points.col(t[1]).cross(points.col(t[2])));
+    volume6 += (points.col(t[0]) - o).dot((points.col(t[1]) - o).cross(points.col(t[2]) - o));
   }
   return volume6 / 6.0;
 }
@@ -106,6 +109,8 @@ TEST(QuickHull, GivesCgalsTrianglesOnCloudsInGeneralPosition) {
     }
     clouds.emplace_back("sphere " + std::to_string(n), ball);
     clouds.emplace_back("blob " + std::to_string(n), blob);
+    // Millimetre features 1 km from the origin (a cloud in a site's frame).
+    clouds.emplace_back("blob 1 km away " + std::to_string(n), (0.05 * blob).colwise() + Eigen::Vector3d(1000.0, -800.0, 600.0));
   }
   for (const auto& [name, points] : clouds) {
     const internal::HullTriangles ours = internal::QuickHull(points);
@@ -120,7 +125,7 @@ TEST(QuickHull, IsTheExactHullOfCoplanarCollinearAndRepeatedPoints) {
   std::vector<std::pair<std::string, Eigen::Matrix3Xd>> clouds;
   clouds.emplace_back("grid box", test::GridBoxSurface(12, 9, 6, 0.005));
   clouds.emplace_back("thin grid slab", test::GridBoxSurface(20, 15, 1, 0.002));
-  // The grid box with every point twice, and its corners three times.
+  // The grid box with every point twice (the second time in reverse order).
   const Eigen::Matrix3Xd grid = test::GridBoxSurface(6, 5, 4, 0.01);
   Eigen::Matrix3Xd repeated(3, 2 * grid.cols());
   repeated << grid, grid.rowwise().reverse();
@@ -141,7 +146,10 @@ TEST(QuickHull, IsTheExactHullOfCoplanarCollinearAndRepeatedPoints) {
   Eigen::Matrix3Xd tetra(3, 4);
   tetra << 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1;
   clouds.emplace_back("tetrahedron", tetra);
-  clouds.emplace_back("tetrahedron, mirrored", tetra.rowwise().reverse());
+  Eigen::Matrix3Xd mirrored = tetra;
+  mirrored.row(0) *= -1.0;  // the other orientation of the initial simplex
+  clouds.emplace_back("tetrahedron, mirrored", mirrored);
+  clouds.emplace_back("tetrahedron, points in reverse order", tetra.rowwise().reverse());
   for (const auto& [name, points] : clouds) {
     const internal::HullTriangles ours = internal::QuickHull(points);
     const internal::HullTriangles cgal = internal::CgalConvexHull(points);
