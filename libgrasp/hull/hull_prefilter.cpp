@@ -199,10 +199,11 @@ std::vector<int> HullVertexCandidates(const Eigen::Matrix3Xd& points, double len
   for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i] = static_cast<int>(i);
   const double max_coordinate = points.cwiseAbs().maxCoeff();
   while (candidates.size() > kDirectCandidates) {
-    // Subsample: a quarter of small sets, 1/64 (at least 4000) of large ones,
-    // so one hull of the subsample stays cheap next to the culling.
+    // Subsample: 1/64 of the candidates (at least 4000; more than
+    // kDirectCandidates remain here), so one hull of the subsample stays
+    // cheap next to the culling.
     const std::size_t c = candidates.size();
-    const std::size_t wanted = c <= 16000 ? c / 4 : std::max<std::size_t>(4000, c / 64);
+    const std::size_t wanted = std::max<std::size_t>(4000, c / 64);
     const std::size_t stride = std::max<std::size_t>(1, c / wanted);
     Eigen::Matrix3Xd subsample(3, static_cast<Eigen::Index>((c + stride - 1) / stride));
     for (std::size_t k = 0, j = 0; k < c; k += stride, ++j) {
