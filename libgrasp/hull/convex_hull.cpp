@@ -212,7 +212,8 @@ void BuildHull(ConvexHull& hull, const HullOptions& options) {
                                   candidates[static_cast<std::size_t>(t[2])]});
       }
     }
-    hull.facets = internal::MergeCoplanarTriangles(hull.points, hull.triangles, allowance, length_scale);
+    hull.facets = internal::MergeCoplanarTriangles(hull.points, hull.triangles, hull.vertex_indices, allowance,
+                                                   length_scale);
   } else {
     CheckSpansThreeDimensions(hull.points, hull.points.cols(), length_scale);
     const internal::QhullHullData qhull = internal::RunQhull(hull.points, options.off_plane_allowance_m);

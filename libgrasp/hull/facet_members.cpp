@@ -26,7 +26,18 @@ struct FacetFrame {
   Eigen::Vector3d u, v;
   std::vector<Eigen::Vector2d> polygon;     ///< vertices projected, counter-clockwise
   std::vector<Eigen::Vector2d> edge_unit;   ///< unit direction of edge i → i+1
+  // A rectangle inside the polygon, in the frame of its longest edge: a point
+  // in it is inside (InsidePolygon's quick answer). Empty if none was found.
+  Eigen::Vector2d inner_axis = Eigen::Vector2d::UnitX();  ///< the longest edge's direction
+  Eigen::Vector2d inner_centre = Eigen::Vector2d::Zero();  ///< along inner_axis and its normal [m]
+  Eigen::Vector2d inner_half = Eigen::Vector2d::Constant(-1.0);  ///< half sides [m]
 };
+
+/// Signed distance of q to the left of the line a → b with unit direction e. [m]
+double LeftOf(const Eigen::Vector2d& a, const Eigen::Vector2d& e, const Eigen::Vector2d& q) {
+  const Eigen::Vector2d d = q - a;
+  return e.x() * d.y() - e.y() * d.x();
+}
 
 FacetFrame MakeFrame(const HullFacet& facet) {
   FacetFrame frame;
@@ -45,13 +56,52 @@ FacetFrame MakeFrame(const HullFacet& facet) {
     const double length = edge.norm();
     frame.edge_unit.push_back(length > 0.0 ? Eigen::Vector2d(edge / length) : Eigen::Vector2d::Zero());
   }
+  // The inner rectangle: the polygon's bounding box in the frame of its
+  // longest edge (a box face's polygon is nearly a rectangle), shrunk about
+  // its centre until its corners are inside every edge by a margin (1e-6 of
+  // the box, far above the rounding of the projections): the polygon is
+  // convex, so then the whole rectangle is inside, and most member points of
+  // a large facet skip the binary search.
+  std::size_t longest = 0;
+  double longest_length = -1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double length = (frame.polygon[(i + 1) % n] - frame.polygon[i]).norm();
+    if (length > longest_length) {
+      longest_length = length;
+      longest = i;
+    }
+  }
+  const Eigen::Vector2d edge_axis = frame.edge_unit[longest];
+  if (edge_axis.isZero()) return frame;
+  const Eigen::Vector2d across(-edge_axis.y(), edge_axis.x());
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (const auto& vertex : frame.polygon) {
+    const Eigen::Vector2d r(edge_axis.dot(vertex), across.dot(vertex));
+    lo = lo.cwiseMin(r);
+    hi = hi.cwiseMax(r);
+  }
+  const Eigen::Vector2d centre = 0.5 * (lo + hi);
+  const Eigen::Vector2d half = 0.5 * (hi - lo);
+  const double margin = 1e-6 * half.norm();
+  for (const double scale : {0.98, 0.95, 0.9, 0.8, 0.65, 0.5}) {
+    bool inside = true;
+    for (int corner = 0; corner < 4 && inside; ++corner) {
+      const Eigen::Vector2d r(centre.x() + ((corner & 1) != 0 ? 1.0 : -1.0) * scale * half.x(),
+                              centre.y() + ((corner & 2) != 0 ? 1.0 : -1.0) * scale * half.y());
+      const Eigen::Vector2d q = r.x() * edge_axis + r.y() * across;
+      for (std::size_t i = 0; i < n && inside; ++i) {
+        inside = !frame.edge_unit[i].isZero() && LeftOf(frame.polygon[i], frame.edge_unit[i], q) > margin;
+      }
+    }
+    if (inside) {
+      frame.inner_axis = edge_axis;
+      frame.inner_centre = centre;
+      frame.inner_half = scale * half;
+      break;
+    }
+  }
   return frame;
-}
-
-/// Signed distance of q to the left of the line a → b with unit direction e. [m]
-double LeftOf(const Eigen::Vector2d& a, const Eigen::Vector2d& e, const Eigen::Vector2d& q) {
-  const Eigen::Vector2d d = q - a;
-  return e.x() * d.y() - e.y() * d.x();
 }
 
 /// Inside (or on the boundary, within `slack` metres) of the convex polygon:
@@ -59,6 +109,11 @@ double LeftOf(const Eigen::Vector2d& a, const Eigen::Vector2d& e, const Eigen::V
 /// then one edge test, O(log n).
 bool InsidePolygon(const FacetFrame& frame, const Eigen::Vector3d& point, double slack) {
   const Eigen::Vector2d q(frame.u.dot(point), frame.v.dot(point));
+  const Eigen::Vector2d& axis = frame.inner_axis;
+  if (std::abs(axis.x() * q.x() + axis.y() * q.y() - frame.inner_centre.x()) < frame.inner_half.x() &&
+      std::abs(axis.x() * q.y() - axis.y() * q.x() - frame.inner_centre.y()) < frame.inner_half.y()) {
+    return true;
+  }
   const auto& poly = frame.polygon;
   const std::size_t n = poly.size();
   if (LeftOf(poly[0], frame.edge_unit[0], q) < -slack) return false;
@@ -97,7 +152,7 @@ void AssignMemberPoints(const Eigen::Matrix3Xd& points, double allowance, double
   const Eigen::Vector3d lo = points.rowwise().minCoeff();
   const Eigen::Vector3d hi = points.rowwise().maxCoeff();
   const int cells_per_axis =
-      std::clamp(static_cast<int>(std::cbrt(static_cast<double>(n) / 8.0)), 1, 64);
+      std::clamp(static_cast<int>(std::cbrt(static_cast<double>(n) / 2.0)), 1, 64);
   const Eigen::Vector3d cell =
       ((hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-6 * length_scale))) / cells_per_axis;
   const double cell_half_diagonal = 0.5 * cell.norm();

@@ -261,7 +261,8 @@ std::vector<int> ConvexPolygonAbout(const Eigen::Matrix3Xd& points, const std::v
 
 std::vector<HullFacet> MergeCoplanarTriangles(const Eigen::Matrix3Xd& points,
                                               const std::vector<std::array<int, 3>>& triangles,
-                                              double allowance, double length_scale) {
+                                              const std::vector<int>& vertex_indices, double allowance,
+                                              double length_scale) {
   const std::size_t triangle_count = triangles.size();
   const double dust_area = kDustAreaRelative * length_scale * length_scale;
   const double core_cos = std::cos(kCoreAngle);
@@ -281,11 +282,7 @@ std::vector<HullFacet> MergeCoplanarTriangles(const Eigen::Matrix3Xd& points,
   };
 
   // Local (compact) vertex ids, so per-vertex scratch is O(hull), not O(cloud).
-  std::vector<int> vertex_points;
-  vertex_points.reserve(3 * triangle_count);
-  for (const auto& t : triangles) vertex_points.insert(vertex_points.end(), t.begin(), t.end());
-  std::sort(vertex_points.begin(), vertex_points.end());
-  vertex_points.erase(std::unique(vertex_points.begin(), vertex_points.end()), vertex_points.end());
+  const std::vector<int>& vertex_points = vertex_indices;
   auto local_id = [&](int point) {
     return static_cast<int>(std::lower_bound(vertex_points.begin(), vertex_points.end(), point) -
                             vertex_points.begin());

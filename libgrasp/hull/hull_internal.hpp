@@ -69,6 +69,13 @@ int ExactOrientation(const double* a, const double* b, const double* c, const do
 /// where Shewchuk's error bound allows (quickhull.cpp; the QuickHull predicate).
 bool StrictlyAbove(const double* a, const double* b, const double* c, const double* p);
 
+/// The same with one error bound per plane for all points in a box of the
+/// given extents (max − min per axis; a, b, c, p inside it), as QuickHull
+/// decides on clouds whose coordinates are 0 or of magnitude in
+/// [2⁻²⁰⁰, 2²⁰⁰] (quickhull.cpp: InBoundRange, CloudBound).
+bool StrictlyAboveInBox(const double* a, const double* b, const double* c, const double* p,
+                        const Eigen::Vector3d& extent);
+
 /// Indices (ascending) of the points that may be vertices of their convex
 /// hull: all points except those certainly strictly inside the hull of a
 /// subsample (hull_prefilter.cpp). conv(result) = conv(points) exactly.
@@ -79,9 +86,12 @@ std::vector<int> HullVertexCandidates(const Eigen::Matrix3Xd& points, double len
 /// within `allowance` (already including the roundoff slack) of the facet's
 /// plane. Facets come out sorted by decreasing area; member_points holds the
 /// indices of all hull vertices of the facet's triangles (sorted).
+/// `vertex_indices` are the triangles' vertices, sorted and unique (as
+/// HullTriangles has them).
 std::vector<HullFacet> MergeCoplanarTriangles(const Eigen::Matrix3Xd& points,
                                               const std::vector<std::array<int, 3>>& triangles,
-                                              double allowance, double length_scale);
+                                              const std::vector<int>& vertex_indices, double allowance,
+                                              double length_scale);
 
 /// The convex polygon (2-D convex hull, exactly collinear vertices dropped) of
 /// the given cloud points projected onto the plane with unit normal `normal`,

@@ -4,7 +4,10 @@
 // static error bound (Shewchuk 1997, orient3d's `o3derrboundA`), and where the
 // bound cannot decide the sign, CGAL's exact predicate (ExactOrientation,
 // cgal_hull.cpp). The floating-point distances only choose which outside point
-// is inserted next (the farthest), never what the hull is.
+// is inserted next (the farthest), never what the hull is. For a cloud of
+// ordinary coordinates (InBoundRange: no product can underflow) each face's
+// plane has one bound for all the cloud's points, from its bounding box
+// (CloudBound), so a test is a dot product and two comparisons.
 //
 // Why exact decisions make the simple algorithm correct (no merging, no
 // thick facets, unlike Qhull's floating-point quickhull):
@@ -25,7 +28,10 @@
 // each face's farthest outside point): fewer inserted points are buried by
 // later ones than in last-made-first order, −30 to −45 % time at 2.7k points.
 //
-// Cost: ~0.06–0.1 µs per input point at 1k–10k points against ~0.35–0.4 µs
+// The outside points of the removed faces are re-assigned face by face, with
+// no branch per point (AssignAll): −14 to −22 % at 2.7k points.
+//
+// Cost: ~0.05–0.1 µs per input point at 1k–10k points against ~0.35–0.4 µs
 // for CGAL's convex_hull_3 on the same clouds (bench_hull: BM_HullTriangles,
 // docs/performance.md).
 #include <algorithm>
@@ -49,18 +55,83 @@ constexpr double kOrientBound = (7.0 + 56.0 * kHalfUlp) * kHalfUlp;
 /// Below this permanent the products may underflow and the bound does not hold.
 constexpr double kTinyPermanent = 1e-250;
 
-/// A hull triangle with its plane prepared for the exact side test: the same
-/// determinant, det[b − a, c − a, p − a] = (p − a)·n with n = (b − a) × (c − a),
-/// evaluated in the same tree of operations as Shewchuk's orient3d (nine
-/// differences, six products, three minors, three products, two sums; here
-/// expanded along p − a instead of along z), so his bound holds with the
-/// permanent Σ_i |p − a|_i m_i, m_i = |u_j v_k| + |u_k v_j|.
-struct Face {
+/// The side test's operands, per axis: the differences u = b − a, v = c − a,
+/// w = p − a, the normal n = u × v and the minors' magnitudes
+/// m_i = |u_j v_k| + |u_k v_j|. det[u, v, w] = w·n is evaluated in the same
+/// tree of operations as Shewchuk's orient3d (nine differences, six products,
+/// three minors, three products, two sums; here expanded along w instead of
+/// along z), so his bound holds with the permanent Σ_i |w_i| m_i.
+Eigen::Vector3d Minors(const double* a, const double* b, const double* c) {
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  return {std::abs(uy * vz) + std::abs(uz * vy), std::abs(uz * vx) + std::abs(ux * vz),
+          std::abs(ux * vy) + std::abs(uy * vx)};
+}
+Eigen::Vector3d Normal(const double* a, const double* b, const double* c) {
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  return {uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx};
+}
+
+/// Whether a cloud's coordinates allow one error bound per plane: each is 0
+/// or of magnitude in [2⁻²⁰⁰, 2²⁰⁰] (about 6e-61 to 1.6e60 m). Then a nonzero
+/// difference of two coordinates is at least 2⁻²⁵² (an ulp of the smaller),
+/// a nonzero minor at least 2⁻⁵⁵⁶ and a nonzero product in w·n at least
+/// 2⁻⁸⁰⁸, far above the smallest normal double (2⁻¹⁰²²), and nothing comes
+/// near overflow: no operation underflows, which Shewchuk's bound assumes.
+bool InBoundRange(const Eigen::Matrix3Xd& points) {
+  constexpr double kSmallest = 0x1p-200;
+  constexpr double kLargest = 0x1p200;
+  const double* x = points.data();
+  for (Eigen::Index i = 0; i < 3 * points.cols(); ++i) {
+    const double magnitude = std::abs(x[i]);
+    if (magnitude > kLargest || (magnitude < kSmallest && magnitude != 0.0)) return false;
+  }
+  return true;
+}
+
+/// The side test of one plane for every point of a cloud inside a box of
+/// extents E (max − min per axis): |w_i| ≤ E_i for any two of its points, so
+/// (rounding being monotone) the computed permanent of any side test is at
+/// most the computed Σ_i E_i m_i, and kOrientBound times that bounds the
+/// error of w·n for every point at once. Valid when InBoundRange holds.
+double CloudBound(const Eigen::Vector3d& minors, const Eigen::Vector3d& extent) {
+  return kOrientBound * (extent.x() * minors.x() + extent.y() * minors.y() + extent.z() * minors.z());
+}
+
+/// The exact side test with a per-plane error bound valid for p (CloudBound);
+/// `distance` is (p − a)·n in doubles.
+inline bool AboveWithBound(const double* a, const double* b, const double* c, const double* p,
+                           const Eigen::Vector3d& normal, double bound, double& distance) {
+  distance = (p[0] - a[0]) * normal.x() + (p[1] - a[1]) * normal.y() + (p[2] - a[2]) * normal.z();
+  if (distance > bound) return true;
+  if (distance < -bound) return false;
+  return ExactOrientation(a, b, c, p) > 0;
+}
+
+/// The exact side test with a per-test error bound: for clouds outside the
+/// range of one bound per plane (InBoundRange).
+bool AboveWithPermanent(const double* a, const double* b, const double* c, const double* p,
+                        const Eigen::Vector3d& normal, double& distance) {
+  const double wx = p[0] - a[0], wy = p[1] - a[1], wz = p[2] - a[2];
+  distance = wx * normal.x() + wy * normal.y() + wz * normal.z();
+  const Eigen::Vector3d minors = Minors(a, b, c);
+  const double permanent = std::abs(wx) * minors.x() + std::abs(wy) * minors.y() + std::abs(wz) * minors.z();
+  if (permanent > kTinyPermanent) {
+    const double bound = kOrientBound * permanent;
+    if (distance > bound) return true;
+    if (distance < -bound) return false;
+  }
+  return ExactOrientation(a, b, c, p) > 0;
+}
+
+/// A hull triangle with its plane prepared for the exact side test:
+/// (p − a)·n with n = (b − a) × (c − a), a = v[0].
+struct Face {  // 88 bytes
   std::array<int, 3> v{};   ///< point indices, counter-clockwise seen from outside
   std::array<int, 3> nb{};  ///< nb[i]: the face across the edge v[i] → v[i+1]
-  Eigen::Vector3d origin;   ///< the point v[0]
   Eigen::Vector3d normal;   ///< n = (v1 − v0) × (v2 − v0) in doubles, not normalised
-  Eigen::Vector3d minors;   ///< m: the absolute products of each component of n
+  double bound = 0.0;       ///< CloudBound of the plane (when the cloud is InBoundRange)
   int outside = -1;         ///< first point of the outside list (linked through next_)
   int farthest = -1;        ///< the outside point farthest from the plane
   double farthest_distance = 0.0;  ///< its (p − a)·n
@@ -70,36 +141,13 @@ struct Face {
   bool alive = true;
 };
 
-/// Sets the face's origin a, n and m for the triangle (a, b, c).
-void PreparePlane(Face& face, const double* a, const double* b, const double* c) {
-  face.origin = Eigen::Vector3d(a[0], a[1], a[2]);
-  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
-  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
-  face.normal = Eigen::Vector3d(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx);
-  face.minors = Eigen::Vector3d(std::abs(uy * vz) + std::abs(uz * vy), std::abs(uz * vx) + std::abs(ux * vz),
-                                std::abs(ux * vy) + std::abs(uy * vx));
-}
-
-/// Whether p is strictly above the face's triangle (a, b, c) (exact);
-/// `distance` is (p − a)·n in doubles.
-inline bool PlaneAbove(const Face& face, const double* a, const double* b, const double* c, const double* p,
-                       double& distance) {
-  const double wx = p[0] - face.origin.x(), wy = p[1] - face.origin.y(), wz = p[2] - face.origin.z();
-  distance = wx * face.normal.x() + wy * face.normal.y() + wz * face.normal.z();
-  const double permanent =
-      std::abs(wx) * face.minors.x() + std::abs(wy) * face.minors.y() + std::abs(wz) * face.minors.z();
-  if (permanent > kTinyPermanent) {
-    const double bound = kOrientBound * permanent;
-    if (distance > bound) return true;
-    if (distance < -bound) return false;
-  }
-  return ExactOrientation(a, b, c, p) > 0;
-}
-
 class QuickHullBuilder {
  public:
   explicit QuickHullBuilder(const Eigen::Matrix3Xd& points)
-      : data_(points.data()), n_(static_cast<int>(points.cols())) {
+      : data_(points.data()),
+        n_(static_cast<int>(points.cols())),
+        one_bound_per_plane_(InBoundRange(points)),
+        extent_(points.rowwise().maxCoeff() - points.rowwise().minCoeff()) {
     next_.assign(static_cast<std::size_t>(n_), -1);
     faces_.reserve(256);
   }
@@ -125,14 +173,17 @@ class QuickHullBuilder {
 
   /// Whether the point is strictly above the face (exact); `distance` is (p − a)·n.
   [[nodiscard]] bool IsAbove(const Face& face, int point, double& distance) const {
-    return PlaneAbove(face, P(face.v[0]), P(face.v[1]), P(face.v[2]), P(point), distance);
+    const double* a = P(face.v[0]);
+    if (one_bound_per_plane_) return AboveWithBound(a, P(face.v[1]), P(face.v[2]), P(point), face.normal, face.bound, distance);
+    return AboveWithPermanent(a, P(face.v[1]), P(face.v[2]), P(point), face.normal, distance);
   }
 
   /// A new face (a, b, c), in the slot of a removed one if there is one.
   int MakeFace(int a, int b, int c) {
     Face face;
     face.v = {a, b, c};
-    PreparePlane(face, P(a), P(b), P(c));
+    face.normal = Normal(P(a), P(b), P(c));
+    if (one_bound_per_plane_) face.bound = CloudBound(Minors(P(a), P(b), P(c)), extent_);
     if (free_.empty()) {
       faces_.push_back(face);
       return static_cast<int>(faces_.size()) - 1;
@@ -161,6 +212,67 @@ class QuickHullBuilder {
       return true;
     }
     return false;
+  }
+
+  /// Assign for each point, in order, with the same result (the same outside
+  /// lists in the same order, the same farthest points), computed face by
+  /// face over the points not yet assigned: the distances in a loop without
+  /// branches, then the points above the face and the rest split without a
+  /// branch per point (whether a point is above a face is close to random,
+  /// so a branch per test would often be mispredicted). Needs one bound per
+  /// plane; otherwise one point at a time.
+  /// `points` is used as scratch (left with the points inside the new faces).
+  void AssignAll(std::vector<int>& points, const std::vector<std::pair<int, int>>& faces) {
+    if (!one_bound_per_plane_) {
+      for (const int p : points) Assign(p, faces);
+      return;
+    }
+    std::size_t count = points.size();
+    std::vector<int>& pending = points;
+    if (distance_.size() < count) {
+      distance_.resize(count);
+      hits_.resize(count);
+    }
+    for (const auto& [key, f] : faces) {
+      if (count == 0) break;
+      Face& face = faces_[static_cast<std::size_t>(f)];
+      const double* a = P(face.v[0]);
+      const double ax = a[0], ay = a[1], az = a[2];
+      const double nx = face.normal.x(), ny = face.normal.y(), nz = face.normal.z();
+      const double bound = face.bound;
+      for (std::size_t k = 0; k < count; ++k) {
+        const double* p = P(pending[k]);
+        distance_[k] = (p[0] - ax) * nx + (p[1] - ay) * ny + (p[2] - az) * nz;
+      }
+      // The points above go to hits_ (their distances to the front of
+      // distance_, already read there), the rest stay in `pending`, in order:
+      // both writes happen, the counters decide which one is kept.
+      std::size_t kept = 0, hit_count = 0;
+      for (std::size_t k = 0; k < count; ++k) {
+        const double d = distance_[k];
+        const int point = pending[k];
+        bool above = d > bound;
+        if (!(std::abs(d) > bound)) [[unlikely]] {
+          above = ExactOrientation(a, P(face.v[1]), P(face.v[2]), P(point)) > 0;
+        }
+        hits_[hit_count] = point;
+        distance_[hit_count] = d;
+        hit_count += above ? 1 : 0;
+        pending[kept] = point;
+        kept += above ? 0 : 1;
+      }
+      count = kept;
+      pending.resize(count);
+      for (std::size_t h = 0; h < hit_count; ++h) {
+        const int point = hits_[h];
+        next_[static_cast<std::size_t>(point)] = face.outside;
+        face.outside = point;
+        if (face.farthest < 0 || distance_[h] > face.farthest_distance) {
+          face.farthest = point;
+          face.farthest_distance = distance_[h];
+        }
+      }
+    }
   }
 
   // Four points that span 3-D, chosen as MeasureSpread chooses them (so a
@@ -201,9 +313,11 @@ class QuickHullBuilder {
     cone_.clear();
     for (const auto& t : tetra) cone_.push_back({0, MakeFace(t[0], t[1], t[2])});
     LinkByEdges(0, 4);
+    orphans_.clear();
     for (int i = 0; i < n_; ++i) {
-      if (i != a && i != b && i != c && i != d) Assign(i, cone_);
+      if (i != a && i != b && i != c && i != d) orphans_.push_back(i);
     }
+    AssignAll(orphans_, cone_);
     for (int f = 0; f < 4; ++f) Schedule(f);
   }
 
@@ -295,7 +409,7 @@ class QuickHullBuilder {
       faces_[static_cast<std::size_t>(f)].nb[1] = after->second;                     // across w → eye
       faces_[static_cast<std::size_t>(after->second)].nb[2] = f;                     // its edge eye → w
     }
-    for (const int p : orphans_) Assign(p, cone_);
+    AssignAll(orphans_, cone_);
     for (const auto& [from, f] : cone_) Schedule(f);
   }
 
@@ -310,6 +424,8 @@ class QuickHullBuilder {
 
   const double* data_;
   int n_;
+  bool one_bound_per_plane_;  ///< InBoundRange: each face's test has one error bound (Face::bound)
+  Eigen::Vector3d extent_;    ///< the cloud's bounding-box extents [m]
   struct HorizonEdge {
     int from, to;  ///< the edge from → to of a visible face
     int beyond;    ///< the face across it (not visible)
@@ -332,16 +448,24 @@ class QuickHullBuilder {
   std::vector<HorizonEdge> horizon_;
   std::vector<std::pair<int, int>> cone_;  ///< the new faces: (start vertex, face)
   std::vector<int> orphans_;  ///< the outside points of the removed faces
+  // AssignAll's scratch: the distances from the current face of the points
+  // not yet assigned, and the ones above it.
+  std::vector<double> distance_;
+  std::vector<int> hits_;
   int epoch_ = 0;
 };
 
 }  // namespace
 
 bool StrictlyAbove(const double* a, const double* b, const double* c, const double* p) {
-  Face face;
-  PreparePlane(face, a, b, c);
   double distance = 0.0;
-  return PlaneAbove(face, a, b, c, p, distance);
+  return AboveWithPermanent(a, b, c, p, Normal(a, b, c), distance);
+}
+
+bool StrictlyAboveInBox(const double* a, const double* b, const double* c, const double* p,
+                        const Eigen::Vector3d& extent) {
+  double distance = 0.0;
+  return AboveWithBound(a, b, c, p, Normal(a, b, c), CloudBound(Minors(a, b, c), extent), distance);
 }
 
 void CanonicalOrder(HullTriangles& hull) {
@@ -349,11 +473,17 @@ void CanonicalOrder(HullTriangles& hull) {
   // then the list sorted: the order no longer depends on how it was built.
   for (auto& t : hull.triangles) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
   std::sort(hull.triangles.begin(), hull.triangles.end());
+  // The vertices, ascending: flags over the index range instead of a sort.
+  int last = -1;
+  for (const auto& t : hull.triangles) last = std::max({last, t[0], t[1], t[2]});
+  std::vector<char> used(static_cast<std::size_t>(last + 1), 0);
+  for (const auto& t : hull.triangles) {
+    for (const int v : t) used[static_cast<std::size_t>(v)] = 1;
+  }
   hull.vertex_indices.clear();
-  for (const auto& t : hull.triangles) hull.vertex_indices.insert(hull.vertex_indices.end(), t.begin(), t.end());
-  std::sort(hull.vertex_indices.begin(), hull.vertex_indices.end());
-  hull.vertex_indices.erase(std::unique(hull.vertex_indices.begin(), hull.vertex_indices.end()),
-                            hull.vertex_indices.end());
+  for (int v = 0; v <= last; ++v) {
+    if (used[static_cast<std::size_t>(v)] != 0) hull.vertex_indices.push_back(v);
+  }
 }
 
 HullTriangles QuickHull(const Eigen::Matrix3Xd& points) {

@@ -389,6 +389,7 @@ double PolygonExtent(const HullFacet& facet) {
 
 TEST(ConvexHullProperties, HoldOnManyRandomClouds) {
   Rng rng(2024);
+  long certainly_in = 0;  // member points found inside their facets by brute force
   for (int trial = 0; trial < 100; ++trial) {
     const RandomCloud cloud = MakeRandomCloud(rng);
     SCOPED_TRACE(cloud.name);
@@ -450,6 +451,29 @@ TEST(ConvexHullProperties, HoldOnManyRandomClouds) {
                                            [&](int index) { return hull.points.col(index) == vertex; });
         EXPECT_TRUE(is_member);
       }
+      // And every point within the allowance of the plane whose projection
+      // lies inside the polygon is one; no other point is (brute force over
+      // every point and edge, away from the boundaries by more than rounding).
+      const double margin = 1e-7;  // [m]
+      for (Eigen::Index i = 0; i < hull.points.cols(); ++i) {
+        const Eigen::Vector3d p = hull.points.col(i);
+        const double off_plane = std::abs(facet.normal.dot(p) + facet.offset);
+        double inside = std::numeric_limits<double>::infinity();  // distance inside the nearest edge [m]
+        for (std::size_t k = 0; k < n; ++k) {
+          Eigen::Vector3d edge = facet.vertices[(k + 1) % n] - facet.vertices[k];
+          edge -= edge.dot(facet.normal) * facet.normal;
+          inside = std::min(inside, edge.cross(p - facet.vertices[k]).dot(facet.normal) / edge.norm());
+        }
+        const bool member = members.count(static_cast<int>(i)) != 0;
+        if (off_plane < cloud.allowance - margin && inside > margin) {
+          ++certainly_in;  // (over all clouds: the check is not vacuous)
+          EXPECT_TRUE(member) << "point " << i << " is inside the facet, " << inside << " m from its boundary";
+        }
+        if (off_plane > cloud.allowance + margin || inside < -margin) {
+          EXPECT_FALSE(member) << "point " << i << " is outside the facet: " << off_plane << " m off its plane, "
+                               << -inside << " m outside its polygon";
+        }
+      }
     }
     // (6-12) and coverage: the facets cover the hull's surface. Each facet's
     // triangles lie within kCoreAngle of its plane, so their projections
@@ -462,6 +486,7 @@ TEST(ConvexHullProperties, HoldOnManyRandomClouds) {
     EXPECT_GE(facet_area, triangle_area * std::cos(kCoreAngle));
     EXPECT_LE(facet_area, (triangle_area + overlap_bound) * 1.001);
   }
+  EXPECT_GT(certainly_in, 50000);
 }
 
 // ---------------------------------------------------------------------------

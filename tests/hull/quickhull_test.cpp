@@ -89,6 +89,34 @@ TEST(QuickHull, StrictlyAboveAgreesWithTheExactPredicateOnNearlyCoplanarPoints) 
   EXPECT_FALSE(internal::StrictlyAbove(a.data(), c.data(), b.data(), q.data()));
 }
 
+TEST(QuickHull, OneBoundPerPlaneAgreesWithTheExactPredicate) {
+  // QuickHull's test on clouds of ordinary coordinates: one error bound per
+  // plane from the cloud's bounding box (StrictlyAboveInBox), on the same
+  // nearly coplanar configurations, in boxes from just enclosing the four
+  // points to a thousand times larger (a looser bound, more exact calls).
+  Rng rng(12);
+  const int trials = 20000;
+  int above = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Eigen::Vector3d a(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1));
+    const Eigen::Vector3d b(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1));
+    const Eigen::Vector3d c(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1));
+    const double s = rng.Uniform(-2.0, 2.0), t = rng.Uniform(-2.0, 2.0);
+    Eigen::Vector3d p = a + s * (b - a) + t * (c - a);
+    const double nudge = trial % 3 == 0 ? 0.0 : std::ldexp(rng.Uniform(-4.0, 4.0), -52) * p.norm();
+    p += nudge * (b - a).cross(c - a).normalized();
+    Eigen::Matrix<double, 3, 4> four;
+    four << a, b, c, p;
+    const Eigen::Vector3d extent =
+        (four.rowwise().maxCoeff() - four.rowwise().minCoeff()) * (trial % 2 == 0 ? 1.0 : rng.Uniform(1.0, 1000.0));
+    const bool exact = internal::ExactOrientation(a.data(), b.data(), c.data(), p.data()) > 0;
+    EXPECT_EQ(internal::StrictlyAboveInBox(a.data(), b.data(), c.data(), p.data(), extent), exact) << "trial " << trial;
+    above += exact;
+  }
+  EXPECT_GT(above, 2000);
+  EXPECT_LT(above, trials - 2000);
+}
+
 TEST(QuickHull, GivesCgalsTrianglesOnCloudsInGeneralPosition) {
   // Noisy prism surfaces (the planner's clouds), a ball and a Gaussian blob:
   // no four points coplanar, so the hull's triangulation is unique.
@@ -111,6 +139,16 @@ TEST(QuickHull, GivesCgalsTrianglesOnCloudsInGeneralPosition) {
     clouds.emplace_back("blob " + std::to_string(n), blob);
     // Millimetre features 1 km from the origin (a cloud in a site's frame).
     clouds.emplace_back("blob 1 km away " + std::to_string(n), (0.05 * blob).colwise() + Eigen::Vector3d(1000.0, -800.0, 600.0));
+    if (n <= 2700) {
+      // Coordinates outside [2⁻²⁰⁰, 2²⁰⁰], where QuickHull bounds each test
+      // on its own (the products could underflow): tiny, huge, and ordinary
+      // ones with one coordinate of 1e-300.
+      clouds.emplace_back("blob at 1e-70 m " + std::to_string(n), 1e-70 * blob);
+      clouds.emplace_back("blob at 1e65 m " + std::to_string(n), 1e65 * blob);
+      Eigen::Matrix3Xd nearly_zero = blob;
+      nearly_zero(0, n / 2) = 1e-300;
+      clouds.emplace_back("blob with a coordinate of 1e-300 " + std::to_string(n), nearly_zero);
+    }
   }
   for (const auto& [name, points] : clouds) {
     const internal::HullTriangles ours = internal::QuickHull(points);
