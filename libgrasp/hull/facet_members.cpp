@@ -6,6 +6,7 @@
 // A uniform grid over the cloud's bounding box lists, per cell, the facets
 // whose allowance slab can reach the cell; each point then tests only the few
 // facets of its cell. Time and memory are linear in the number of points.
+// With few facets every point is tested against each directly.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -137,18 +138,15 @@ bool InsidePolygon(const FacetFrame& frame, const Eigen::Vector3d& point, double
   return LeftOf(poly[lo], frame.edge_unit[lo], q) >= -slack;
 }
 
-}  // namespace
-
-void AssignMemberPoints(const Eigen::Matrix3Xd& points, double allowance, double length_scale,
-                        std::vector<HullFacet>& facets) {
+/// The points of each facet through a uniform grid over the cloud's bounding
+/// box that lists, per cell, the facets whose allowance slab can reach the
+/// cell; each point then tests only the few facets of its cell. Time and
+/// memory linear in the number of points.
+void FindInGrid(const Eigen::Matrix3Xd& points, const std::vector<HullFacet>& facets,
+                const std::vector<FacetFrame>& frames, double allowance, double length_scale, double inside_slack,
+                std::vector<std::vector<int>>& found) {
   const Eigen::Index n = points.cols();
-  if (n == 0 || facets.empty()) return;
-  const double inside_slack = kDegenerateRelative * length_scale;
-  std::vector<FacetFrame> frames;
-  frames.reserve(facets.size());
-  for (const auto& facet : facets) frames.push_back(MakeFrame(facet));
-
-  // Grid: about 8 points per cell on average, at most 64 cells per axis.
+  // Grid: about 2 points per cell on average, at most 64 cells per axis.
   const Eigen::Vector3d lo = points.rowwise().minCoeff();
   const Eigen::Vector3d hi = points.rowwise().maxCoeff();
   const int cells_per_axis =
@@ -211,7 +209,6 @@ void AssignMemberPoints(const Eigen::Matrix3Xd& points, double allowance, double
     }
   }
 
-  std::vector<std::vector<int>> found(facets.size());
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Vector3d p = points.col(i);
     const std::size_t c = cell_index(cell_coordinate(p.x(), 0), cell_coordinate(p.y(), 1), cell_coordinate(p.z(), 2));
@@ -222,6 +219,43 @@ void AssignMemberPoints(const Eigen::Matrix3Xd& points, double allowance, double
       if (!InsidePolygon(frame, p, inside_slack)) continue;
       found[static_cast<std::size_t>(f)].push_back(static_cast<int>(i));
     }
+  }
+}
+
+/// The same with every point against every facet, facet by facet: for a few
+/// facets (a thesis object has 6–12) cheaper than building the grid and
+/// looking up each point's cell.
+void FindDirectly(const Eigen::Matrix3Xd& points, const std::vector<FacetFrame>& frames, double allowance,
+                  double inside_slack, std::vector<std::vector<int>>& found) {
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const FacetFrame& frame = frames[f];
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      const Eigen::Vector3d p = points.col(i);
+      if (std::abs(frame.normal.dot(p) + frame.offset) > allowance) continue;
+      if (!InsidePolygon(frame, p, inside_slack)) continue;
+      found[f].push_back(static_cast<int>(i));
+    }
+  }
+}
+
+/// Up to this many facets, FindDirectly.
+constexpr std::size_t kDirectFacets = 16;
+
+}  // namespace
+
+void AssignMemberPoints(const Eigen::Matrix3Xd& points, double allowance, double length_scale,
+                        std::vector<HullFacet>& facets) {
+  const Eigen::Index n = points.cols();
+  if (n == 0 || facets.empty()) return;
+  const double inside_slack = kDegenerateRelative * length_scale;
+  std::vector<FacetFrame> frames;
+  frames.reserve(facets.size());
+  for (const auto& facet : facets) frames.push_back(MakeFrame(facet));
+  std::vector<std::vector<int>> found(facets.size());
+  if (facets.size() <= kDirectFacets) {
+    FindDirectly(points, frames, allowance, inside_slack, found);
+  } else {
+    FindInGrid(points, facets, frames, allowance, length_scale, inside_slack, found);
   }
   for (std::size_t f = 0; f < facets.size(); ++f) {
     auto& members = facets[f].member_points;
