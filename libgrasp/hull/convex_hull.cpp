@@ -48,7 +48,8 @@ double CheckCountAndSize(const Eigen::Matrix3Xd& points) {
 /// be the hull-vertex candidates only: they have the same convex hull as the
 /// cloud, so the cloud is flat exactly when they are; `count` is the number of
 /// points the message reports.
-void CheckSpansThreeDimensions(const Eigen::Matrix3Xd& points, Eigen::Index count, double diagonal) {
+internal::CloudSpread CheckSpansThreeDimensions(const Eigen::Matrix3Xd& points, Eigen::Index count,
+                                                double diagonal) {
   const double tolerance = internal::kDegenerateRelative * diagonal;
   const internal::CloudSpread spread = internal::MeasureSpread(points);
   const double line_distance = spread.from_line;
@@ -65,6 +66,7 @@ void CheckSpansThreeDimensions(const Eigen::Matrix3Xd& points, Eigen::Index coun
         "bounding-box diagonal); {}",
         count, plane_distance, tolerance, kNeedText));
   }
+  return spread;
 }
 
 std::vector<HullFacet> FacetsFromQhull(const Eigen::Matrix3Xd& points, const internal::QhullHullData& qhull,
@@ -192,8 +194,8 @@ void BuildHull(ConvexHull& hull, const HullOptions& options) {
     const std::vector<int> candidates = internal::HullVertexCandidates(hull.points, length_scale);
     if (candidates.size() == static_cast<std::size_t>(hull.points.cols())) {
       // Nothing culled (a small cloud): the hull of the points themselves, no copy.
-      CheckSpansThreeDimensions(hull.points, hull.points.cols(), length_scale);
-      internal::HullTriangles mesh = internal::QuickHull(hull.points);
+      const internal::CloudSpread spread = CheckSpansThreeDimensions(hull.points, hull.points.cols(), length_scale);
+      internal::HullTriangles mesh = internal::QuickHull(hull.points, spread);
       hull.vertex_indices = std::move(mesh.vertex_indices);
       hull.triangles = std::move(mesh.triangles);
     } else {
@@ -201,8 +203,8 @@ void BuildHull(ConvexHull& hull, const HullOptions& options) {
       for (std::size_t k = 0; k < candidates.size(); ++k) {
         candidate_points.col(static_cast<Eigen::Index>(k)) = hull.points.col(candidates[k]);
       }
-      CheckSpansThreeDimensions(candidate_points, hull.points.cols(), length_scale);
-      const internal::HullTriangles mesh = internal::QuickHull(candidate_points);
+      const internal::CloudSpread spread = CheckSpansThreeDimensions(candidate_points, hull.points.cols(), length_scale);
+      const internal::HullTriangles mesh = internal::QuickHull(candidate_points, spread);
       hull.vertex_indices.reserve(mesh.vertex_indices.size());
       for (const int v : mesh.vertex_indices) hull.vertex_indices.push_back(candidates[static_cast<std::size_t>(v)]);
       hull.triangles.reserve(mesh.triangles.size());
@@ -269,18 +271,25 @@ CloudSpread MeasureSpread(const Eigen::Matrix3Xd& points) {
     }
     return std::make_pair(best, best_distance);
   };
+  // Squared distances, one square root at the end (the square root is
+  // monotone and correctly rounded, so the farthest distance is the same).
   const Eigen::Vector3d p0 = points.col(0);
-  const Eigen::Vector3d a = points.col(farthest([&](const auto& p) { return (p - p0).squaredNorm(); }).first);
-  const auto [b_index, extent] = farthest([&](const auto& p) { return (p - a).norm(); });
-  spread.extent = extent;
-  if (!(extent > 0.0)) return spread;
-  const Eigen::Vector3d axis = (points.col(b_index) - a) / extent;
-  const auto [c_index, from_line] =
-      farthest([&](const auto& p) { return (p - a - axis * axis.dot(p - a)).norm(); });
-  spread.from_line = from_line;
-  if (!(from_line > 0.0)) return spread;
+  const Eigen::Index a_index = farthest([&](const auto& p) { return (p - p0).squaredNorm(); }).first;
+  const Eigen::Vector3d a = points.col(a_index);
+  const auto [b_index, extent_squared] = farthest([&](const auto& p) { return (p - a).squaredNorm(); });
+  spread.corners = {a_index, b_index, b_index, b_index};
+  spread.extent = std::sqrt(extent_squared);
+  if (!(spread.extent > 0.0)) return spread;
+  const Eigen::Vector3d axis = (points.col(b_index) - a).normalized();
+  const auto [c_index, from_line_squared] =
+      farthest([&](const auto& p) { return (p - a - axis * axis.dot(p - a)).squaredNorm(); });
+  spread.corners[2] = spread.corners[3] = c_index;
+  spread.from_line = std::sqrt(from_line_squared);
+  if (!(spread.from_line > 0.0)) return spread;
   const Eigen::Vector3d normal = axis.cross(points.col(c_index) - a).normalized();
-  spread.from_plane = farthest([&](const auto& p) { return std::abs(normal.dot(p - a)); }).second;
+  const auto [d_index, from_plane] = farthest([&](const auto& p) { return std::abs(normal.dot(p - a)); });
+  spread.corners[3] = d_index;
+  spread.from_plane = from_plane;
   return spread;
 }
 

@@ -35,6 +35,9 @@ struct CloudSpread {
   double extent = 0.0;      ///< |b − a| [m]
   double from_line = 0.0;   ///< farthest distance from the line ab [m]
   double from_plane = 0.0;  ///< farthest distance from the plane abc [m]
+  /// The columns a, b, c and d (farthest from the plane abc), as far as
+  /// computed: QuickHull's initial simplex.
+  std::array<Eigen::Index, 4> corners{};
 };
 CloudSpread MeasureSpread(const Eigen::Matrix3Xd& points);
 
@@ -49,6 +52,9 @@ struct HullTriangles {
 /// (quickhull.cpp). Triangles outward, in CanonicalOrder. Points exactly on
 /// the hull but not extreme (on a face or an edge) may or may not be vertices.
 HullTriangles QuickHull(const Eigen::Matrix3Xd& points);
+/// The same with the cloud's MeasureSpread already computed (its corners are
+/// the initial simplex; the result is the same).
+HullTriangles QuickHull(const Eigen::Matrix3Xd& points, const CloudSpread& spread);
 
 /// The same by CGAL's convex_hull_3 (exact predicates, inexact constructions;
 /// cgal_hull.cpp): the independent method the tests compare QuickHull with.

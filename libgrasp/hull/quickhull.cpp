@@ -152,8 +152,8 @@ class QuickHullBuilder {
     faces_.reserve(256);
   }
 
-  HullTriangles Run() {
-    InitialSimplex();
+  HullTriangles Run(const CloudSpread& spread) {
+    InitialSimplex(spread);
     // A face gets outside points only when it is made; the work heap holds
     // the faces made with some (an entry is stale when its slot was removed
     // or now holds another face: another generation).
@@ -275,29 +275,15 @@ class QuickHullBuilder {
     }
   }
 
-  // Four points that span 3-D, chosen as MeasureSpread chooses them (so a
-  // cloud that CheckSpansThreeDimensions passed gives a tetrahedron of volume
-  // far above rounding), then the tetrahedron's faces, outward.
-  void InitialSimplex() {
-    auto farthest = [&](auto&& distance) {
-      int best = 0;
-      double best_distance = -1.0;
-      for (int i = 0; i < n_; ++i) {
-        const double d = distance(Col(i));
-        if (d > best_distance) {
-          best_distance = d;
-          best = i;
-        }
-      }
-      return best;
-    };
-    const Eigen::Vector3d p0 = Col(0);
-    const int a = farthest([&](const auto& p) { return (p - p0).squaredNorm(); });
-    const int b = farthest([&](const auto& p) { return (p - Col(a)).squaredNorm(); });
-    const Eigen::Vector3d axis = (Col(b) - Col(a)).normalized();
-    const int c = farthest([&](const auto& p) { return (p - Col(a) - axis * axis.dot(p - Col(a))).squaredNorm(); });
-    const Eigen::Vector3d normal = axis.cross(Col(c) - Col(a)).normalized();
-    int d = farthest([&](const auto& p) { return std::abs(normal.dot(p - Col(a))); });
+  // Four points that span 3-D, MeasureSpread's corners (so a cloud that
+  // CheckSpansThreeDimensions passed gives a tetrahedron of volume far above
+  // rounding), then the tetrahedron's faces, outward.
+  void InitialSimplex(const CloudSpread& spread) {
+    const int a = static_cast<int>(spread.corners[0]);
+    const int b = static_cast<int>(spread.corners[1]);
+    const int c = static_cast<int>(spread.corners[2]);
+    int d = static_cast<int>(spread.corners[3]);
+    GRASP_CHECK(a != b && b != c && a != c, "QuickHull needs a cloud that spans 3-D (check it first)");
     int orientation = ExactOrientation(P(a), P(b), P(c), P(d));
     // The choices above are made in doubles: on a cloud only just 3-D they
     // could pick a d exactly in the plane abc; then any point off it will do.
@@ -486,9 +472,11 @@ void CanonicalOrder(HullTriangles& hull) {
   }
 }
 
-HullTriangles QuickHull(const Eigen::Matrix3Xd& points) {
+HullTriangles QuickHull(const Eigen::Matrix3Xd& points, const CloudSpread& spread) {
   GRASP_CHECK(points.cols() >= 4, "QuickHull needs at least 4 points");
-  return QuickHullBuilder(points).Run();
+  return QuickHullBuilder(points).Run(spread);
 }
+
+HullTriangles QuickHull(const Eigen::Matrix3Xd& points) { return QuickHull(points, MeasureSpread(points)); }
 
 }  // namespace grasp::internal
