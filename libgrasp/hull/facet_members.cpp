@@ -127,13 +127,11 @@ bool InsidePolygon(const FacetFrame& frame, const Eigen::Vector3d& point, double
   };
   std::size_t lo = 1;
   std::size_t hi = n - 2;
-  while (lo < hi) {
+  while (lo < hi) {  // (selects, not branches: the answer is close to random)
     const std::size_t mid = (lo + hi + 1) / 2;
-    if (left_of_ray(mid)) {
-      lo = mid;
-    } else {
-      hi = mid - 1;
-    }
+    const bool left = left_of_ray(mid);
+    lo = left ? mid : lo;
+    hi = left ? hi : mid - 1;
   }
   return LeftOf(poly[lo], frame.edge_unit[lo], q) >= -slack;
 }
