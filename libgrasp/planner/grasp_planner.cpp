@@ -76,6 +76,40 @@ struct PreparedEdge {
   Eigen::Vector3d inward;  // N × v_x1, see PrepareEdges
 };
 
+// The fold acc = std::max(acc, x) that PlanGrasps' classes take of the grip
+// values (their best_any and best_feasible), over one class's candidates from
+// one CGF. A class has candidates from at most two CGFs (its two facets), and
+// the classes are defined by the order CGF by CGF, each CGF's candidates in
+// the points' order; the candidates are visited in blocks of points instead,
+// so each CGF's part is folded apart, in its own order, and the parts are
+// joined CGF by CGF (ClassAccumulator::Join): exactly the fold over the whole
+// sequence, NaN included (std::max(acc, NaN) keeps acc, std::max(NaN, x) NaN).
+struct MaxFold {
+  bool empty = true;
+  double first = 0.0;  // the first value (the start of a fold without a start value)
+  double max = -std::numeric_limits<double>::infinity();  // the fold from −∞: never NaN
+  void Add(double x) {
+    if (empty) first = x;
+    empty = false;
+    max = std::max(max, x);
+  }
+};
+
+// One grasp class's candidates from one CGF (§8.1): the opposite points, in
+// ascending order, whose opposite contact facet (OppositeFacet) is `opposite`.
+struct ClassSlot {
+  int opposite = -1;
+  std::size_t class_index = 0;
+  // The CGF of the class's other facet has the lower index, so its candidates
+  // come first in the classes' order: this slot's widths are added to the
+  // class's sum only after all of that CGF's (in the second pass).
+  bool widths_after_other = false;
+  std::vector<int> points;
+  std::size_t next = 0;  // the first point not below the block visited (second pass)
+  MaxFold any;           // grip_val of every candidate
+  MaxFold feasible;      // grip_val of those that pass the pose constraints too
+};
+
 // Everything PlanGrasps needs to know about one facet, computed once.
 struct PreparedFacet {
   std::vector<PreparedEdge> edges;
@@ -89,6 +123,13 @@ struct PreparedFacet {
   std::span<const int> members;  // facet.member_points, ascending, each once (own_members if they were not)
   std::vector<int> own_members;  // a sorted copy, only for a hull whose member lists are not ascending
   std::size_t next_member = 0;   // the first member not below the points visited so far
+  // The candidates that passed the object's constraints, by class (a few per
+  // facet). Only their opposite points are stored (4 bytes each: at 10^6
+  // points there are ~10^6 of them, and on a virtual machine every fresh page
+  // of memory costs more than recomputing a candidate); Describe recomputes
+  // the rest exactly as the first pass computed it.
+  std::vector<ClassSlot> slots;
+  std::size_t last_slot = 0;  // the slot of the previous candidate (most often the next one's too)
 };
 
 // Points per block of PlanGrasps' passes over the cloud: 48 KiB of coordinates,
@@ -108,6 +149,12 @@ Projection Project(const HullFacet& facet, const Eigen::Vector3d& p_opposite) {
   return {p_opposite - facet.normal * signed_distance, std::abs(signed_distance)};
 }
 
+// (6-39 … 6-41): d_com = |(p_COM − p_facet) × (p_COM − p_opposite)| / |p_opposite − p_facet|;
+// the thesis's (6-41) omits the norm of the cross product.
+double DCom(const Eigen::Vector3d& com, const Projection& pr, const Eigen::Vector3d& p_opposite) {
+  return (com - pr.p_facet).cross(com - p_opposite).norm() / pr.width;
+}
+
 // A candidate that passed the object's own constraints, with its terms.
 struct ObjectCandidate {
   int facet;
@@ -117,44 +164,15 @@ struct ObjectCandidate {
   double dist_centre;
 };
 
-// The candidates that passed the object's constraints, facet by facet (each
-// facet's in the points' order), numbered 0 … size() − 1 in that order. Only
-// their opposite points are stored (4 bytes each: at 10^6 points there are
-// ~10^6 of them, and on a virtual machine every fresh page of memory costs
-// more than recomputing a candidate); At() recomputes the rest exactly as the
-// filter computed it.
-class CandidateTable {
- public:
-  CandidateTable(const ConvexHull& hull, const Eigen::Vector3d& com, std::vector<std::vector<int>> lists)
-      : hull_(hull), com_(com), lists_(std::move(lists)) {
-    for (const auto& list : lists_) size_ += list.size();
-  }
-  std::size_t size() const { return size_; }
-
-  ObjectCandidate At(int facet_index, int point) const {
-    const HullFacet& facet = hull_.facets[static_cast<std::size_t>(facet_index)];
-    const Eigen::Vector3d p_opposite = hull_.points.col(point);
-    const Projection pr = Project(facet, p_opposite);
-    // (6-39 … 6-41): d_com = |(p_COM − p_facet) × (p_COM − p_opposite)| / |p_opposite − p_facet|;
-    // the thesis's (6-41) omits the norm of the cross product.
-    const double d_com = (com_ - pr.p_facet).cross(com_ - p_opposite).norm() / pr.width;
-    const double dist_centre = (facet.centroid - pr.p_facet).norm();  // (6-42)
-    return {facet_index, point, pr.width, d_com, dist_centre};
-  }
-  // Calls fn(candidate) for every candidate, in order.
-  template <typename Fn>
-  void ForEach(Fn&& fn) const {
-    for (std::size_t f = 0; f < lists_.size(); ++f) {
-      for (const int point : lists_[f]) fn(At(static_cast<int>(f), point));
-    }
-  }
-
- private:
-  const ConvexHull& hull_;
-  Eigen::Vector3d com_;
-  std::vector<std::vector<int>> lists_;  // per facet
-  std::size_t size_ = 0;
-};
+// The terms of the candidate (CGF facet_index, p_opposite = point), computed
+// the same way by every pass that needs them.
+ObjectCandidate Describe(const ConvexHull& hull, const Eigen::Vector3d& com, int facet_index, int point) {
+  const HullFacet& facet = hull.facets[static_cast<std::size_t>(facet_index)];
+  const Eigen::Vector3d p_opposite = hull.points.col(point);
+  const Projection pr = Project(facet, p_opposite);
+  const double dist_centre = (facet.centroid - pr.p_facet).norm();  // (6-42)
+  return {facet_index, point, pr.width, DCom(com, pr, p_opposite), dist_centre};
+}
 
 // Interior test (6-32 … 6-38). For each edge x the thesis computes
 // result = ((p_{x+1} − p_x) × (p_{x+2} − p_x)) · ((p_{x+1} − p_x) × (p_facet − p_x)),
@@ -409,37 +427,72 @@ std::string PlanResult::Summary() const {
   return text;
 }
 
-PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
-  ValidatePlannerOptions(options);
-  ValidateHullForPlanning(hull, "PlanGrasps");
-  PlanResult result;
-  const Eigen::Matrix3Xd& points = hull.points;
-  const auto& facets = hull.facets;
-  const Eigen::Vector3d& com = hull.centre(options.use_surface_centroid ? CentreOfMass::kSurface
-                                                                        : CentreOfMass::kSolid);
-  const auto& gripper = options.gripper;
-  const double widest = gripper.max_opening_m - options.opening_margin_m;  // §6.4.4.1b, with the margin (0: the thesis)
-  auto reject = [&result](Constraint c, std::size_t count = 1) {
-    result.rejected[static_cast<std::size_t>(c)] += count;
-  };
+namespace {
 
-  // p_opposite ranges over every cloud point not on the CGF (§6.4.3). (Hull
-  // vertices alone would not do: on a box they all project onto the boundary
-  // of the opposite facet, which the interior test (6-38) excludes.)
-  const std::size_t n_points = static_cast<std::size_t>(points.cols());
+// One grasp class (§8.1) while PlanGrasps builds it.
+struct ClassAccumulator {
+  std::array<int, 2> facets;
+  std::size_t count = 0;
+  double width_sum = 0.0;
+  double best_any = -std::numeric_limits<double>::infinity();
+  std::optional<double> best_feasible;
+  std::pair<int, int> first = {std::numeric_limits<int>::max(), 0};  // (CGF, point) of its first candidate
+  // Adds one CGF's part of the folds; the parts come CGF by CGF (MaxFold).
+  void Join(const ClassSlot& slot) {
+    best_any = std::max(best_any, slot.any.max);
+    if (slot.feasible.empty) return;
+    if (!best_feasible) {
+      best_feasible = std::isnan(slot.feasible.first) ? slot.feasible.first : slot.feasible.max;
+    } else if (!std::isnan(*best_feasible)) {
+      best_feasible = std::max(*best_feasible, slot.feasible.max);
+    }
+  }
+};
 
-  // ---- Pre-planner data (§6.4.2) and the object's own constraints (§6.4.3, §6.4.4) ----
-  // Every CGF visits every cloud point twice (dist_b, then the candidates). The
-  // points are visited in blocks that stay in cache, every CGF's test on one
-  // block before the next block, so the cloud streams from memory twice
-  // whatever the number of facets (at 10^6 points it no longer fits in cache).
-  // Each facet's candidates keep the points' order and the facets' order, as
-  // a facet-by-facet scan would list them.
-  std::vector<PreparedFacet> prepared(facets.size());
+// A candidate that passed every constraint.
+struct Feasible {
+  int facet;
+  int point;
+  double grip_val;
+  double raise;  // support_raise_m
+  std::size_t class_index;
+};
+
+// What PlanGrasps' steps share. The passes over the cloud are functions of
+// their own: in one function of their joint size GCC no longer inlined the
+// small geometry helpers (Project, DCom, Eigen's vector operations) of their
+// inner loops, +35 % at 2,700 points.
+struct Planning {
+  Planning(const ConvexHull& hull_in, const PlannerOptions& options_in, PlanResult& result_in)
+      : hull(hull_in),
+        options(options_in),
+        com(hull_in.centre(options_in.use_surface_centroid ? CentreOfMass::kSurface : CentreOfMass::kSolid)),
+        result(result_in) {}
+  const ConvexHull& hull;
+  const PlannerOptions& options;
+  Eigen::Vector3d com;
+  PlanResult& result;
+  std::vector<PreparedFacet> prepared;
   std::vector<std::size_t> cgfs;  // the facets large enough to grasp, in order
+  std::vector<ClassAccumulator> classes;
+  std::map<std::pair<int, int>, std::size_t> class_of_pair;
+  // d_com_max is the largest d_com over the set that passes the object's
+  // constraints (so the term of (6-43) spans [0, 1]).
+  double d_com_max = 0.0;
+
+  std::size_t points() const { return static_cast<std::size_t>(hull.points.cols()); }
+  void Reject(Constraint c, std::size_t count = 1) { result.rejected[static_cast<std::size_t>(c)] += count; }
+};
+
+// The facets' data that does not depend on the cloud, the facet-area rule
+// (§6.4.4.2), and the count of all candidates.
+void PrepareFacets(Planning& plan) {
+  const auto& facets = plan.hull.facets;
+  const std::size_t n_points = plan.points();
+  plan.prepared.resize(facets.size());
   for (std::size_t i = 0; i < facets.size(); ++i) {
     const HullFacet& facet = facets[i];
-    PreparedFacet& pf = prepared[i];
+    PreparedFacet& pf = plan.prepared[i];
     // In ascending order, each once. ComputeConvexHull lists them so, and they are
     // used in place (4 MB at 10^6 points); a caller's hull need not: sorted copy.
     const std::vector<int>& given = facet.member_points;
@@ -452,12 +505,12 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
       pf.members = pf.own_members;
     }
     const std::size_t count = n_points - pf.members.size();  // the CGF's candidates: opposite points not on it
-    result.candidates += count;
-    if (facet.area < options.min_facet_area_m2) {  // §6.4.4.2
-      reject(Constraint::kFacetArea, count);
+    plan.result.candidates += count;
+    if (facet.area < plan.options.min_facet_area_m2) {  // §6.4.4.2
+      plan.Reject(Constraint::kFacetArea, count);
       continue;
     }
-    cgfs.push_back(i);
+    plan.cgfs.push_back(i);
     pf.edges = PrepareEdges(facet);
     for (const auto& v : facet.vertices) pf.dist_centre_max = std::max(pf.dist_centre_max, (v - facet.centroid).norm());
     pf.fa_tc = FacetTipCentre(facet);
@@ -465,28 +518,79 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
     for (const auto& v : facet.vertices) {
       if (v.z() < pf.lowest.z()) pf.lowest = v;
     }
-    pf.pose_rejection = NormalRejection(facet.normal, options);
-    if (!pf.pose_rejection && options.support) pf.R_WG = GripperRotation(facet.normal);
+    pf.pose_rejection = NormalRejection(facet.normal, plan.options);
+    if (!pf.pose_rejection && plan.options.support) pf.R_WG = GripperRotation(facet.normal);
   }
-  // (6-16 … 6-18): dist_b = max |A x + B y + C z + D| / |N| over every cloud point (N is unit).
+}
+
+// (6-16 … 6-18): dist_b = max |A x + B y + C z + D| / |N| over every cloud point (N is unit).
+void DistB(Planning& plan) {
+  const Eigen::Matrix3Xd& points = plan.hull.points;
+  const std::size_t n_points = plan.points();
   for (std::size_t b0 = 0; b0 < n_points; b0 += kPointBlock) {
     const std::size_t b1 = std::min(n_points, b0 + kPointBlock);
-    for (const std::size_t i : cgfs) {
-      const Eigen::Vector3d& n = facets[i].normal;
-      const double d = facets[i].offset;
-      double dist_b = prepared[i].dist_b;
+    for (const std::size_t i : plan.cgfs) {
+      const Eigen::Vector3d& n = plan.hull.facets[i].normal;
+      const double d = plan.hull.facets[i].offset;
+      double dist_b = plan.prepared[i].dist_b;
       for (std::size_t j = b0; j < b1; ++j) {
         dist_b = std::max(dist_b, std::abs(n.dot(points.col(static_cast<Eigen::Index>(j))) + d));
       }
-      prepared[i].dist_b = dist_b;
+      plan.prepared[i].dist_b = dist_b;
     }
   }
-  std::vector<std::vector<int>> per_facet(facets.size());
+}
+
+// The slot of CGF i's candidates whose opposite contact facet is `opposite`,
+// made (with its class, if new) at the first of them.
+ClassSlot& SlotFor(Planning& plan, std::size_t i, int opposite) {
+  PreparedFacet& pf = plan.prepared[i];
+  if (pf.last_slot < pf.slots.size() && pf.slots[pf.last_slot].opposite == opposite) return pf.slots[pf.last_slot];
+  for (std::size_t s = 0; s < pf.slots.size(); ++s) {
+    if (pf.slots[s].opposite == opposite) {
+      pf.last_slot = s;
+      return pf.slots[s];
+    }
+  }
+  const int cgf = static_cast<int>(i);
+  std::array<int, 2> pair = {cgf, opposite};
+  if (opposite >= 0) {
+    const auto area = [&](int f) { return plan.hull.facets[static_cast<std::size_t>(f)].area; };
+    // facets[0]: the larger facet of the pair (ties: the lower index), so both
+    // orders of one pair give one class.
+    if (area(opposite) > area(cgf) || (area(opposite) == area(cgf) && opposite < cgf)) std::swap(pair[0], pair[1]);
+  }
+  auto [it, inserted] = plan.class_of_pair.try_emplace(std::make_pair(pair[0], pair[1]), plan.classes.size());
+  if (inserted) {
+    plan.classes.emplace_back();
+    plan.classes.back().facets = pair;
+  }
+  ClassSlot& slot = pf.slots.emplace_back();
+  slot.opposite = opposite;
+  slot.class_index = it->second;
+  slot.widths_after_other = opposite >= 0 && opposite < cgf;
+  pf.last_slot = pf.slots.size() - 1;
+  return slot;
+}
+
+// The object's own constraints (§6.4.3, §6.4.4.1, the interior test); the
+// candidates that pass are sorted into their grasp classes (§8.1) while their
+// points are in cache. A class is the unordered pair (CGF, opposite contact
+// facet); it is made at its first candidate in the blocks' order, and
+// OrderClasses renumbers the classes in the order CGF by CGF.
+void ObjectPass(Planning& plan) {
+  const Eigen::Matrix3Xd& points = plan.hull.points;
+  const PlannerOptions& options = plan.options;
+  const std::size_t n_points = plan.points();
+  const double widest = options.gripper.max_opening_m - options.opening_margin_m;  // §6.4.4.1b, with the margin (0: the thesis)
+  const double class_tolerance = std::max(options.contact_band_m, 1e-6);
+  std::vector<int> passed;  // one CGF's candidates in one block that pass
+  passed.reserve(kPointBlock);
   for (std::size_t b0 = 0; b0 < n_points; b0 += kPointBlock) {
     const std::size_t b1 = std::min(n_points, b0 + kPointBlock);
-    for (const std::size_t i : cgfs) {
-      const HullFacet& facet = facets[i];
-      PreparedFacet& pf = prepared[i];
+    for (const std::size_t i : plan.cgfs) {
+      const HullFacet& facet = plan.hull.facets[i];
+      PreparedFacet& pf = plan.prepared[i];
       for (std::size_t j = b0; j < b1; ++j) {
         // The facet's own points are no opposite points (the members ascend, as j does).
         while (pf.next_member < pf.members.size() && static_cast<std::size_t>(pf.members[pf.next_member]) < j) {
@@ -494,121 +598,192 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
         }
         if (pf.next_member < pf.members.size() && static_cast<std::size_t>(pf.members[pf.next_member]) == j) continue;
         const Projection pr = Project(facet, points.col(static_cast<Eigen::Index>(j)));
-        if (pr.width < gripper.min_opening_m) {  // §6.4.4.1a
-          reject(Constraint::kTooNarrow);
+        if (pr.width < options.gripper.min_opening_m) {  // §6.4.4.1a
+          plan.Reject(Constraint::kTooNarrow);
         } else if (pr.width > widest || pf.dist_b - options.contact_band_m > widest) {  // §6.4.4.1b, c
-          reject(Constraint::kTooWide);
+          plan.Reject(Constraint::kTooWide);
         } else if (pf.dist_b - pr.width > options.contact_band_m) {  // §6.4.4.1c, Figure 6-34
-          reject(Constraint::kContactBand);
+          plan.Reject(Constraint::kContactBand);
         } else if (!InsideFacet(pf.edges, pr.p_facet)) {  // (6-32 … 6-38)
-          reject(Constraint::kOutsideFacet);
+          plan.Reject(Constraint::kOutsideFacet);
         } else {
-          per_facet[i].push_back(static_cast<int>(j));
+          passed.push_back(static_cast<int>(j));
+        }
+      }
+      for (const int j : passed) {
+        const Eigen::Vector3d p_opposite = points.col(j);
+        const Projection pr = Project(facet, p_opposite);
+        plan.d_com_max = std::max(plan.d_com_max, DCom(plan.com, pr, p_opposite));
+        const int opposite =
+            OppositeFacet(plan.hull, static_cast<int>(i), p_opposite, class_tolerance, options.min_facet_area_m2);
+        ClassSlot& slot = SlotFor(plan, i, opposite);
+        slot.points.push_back(j);
+        ClassAccumulator& acc = plan.classes[slot.class_index];
+        ++acc.count;
+        // The class's width sum in the order CGF by CGF: this CGF's widths in
+        // the points' order, the other CGF's after them (PosePass) when that
+        // one comes first.
+        if (!slot.widths_after_other) acc.width_sum += pr.width;
+      }
+      passed.clear();
+    }
+  }
+}
+
+// Renumbers the classes in the order of their first candidate CGF by CGF (the
+// order their ids' ties follow).
+void OrderClasses(Planning& plan) {
+  auto& classes = plan.classes;
+  for (const std::size_t i : plan.cgfs) {
+    for (const ClassSlot& slot : plan.prepared[i].slots) {
+      auto& first = classes[slot.class_index].first;
+      first = std::min(first, std::make_pair(static_cast<int>(i), slot.points.front()));
+    }
+  }
+  std::vector<std::size_t> order(classes.size());
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = c;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return classes[a].first < classes[b].first; });
+  std::vector<std::size_t> index_of(order.size());
+  std::vector<ClassAccumulator> sorted;
+  sorted.reserve(order.size());
+  for (std::size_t rank = 0; rank < order.size(); ++rank) {
+    index_of[order[rank]] = rank;
+    sorted.push_back(classes[order[rank]]);
+  }
+  classes = std::move(sorted);
+  for (const std::size_t i : plan.cgfs) {
+    for (ClassSlot& slot : plan.prepared[i].slots) slot.class_index = index_of[slot.class_index];
+  }
+}
+
+// ---- grip_val (6-43) over the set that passed the object's constraints ----
+// The centre term's maximum is per facet: the farthest vertex from its
+// centroid, the largest distance any interior p_facet can have.
+GripTerms TermsOf(const Planning& plan, const ObjectCandidate& c) {
+  const HullFacet& facet = plan.hull.facets[static_cast<std::size_t>(c.facet)];
+  const PreparedFacet& pf = plan.prepared[static_cast<std::size_t>(c.facet)];
+  GripTerms terms;
+  terms.area = facet.area / plan.hull.area;
+  terms.com = plan.d_com_max > 0.0 ? 1.0 - c.d_com / plan.d_com_max : 1.0;
+  terms.centre = pf.dist_centre_max > 0.0 ? 1.0 - c.dist_centre / pf.dist_centre_max : 1.0;
+  return terms;
+}
+
+double GripVal(const Planning& plan, const ObjectCandidate& c) {
+  const GripTerms t = TermsOf(plan, c);
+  const auto& w = plan.options.weights;
+  return w.area * t.area + w.com * t.com + w.centre * t.centre;
+}
+
+// (6-47): tc = fa_tc + ½ dist N, taken into the object (−N: N points outward),
+// halfway across the jaw separation.
+Eigen::Vector3d TipCentreOf(const Planning& plan, const ObjectCandidate& c) {
+  return plan.prepared[static_cast<std::size_t>(c.facet)].fa_tc -
+         0.5 * c.width * plan.hull.facets[static_cast<std::size_t>(c.facet)].normal;
+}
+
+// The classes' grip values, the pose constraints (§6.4.4.3 … 6) and the
+// support collision: a second pass over the candidates that passed
+// ObjectPass, in the same blocks of points (each slot's points ascend), so
+// that each is read from cache, where a pass CGF by CGF would stream the
+// whole cloud once per CGF. Returns the feasible candidates.
+std::vector<Feasible> PosePass(Planning& plan) {
+  const Eigen::Matrix3Xd& points = plan.hull.points;
+  const PlannerOptions& options = plan.options;
+  const std::size_t n_points = plan.points();
+  std::vector<Feasible> feasible;
+  bool nan_grip_val = false;
+  for (std::size_t b0 = 0; b0 < n_points; b0 += kPointBlock) {
+    const int b1 = static_cast<int>(std::min(n_points, b0 + kPointBlock));
+    for (const std::size_t i : plan.cgfs) {
+      PreparedFacet& pf = plan.prepared[i];
+      const HullFacet& facet = plan.hull.facets[i];
+      for (ClassSlot& slot : pf.slots) {
+        ClassAccumulator& acc = plan.classes[slot.class_index];
+        for (; slot.next < slot.points.size() && slot.points[slot.next] < b1; ++slot.next) {
+          const ObjectCandidate c = Describe(plan.hull, plan.com, static_cast<int>(i), slot.points[slot.next]);
+          const double grip_val = GripVal(plan, c);
+          if (slot.widths_after_other) acc.width_sum += c.width;
+          slot.any.Add(grip_val);
+
+          std::optional<Constraint> why = pf.pose_rejection;
+          // The tip height of §6.4.4.6 is z_fa_tc = z_min of the CGF (6-44), the quantity
+          // §6.4.5's height filter keeps above 5 mm: measured at tc, the ½ dist N
+          // step of (6-47) would dip a fraction of a millimetre below it whenever a
+          // noisy side facet leans outward, and discard the grasp "needlessly".
+          double raise = 0.0;
+          if (!why) {
+            Eigen::Vector3d tc = TipCentreOf(plan, c);
+            bool clears = true;
+            if (options.support) {
+              // The contact points of the grasp line: p_opposite and its projection p_facet (6-30).
+              const Eigen::Vector3d p_opposite = points.col(c.point);
+              const Eigen::Vector3d p_facet = p_opposite - facet.normal * (facet.normal.dot(p_opposite) + facet.offset);
+              const std::optional<double> up = SupportRaise(pf.R_WG, tc, c.width, p_facet, p_opposite, options);
+              clears = up.has_value();
+              raise = up.value_or(0.0);
+              tc -= raise * pf.R_WG.col(2);
+            }
+            why = TipRejection(facet.normal, tc, pf.lowest, options);
+            if (!why && !clears) why = Constraint::kSupportCollision;
+          }
+          if (why) {
+            plan.Reject(*why);
+            continue;
+          }
+          feasible.push_back({c.facet, c.point, grip_val, raise, slot.class_index});
+          slot.feasible.Add(grip_val);
+          nan_grip_val = nan_grip_val || std::isnan(grip_val);
         }
       }
     }
   }
-  const CandidateTable object_candidates(hull, com, std::move(per_facet));
+  for (const std::size_t i : plan.cgfs) {  // CGF by CGF: each class's parts in the order that defines it
+    for (const ClassSlot& slot : plan.prepared[i].slots) plan.classes[slot.class_index].Join(slot);
+  }
+  // The final selection is the same for any order of `feasible` while its
+  // comparison is a strict order; a NaN grip_val (a zero width, possible with
+  // gripper.min_opening_m = 0) breaks that, and the order CGF by CGF, the
+  // points' order within each, is restored.
+  if (nan_grip_val) {
+    std::sort(feasible.begin(), feasible.end(), [](const Feasible& a, const Feasible& b) {
+      return std::make_pair(a.facet, a.point) < std::make_pair(b.facet, b.point);
+    });
+  }
+  return feasible;
+}
 
-  // ---- grip_val (6-43) over the set that passed the object's constraints ----
-  // d_com_max is the largest d_com in that set (so the term spans [0, 1]); the
-  // centre term's maximum is per facet: the farthest vertex from its centroid,
-  // the largest distance any interior p_facet can have. Only the returned
-  // grasps are expanded into GraspCandidates: at 10^6 points the object-
-  // feasible set has ~10^5 members.
-  double d_com_max = 0.0;
-  object_candidates.ForEach([&d_com_max](const ObjectCandidate& c) { d_com_max = std::max(d_com_max, c.d_com); });
-  const auto& w = options.weights;
-  auto terms_of = [&](const ObjectCandidate& c) {
-    const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
-    const PreparedFacet& pf = prepared[static_cast<std::size_t>(c.facet)];
-    GripTerms terms;
-    terms.area = facet.area / hull.area;
-    terms.com = d_com_max > 0.0 ? 1.0 - c.d_com / d_com_max : 1.0;
-    terms.centre = pf.dist_centre_max > 0.0 ? 1.0 - c.dist_centre / pf.dist_centre_max : 1.0;
-    return terms;
-  };
-  auto grip_val_of = [&](const ObjectCandidate& c) {
-    const GripTerms t = terms_of(c);
-    return w.area * t.area + w.com * t.com + w.centre * t.centre;
-  };
-  // (6-47): tc = fa_tc + ½ dist N, taken into the object (−N: N points outward),
-  // halfway across the jaw separation.
-  auto tip_centre_of = [&](const ObjectCandidate& c) -> Eigen::Vector3d {
-    return prepared[static_cast<std::size_t>(c.facet)].fa_tc - 0.5 * c.width * facets[static_cast<std::size_t>(c.facet)].normal;
-  };
+}  // namespace
 
-  // ---- unique grasp classes (§8.1), the pose constraints (§6.4.4.3 … 6) and the support collision ----
-  const double class_tolerance = std::max(options.contact_band_m, 1e-6);
-  std::map<std::pair<int, int>, std::size_t> class_of_pair;
-  struct ClassAccumulator {
-    std::array<int, 2> facets;
-    std::size_t count = 0;
-    double width_sum = 0.0;
-    double best_any = -std::numeric_limits<double>::infinity();
-    std::optional<double> best_feasible;
-  };
-  std::vector<ClassAccumulator> accumulators;
-  struct Feasible {
-    int facet;
-    int point;
-    double grip_val;
-    double raise;  // support_raise_m
-    std::size_t class_index;
-  };
-  std::vector<Feasible> feasible;
-  object_candidates.ForEach([&](const ObjectCandidate& c) {
-    const double grip_val = grip_val_of(c);
-    const int j = OppositeFacet(hull, c.facet, points.col(c.point), class_tolerance, options.min_facet_area_m2);
-    std::array<int, 2> pair = {c.facet, j};
-    if (j >= 0) {
-      const auto area = [&](int f) { return facets[static_cast<std::size_t>(f)].area; };
-      // facets[0]: the larger facet of the pair (ties: the lower index), so both
-      // orders of one pair give one class.
-      if (area(j) > area(c.facet) || (area(j) == area(c.facet) && j < c.facet)) std::swap(pair[0], pair[1]);
-    }
-    auto [it, inserted] = class_of_pair.try_emplace(std::make_pair(pair[0], pair[1]), accumulators.size());
-    if (inserted) {
-      accumulators.emplace_back();
-      accumulators.back().facets = pair;
-    }
-    const std::size_t class_index = it->second;
-    auto& acc = accumulators[class_index];
-    ++acc.count;
-    acc.width_sum += c.width;
-    acc.best_any = std::max(acc.best_any, grip_val);
+PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
+  ValidatePlannerOptions(options);
+  ValidateHullForPlanning(hull, "PlanGrasps");
+  PlanResult result;
+  Planning plan(hull, options, result);
+  const auto& facets = hull.facets;
 
-    std::optional<Constraint> why = prepared[static_cast<std::size_t>(c.facet)].pose_rejection;
-    // The tip height of §6.4.4.6 is z_fa_tc = z_min of the CGF (6-44), the quantity
-    // §6.4.5's height filter keeps above 5 mm: measured at tc, the ½ dist N
-    // step of (6-47) would dip a fraction of a millimetre below it whenever a
-    // noisy side facet leans outward, and discard the grasp "needlessly".
-    double raise = 0.0;
-    if (!why) {
-      const PreparedFacet& pf = prepared[static_cast<std::size_t>(c.facet)];
-      const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
-      Eigen::Vector3d tc = tip_centre_of(c);
-      bool clears = true;
-      if (options.support) {
-        // The contact points of the grasp line: p_opposite and its projection p_facet (6-30).
-        const Eigen::Vector3d p_opposite = points.col(c.point);
-        const Eigen::Vector3d p_facet = p_opposite - facet.normal * (facet.normal.dot(p_opposite) + facet.offset);
-        const std::optional<double> up = SupportRaise(pf.R_WG, tc, c.width, p_facet, p_opposite, options);
-        clears = up.has_value();
-        raise = up.value_or(0.0);
-        tc -= raise * pf.R_WG.col(2);
-      }
-      why = TipRejection(facet.normal, tc, pf.lowest, options);
-      if (!why && !clears) why = Constraint::kSupportCollision;
-    }
-    if (why) {
-      reject(*why);
-      return;
-    }
-    feasible.push_back({c.facet, c.point, grip_val, raise, class_index});
-    acc.best_feasible = std::max(acc.best_feasible.value_or(grip_val), grip_val);
-  });
+  // p_opposite ranges over every cloud point not on the CGF (§6.4.3). (Hull
+  // vertices alone would not do: on a box they all project onto the boundary
+  // of the opposite facet, which the interior test (6-38) excludes.)
+  //
+  // ---- Pre-planner data (§6.4.2), the object's own constraints (§6.4.3, §6.4.4), the classes ----
+  // Every CGF visits every cloud point twice (dist_b, then the candidates), and
+  // its candidates that pass the object's constraints once more (grip_val and
+  // the pose constraints). The points are visited in blocks that stay in
+  // cache, every CGF's test on one block before the next block, so the cloud
+  // streams from memory three times whatever the number of facets (at 10^6
+  // points it no longer fits in cache). Each facet's candidates keep the
+  // points' order; what depends on the order across facets (the classes'
+  // order, width sums and best grip values) is made as a scan CGF by CGF makes
+  // it. Only the returned grasps are expanded into GraspCandidates: at 10^6
+  // points the object-feasible set has ~10^5 members.
+  PrepareFacets(plan);
+  DistB(plan);
+  ObjectPass(plan);
+  OrderClasses(plan);
+  std::vector<Feasible> feasible = PosePass(plan);
   result.feasible = feasible.size();
+  const auto& accumulators = plan.classes;
 
   // Classes best first (by the best grip_val of any of their candidates), ids in that order.
   std::vector<std::size_t> class_order(accumulators.size());
@@ -641,25 +816,26 @@ PlanResult PlanGrasps(const ConvexHull& hull, const PlannerOptions& options) {
   std::partial_sort(feasible.begin(), feasible.begin() + static_cast<std::ptrdiff_t>(keep), feasible.end(), better);
   for (std::size_t r = 0; r < keep; ++r) {
     const Feasible& f = feasible[r];
-    const ObjectCandidate c = object_candidates.At(f.facet, f.point);
+    const ObjectCandidate c = Describe(hull, plan.com, f.facet, f.point);
     const HullFacet& facet = facets[static_cast<std::size_t>(c.facet)];
+    const PreparedFacet& pf = plan.prepared[static_cast<std::size_t>(c.facet)];
     PlannedGrasp planned;
     GraspCandidate& g = planned.candidate;
     g.facet = c.facet;
     g.opposite_point = c.point;
     g.normal = facet.normal;
-    g.p_opposite = points.col(c.point);
+    g.p_opposite = hull.points.col(c.point);
     g.p_facet = g.p_opposite - facet.normal * (facet.normal.dot(g.p_opposite) + facet.offset);  // (6-30)
     g.width_m = c.width;
-    g.dist_b_minus_dist_a_m = prepared[static_cast<std::size_t>(c.facet)].dist_b - c.width;
+    g.dist_b_minus_dist_a_m = pf.dist_b - c.width;
     g.facet_area_m2 = facet.area;
     g.d_com_m = c.d_com;
     g.dist_centre_m = c.dist_centre;
-    g.terms = terms_of(c);
+    g.terms = TermsOf(plan, c);
     g.grip_val = f.grip_val;
     g.support_raise_m = f.raise;
-    g.tip_centre = tip_centre_of(c);
-    if (options.support) g.tip_centre -= f.raise * prepared[static_cast<std::size_t>(c.facet)].R_WG.col(2);
+    g.tip_centre = TipCentreOf(plan, c);
+    if (options.support) g.tip_centre -= f.raise * pf.R_WG.col(2);
     g.class_id = class_id[f.class_index];
     planned.pose = ComputeGraspPose(g.normal, g.tip_centre, options);
     result.grasps.push_back(std::move(planned));
