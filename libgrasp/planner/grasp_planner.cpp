@@ -110,6 +110,13 @@ struct ClassSlot {
   MaxFold feasible;      // grip_val of those that pass the pose constraints too
 };
 
+// A facet that may be the opposite contact facet of a CGF's candidates
+// (FacingFacets), with the cosine n_j · n_i between the normals.
+struct FacingFacet {
+  int index;
+  double dot;
+};
+
 // Everything PlanGrasps needs to know about one facet, computed once.
 struct PreparedFacet {
   std::vector<PreparedEdge> edges;
@@ -123,6 +130,7 @@ struct PreparedFacet {
   std::span<const int> members;  // facet.member_points, ascending, each once (own_members if they were not)
   std::vector<int> own_members;  // a sorted copy, only for a hull whose member lists are not ascending
   std::size_t next_member = 0;   // the first member not below the points visited so far
+  std::vector<FacingFacet> facing;  // the facets that may be its candidates' opposite contact facet
   // The candidates that passed the object's constraints, by class (a few per
   // facet). Only their opposite points are stored (4 bytes each: at 10^6
   // points there are ~10^6 of them, and on a virtual machine every fresh page
@@ -220,31 +228,42 @@ Eigen::Vector3d FacetTipCentre(const HullFacet& facet) {
   return fa_tc - facet.normal * (facet.normal.dot(fa_tc) + facet.offset);
 }
 
-// Opposite contact facet of a candidate, for the grasp classes (§8.1). Only
-// facets that could be grasped themselves (area at least min_facet_area) and
-// that face against the CGF (normals more than 120° apart: n_j · n_i < −1/2)
+// The facets that may be the opposite contact facet of a CGF's candidates,
+// for the grasp classes (§8.1), in index order, with n_j · n_i. Only facets
+// that could be grasped themselves (area at least min_facet_area) and that
+// face against the CGF (normals more than 120° apart: n_j · n_i < −1/2)
 // qualify: slivers along the hull's edges would otherwise split a class.
-// Among them, the most antiparallel one whose plane passes within `tolerance`
-// of p_opposite; if none is that close, the one whose plane is nearest; -1 if
-// none qualifies.
-int OppositeFacet(const ConvexHull& hull, int cgf, const Eigen::Vector3d& p, double tolerance,
-                  double min_area) {
-  const Eigen::Vector3d& n_i = hull.facets[static_cast<std::size_t>(cgf)].normal;
-  int best_close = -1;
-  double best_close_dot = 0.0;
-  int best_near = -1;
-  double best_near_distance = std::numeric_limits<double>::infinity();
+std::vector<FacingFacet> FacingFacets(const ConvexHull& hull, std::size_t cgf, double min_area) {
+  const Eigen::Vector3d& n_i = hull.facets[cgf].normal;
+  std::vector<FacingFacet> facing;
   for (std::size_t j = 0; j < hull.facets.size(); ++j) {
     const auto& f = hull.facets[j];
     const double dot = f.normal.dot(n_i);
     if (dot >= -0.5 || f.area < min_area) continue;
+    facing.push_back({static_cast<int>(j), dot});
+  }
+  return facing;
+}
+
+// Opposite contact facet of a candidate, for the grasp classes (§8.1): among
+// its CGF's facing facets (FacingFacets), the most antiparallel one whose
+// plane passes within `tolerance` of p_opposite; if none is that close, the
+// one whose plane is nearest; -1 if none qualifies.
+int OppositeFacet(const ConvexHull& hull, std::span<const FacingFacet> facing, const Eigen::Vector3d& p,
+                  double tolerance) {
+  int best_close = -1;
+  double best_close_dot = 0.0;
+  int best_near = -1;
+  double best_near_distance = std::numeric_limits<double>::infinity();
+  for (const FacingFacet& candidate : facing) {
+    const HullFacet& f = hull.facets[static_cast<std::size_t>(candidate.index)];
     const double distance = std::abs(f.normal.dot(p) + f.offset);
-    if (distance <= tolerance && (best_close < 0 || dot < best_close_dot)) {
-      best_close = static_cast<int>(j);
-      best_close_dot = dot;
+    if (distance <= tolerance && (best_close < 0 || candidate.dot < best_close_dot)) {
+      best_close = candidate.index;
+      best_close_dot = candidate.dot;
     }
     if (distance < best_near_distance) {
-      best_near = static_cast<int>(j);
+      best_near = candidate.index;
       best_near_distance = distance;
     }
   }
@@ -518,6 +537,7 @@ void PrepareFacets(Planning& plan) {
     for (const auto& v : facet.vertices) {
       if (v.z() < pf.lowest.z()) pf.lowest = v;
     }
+    pf.facing = FacingFacets(plan.hull, i, plan.options.min_facet_area_m2);
     pf.pose_rejection = NormalRejection(facet.normal, plan.options);
     if (!pf.pose_rejection && plan.options.support) pf.R_WG = GripperRotation(facet.normal);
   }
@@ -614,8 +634,7 @@ void ObjectPass(Planning& plan) {
         const Eigen::Vector3d p_opposite = points.col(j);
         const Projection pr = Project(facet, p_opposite);
         plan.d_com_max = std::max(plan.d_com_max, DCom(plan.com, pr, p_opposite));
-        const int opposite =
-            OppositeFacet(plan.hull, static_cast<int>(i), p_opposite, class_tolerance, options.min_facet_area_m2);
+        const int opposite = OppositeFacet(plan.hull, pf.facing, p_opposite, class_tolerance);
         ClassSlot& slot = SlotFor(plan, i, opposite);
         slot.points.push_back(j);
         ClassAccumulator& acc = plan.classes[slot.class_index];
