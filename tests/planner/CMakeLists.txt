@@ -1,6 +1,7 @@
 grasp_add_test(NAME test_planner
   SRCS
     antipodal_test.cpp
+    blocked_order_test.cpp
     constraints_test.cpp
     contact_test.cpp
     contract_test.cpp
