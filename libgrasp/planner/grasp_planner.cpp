@@ -102,7 +102,7 @@ struct ClassSlot {
   std::size_t class_index = 0;
   // The CGF of the class's other facet has the lower index, so its candidates
   // come first in the classes' order: this slot's widths are added to the
-  // class's sum only after all of that CGF's (in the second pass).
+  // class's sum only after all of that CGF's (in PosePass).
   bool widths_after_other = false;
   std::vector<int> points;
   std::size_t next = 0;  // the first point not below the block visited (second pass)
