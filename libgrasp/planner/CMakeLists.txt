@@ -2,6 +2,7 @@ grasp_add_library(NAME planner
   SRCS
     antipodal_planner.cpp
     contact_planner.cpp
+    slab_cloud.cpp
     flat_face_planner.cpp
     normal_estimation.cpp
     point_grid.cpp

@@ -25,10 +25,6 @@
 #include <unordered_set>
 #include <vector>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include <fmt/format.h>
 
 #include "grasp/core/error.hpp"
@@ -37,12 +33,14 @@
 #include "normal_estimation.hpp"
 #include "point_grid.hpp"
 #include "pose_constraints.hpp"
+#include "slab_cloud.hpp"
 
 namespace grasp {
 namespace {
 using internal::GripperRotation;
 using internal::NormalField;
 using internal::NormalRejection;
+using internal::SlabCloud;
 using internal::SupportRaise;
 
 // Centring along x_G stops when the contacts' midpoint moves by less than this. [m]
@@ -55,6 +53,9 @@ constexpr int kDrawFactor = 8;
 // Ranges of bins are widened by this, so that a point on a range's edge is
 // visited whatever the rounding of the bin's arithmetic. [m]
 constexpr double kSlack = 1e-9;
+// The edge of the SlabCloud's cells, in mean point spacings over the surface: about 16 points a cell.
+// Smaller cells skip more of the cloud outside a candidate's slab, but each costs a bounds test.
+constexpr double kCellSpacings = 4.0;
 // A contact's normal comes from a PCA of its neighbours; its sign does not
 // matter for a flat plate (the plate lies outside the cloud by construction),
 // so the alignment uses |n · x_G|.
@@ -64,157 +65,9 @@ struct Frame {
   Eigen::Vector3d origin_W;   // p1
 };
 
-// The points near one candidate, in the frame at p1 (q = R_WGᵀ (p − p1)),
-// restricted to the slab |y| ≤ jaw_width/2 + clearance that every gripper
-// volume lies in and to z ≤ engagement_m (nothing below the deepest tips).
-// They are binned along x_G (the closing axis): every query of a candidate is
-// a range of x_G (the closing box, a plate's column, a patch), so it visits
-// only the bins of that range, and whole bins where a bin's bounds decide.
-// Within a bin the points keep the cloud's order, so ties are broken as a scan
-// of the whole cloud would break them (the results do not depend on the bins).
-class SlabCloud {
- public:
-  // The cloud, in columns (x, y, z each contiguous), for the projection's vector loads.
-  explicit SlabCloud(const Eigen::Matrix3Xd& points)
-      : px_(points.row(0).begin(), points.row(0).end()),
-        py_(points.row(1).begin(), points.row(1).end()),
-        pz_(points.row(2).begin(), points.row(2).end()),
-        qx_(px_.size()), qy_(px_.size()), qz_(px_.size()), kept_(px_.size()) {}
-
-  // Projects the cloud into the frame (R_WG, origin) and bins the points of the slab |y| ≤ slab,
-  // z ≤ z_max (a counting sort on the bin). No pass over the whole cloud branches on a point
-  // (its order is random, so a branch on the slab would mispredict half the time): every point
-  // is projected and listed, and kept by advancing past it.
-  void Build(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& origin, double slab, double z_max) {
-    const std::size_t n = px_.size();
-    const double ox = origin.x(), oy = origin.y(), oz = origin.z();
-    const double r00 = R_WG(0, 0), r10 = R_WG(1, 0), r20 = R_WG(2, 0);
-    const double r01 = R_WG(0, 1), r11 = R_WG(1, 1), r21 = R_WG(2, 1);
-    const double r02 = R_WG(0, 2), r12 = R_WG(1, 2), r22 = R_WG(2, 2);
-    const double* __restrict px = px_.data();
-    const double* __restrict py = py_.data();
-    const double* __restrict pz = pz_.data();
-    double* __restrict out_x = qx_.data();
-    double* __restrict out_y = qy_.data();
-    double* __restrict out_z = qz_.data();
-    int* __restrict kept = kept_.data();
-    std::size_t m = 0;
-    std::size_t i = 0;
-    // q = R_WGᵀ (p − origin), each component summed as Eigen's 3-vector dot sums it, two points at
-    // a time with SSE2 (every x86-64; GCC 12 does not vectorise this loop itself), the rest (and
-    // every point elsewhere) one at a time, with the same operations in the same order.
-#if defined(__SSE2__)
-    const __m128d o_x = _mm_set1_pd(ox), o_y = _mm_set1_pd(oy), o_z = _mm_set1_pd(oz);
-    const __m128d a00 = _mm_set1_pd(r00), a10 = _mm_set1_pd(r10), a20 = _mm_set1_pd(r20);
-    const __m128d a01 = _mm_set1_pd(r01), a11 = _mm_set1_pd(r11), a21 = _mm_set1_pd(r21);
-    const __m128d a02 = _mm_set1_pd(r02), a12 = _mm_set1_pd(r12), a22 = _mm_set1_pd(r22);
-    const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-    const __m128d slab2 = _mm_set1_pd(slab), z_max2 = _mm_set1_pd(z_max);
-    for (; i + 2 <= n; i += 2) {
-      const __m128d dx = _mm_sub_pd(_mm_loadu_pd(px + i), o_x);
-      const __m128d dy = _mm_sub_pd(_mm_loadu_pd(py + i), o_y);
-      const __m128d dz = _mm_sub_pd(_mm_loadu_pd(pz + i), o_z);
-      const __m128d x = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a00, dx), _mm_mul_pd(a10, dy)), _mm_mul_pd(a20, dz));
-      const __m128d y = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a01, dx), _mm_mul_pd(a11, dy)), _mm_mul_pd(a21, dz));
-      const __m128d z = _mm_add_pd(_mm_add_pd(_mm_mul_pd(a02, dx), _mm_mul_pd(a12, dy)), _mm_mul_pd(a22, dz));
-      _mm_storeu_pd(out_x + i, x);
-      _mm_storeu_pd(out_y + i, y);
-      _mm_storeu_pd(out_z + i, z);
-      const __m128d in = _mm_and_pd(_mm_cmple_pd(_mm_and_pd(y, abs_mask), slab2), _mm_cmple_pd(z, z_max2));
-      const int keep = _mm_movemask_pd(in);
-      kept[m] = static_cast<int>(i);
-      m += static_cast<std::size_t>(keep & 1);
-      kept[m] = static_cast<int>(i + 1);
-      m += static_cast<std::size_t>((keep >> 1) & 1);
-    }
-#endif
-    for (; i < n; ++i) {
-      const double dx = px[i] - ox, dy = py[i] - oy, dz = pz[i] - oz;
-      out_x[i] = (r00 * dx + r10 * dy) + r20 * dz;
-      out_y[i] = (r01 * dx + r11 * dy) + r21 * dz;
-      out_z[i] = (r02 * dx + r12 * dy) + r22 * dz;
-      kept[m] = static_cast<int>(i);
-      m += static_cast<std::size_t>((std::abs(out_y[i]) <= slab) & (out_z[i] <= z_max));  // no short circuit
-    }
-    double x_lo = std::numeric_limits<double>::infinity();
-    double x_hi = -x_lo;
-    for (std::size_t k = 0; k < m; ++k) {
-      x_lo = std::min(x_lo, out_x[kept[k]]);
-      x_hi = std::max(x_hi, out_x[kept[k]]);
-    }
-    // Bins of about kPointsPerBin points, at least kMinBin wide.
-    const double extent = m > 0 ? x_hi - x_lo : 0.0;
-    const std::size_t wanted = std::max<std::size_t>(1, m / kPointsPerBin);
-    const double width = std::max(kMinBin, extent / static_cast<double>(wanted));
-    bins_ = std::min(wanted, static_cast<std::size_t>(extent / width) + 1);
-    x0_ = x_lo;
-    inv_width_ = 1.0 / width;
-    bin_.resize(m);
-    start_.assign(bins_ + 1, 0);
-    for (std::size_t k = 0; k < m; ++k) {
-      bin_[k] = BinOf(qx_[static_cast<std::size_t>(kept_[k])]);
-      ++start_[bin_[k] + 1];
-    }
-    for (std::size_t b = 0; b < bins_; ++b) start_[b + 1] += start_[b];
-    points_.resize(m);
-    fill_.assign(start_.begin(), start_.end() - 1);
-    for (std::size_t k = 0; k < m; ++k) {  // stable: the cloud's order within a bin
-      const std::size_t src = static_cast<std::size_t>(kept_[k]);
-      points_[fill_[bin_[k]]++] = {qx_[src], qy_[src], qz_[src], kept_[k]};
-    }
-    lo_x_.resize(bins_);
-    hi_x_.resize(bins_);
-    min_z_.resize(bins_);
-    for (std::size_t b = 0; b < bins_; ++b) {
-      double lo = std::numeric_limits<double>::infinity();
-      double hi = -lo;
-      double z = lo;
-      for (std::size_t k = start_[b]; k < start_[b + 1]; ++k) {
-        lo = std::min(lo, points_[k].x);
-        hi = std::max(hi, points_[k].x);
-        z = std::min(z, points_[k].z);
-      }
-      lo_x_[b] = lo;
-      hi_x_[b] = hi;
-      min_z_[b] = z;
-    }
-  }
-
-  struct Point {
-    double x, y, z;
-    int index;  // into the cloud
-  };
-
-  std::size_t begin(std::size_t b) const { return start_[b]; }
-  std::size_t end(std::size_t b) const { return start_[b + 1]; }
-  const Point& point(std::size_t k) const { return points_[k]; }
-  double lo_x(std::size_t b) const { return lo_x_[b]; }
-  double hi_x(std::size_t b) const { return hi_x_[b]; }
-  double min_z(std::size_t b) const { return min_z_[b]; }
-  // The bin a point at x falls in (x clamped to the binned range). Monotone in
-  // x, so every point with x ≤ a lies in a bin ≤ BinOf(a).
-  std::size_t BinOf(double x) const {
-    const double t = (x - x0_) * inv_width_;
-    if (!(t > 0.0)) return 0;
-    if (!(t < static_cast<double>(bins_ - 1))) return bins_ - 1;
-    return static_cast<std::size_t>(t);  // truncation is the floor for t > 0
-  }
-
- private:
-  static constexpr std::size_t kPointsPerBin = 24;
-  static constexpr double kMinBin = 5e-4;  // [m]
-  std::vector<double> px_, py_, pz_, qx_, qy_, qz_;
-  std::vector<int> kept_;
-  std::vector<Point> points_;
-  std::vector<std::size_t> bin_, start_, fill_;
-  std::vector<double> lo_x_, hi_x_, min_z_;
-  std::size_t bins_ = 0;
-  double x0_ = 0.0, inv_width_ = 1.0;
-};
-
 // The two first contacts of the plates at (x_c, s).
 struct Contacts {
-  int left = -1, right = -1;          // positions in the SlabCloud
+  int left = -1, right = -1;          // cloud indices
   double x_left = 0.0, x_right = 0.0; // in the p1 frame
 };
 
@@ -234,7 +87,8 @@ class Candidate {
   }
 
   // The first contacts in the closing box of the plates centred at x_c with their tips at s: its
-  // lowest and highest x (the first such point in the cloud's order on a tie).
+  // lowest and highest x (the lower cloud index on a tie; points of equal x share a bin, and the
+  // first bin on either side that holds one holds the extreme).
   Contacts Close(double x_c, double s) const {
     Contacts k;
     const std::size_t first = cloud_.BinOf(x_c - h_ - kSlack);
@@ -242,18 +96,18 @@ class Candidate {
     for (std::size_t b = first; b <= last && k.left < 0; ++b) {
       for (std::size_t i = cloud_.begin(b); i < cloud_.end(b); ++i) {
         const SlabCloud::Point& q = cloud_.point(i);
-        if (InClosingBox(q, x_c, s) && (k.left < 0 || q.x < k.x_left)) {
+        if (InClosingBox(q, x_c, s) && (k.left < 0 || q.x < k.x_left || (q.x == k.x_left && q.index < k.left))) {
           k.x_left = q.x;
-          k.left = static_cast<int>(i);
+          k.left = q.index;
         }
       }
     }
     for (std::size_t b = last + 1; b-- > first && k.right < 0;) {
       for (std::size_t i = cloud_.begin(b); i < cloud_.end(b); ++i) {
         const SlabCloud::Point& q = cloud_.point(i);
-        if (InClosingBox(q, x_c, s) && (k.right < 0 || q.x > k.x_right)) {
+        if (InClosingBox(q, x_c, s) && (k.right < 0 || q.x > k.x_right || (q.x == k.x_right && q.index < k.right))) {
           k.x_right = q.x;
-          k.right = static_cast<int>(i);
+          k.right = q.index;
         }
       }
     }
@@ -397,9 +251,9 @@ struct Feasible {
 // refuse the thesis's grasps at the limit of the opening, which the thesis
 // planner makes on its own objects.
 void ClearThesisHousing(PlanResult& thesis, const Eigen::Matrix3Xd& points, const PlannerOptions& options,
-                        const ContactPlannerOptions& contact, std::size_t keep) {
+                        const ContactPlannerOptions& contact, std::size_t keep, double cell_m) {
   const GripperModel& g = options.gripper;
-  SlabCloud cloud(points);
+  SlabCloud cloud(points, cell_m);
   const Candidate candidate(cloud, g, contact);
   std::vector<PlannedGrasp> kept;
   for (PlannedGrasp& planned : thesis.grasps) {
@@ -452,6 +306,13 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
         contact.opening_margin_m, options.gripper.min_opening_m));
   }
 
+  // The mean spacing of the points over the object's surface.
+  const Eigen::Vector3d lo = points.rowwise().minCoeff();
+  const Eigen::Vector3d hi = points.rowwise().maxCoeff();
+  const double spacing = std::sqrt((hull.area > 0.0 ? hull.area : (hi - lo).squaredNorm()) / static_cast<double>(n));
+  // The SlabCloud's cells, kCellSpacings of it on a side.
+  const double cell_m = kCellSpacings * spacing;
+
   // ---- stage 1: the thesis planner, its grasps clear of the object by the housing ----
   PlanResult thesis;
   if (contact.thesis_first) {
@@ -459,7 +320,7 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
     PlannerOptions all = options;
     all.max_grasps = 1000000;  // the most ValidatePlannerOptions takes
     thesis = PlanGrasps(hull, all);
-    ClearThesisHousing(thesis, points, options, contact, static_cast<std::size_t>(options.max_grasps));
+    ClearThesisHousing(thesis, points, options, contact, static_cast<std::size_t>(options.max_grasps), cell_m);
     if (thesis.status == PlanStatus::kOk && !thesis.grasps.empty()) return thesis;
   }
 
@@ -472,10 +333,7 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
       hull.centre(options.use_surface_centroid ? CentreOfMass::kSurface : CentreOfMass::kSolid);
   // Gravity's lever arm about a grasp whose contacts' middle is `mid` (ContactTerms::com_arm_m).
   auto com_arm = [&com](const Eigen::Vector3d& mid) { return std::hypot(com.x() - mid.x(), com.y() - mid.y()); };
-  const Eigen::Vector3d lo = points.rowwise().minCoeff();
-  const Eigen::Vector3d hi = points.rowwise().maxCoeff();
   const double d_ref = std::max(0.5 * (hi - lo).norm(), 1e-9);
-  const double spacing = std::sqrt((hull.area > 0.0 ? hull.area : (hi - lo).squaredNorm()) / static_cast<double>(n));
   const internal::VoxelGrid grid(points, internal::NormalGridVoxel(hull));
   NormalField field(hull, normals, grid);
 
@@ -494,7 +352,7 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
 
   Rng rng(static_cast<std::uint64_t>(contact.seed));
   std::vector<Feasible> feasible;
-  SlabCloud local(points);
+  SlabCloud local(points, cell_m);
   const double slab = 0.5 * g.jaw_width_m + contact.clearance_m;
   const double far_back = 1.0;  // [m] a contact this far back along the approach does not bound the raise
   int accepted = 0;
