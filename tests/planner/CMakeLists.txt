@@ -7,6 +7,9 @@ grasp_add_test(NAME test_planner
     flat_face_test.cpp
     integration_test.cpp
     planner_test.cpp
+    slab_cloud_test.cpp
     pose_test.cpp
     support_test.cpp
   LIBS grasp::planner grasp::hull grasp::core)
+# The SlabCloud tests call the contact planner's internals (libgrasp/planner/slab_cloud.hpp).
+target_include_directories(test_planner PRIVATE ${PROJECT_SOURCE_DIR}/libgrasp)
