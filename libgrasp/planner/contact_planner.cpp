@@ -53,9 +53,11 @@ constexpr int kDrawFactor = 8;
 // Ranges of bins are widened by this, so that a point on a range's edge is
 // visited whatever the rounding of the bin's arithmetic. [m]
 constexpr double kSlack = 1e-9;
-// The edge of the SlabCloud's cells, in mean point spacings over the surface: about 16 points a cell.
-// Smaller cells skip more of the cloud outside a candidate's slab, but each costs a bounds test.
-constexpr double kCellSpacings = 4.0;
+// The edge of the SlabCloud's cells, in mean point spacings over the surface: about 36 surface points
+// a cell (the YCB clouds of docs/performance.md: 100 to 250 cells). Smaller cells skip more of the cloud
+// outside a candidate's slab but each costs a bounds test; 4 and 8 spacings measured within a few
+// per cent of 6 on the bowl.
+constexpr double kCellSpacings = 6.0;
 // A contact's normal comes from a PCA of its neighbours; its sign does not
 // matter for a flat plate (the plate lies outside the cloud by construction),
 // so the alignment uses |n · x_G|.
@@ -250,10 +252,17 @@ struct Feasible {
 // their order. The plates' open columns are not checked here: they would
 // refuse the thesis's grasps at the limit of the opening, which the thesis
 // planner makes on its own objects.
+// `slab_cloud` is the plan's, made here if there are grasps to check (its cells cost a pass over the cloud).
 void ClearThesisHousing(PlanResult& thesis, const Eigen::Matrix3Xd& points, const PlannerOptions& options,
-                        const ContactPlannerOptions& contact, std::size_t keep, double cell_m) {
+                        const ContactPlannerOptions& contact, std::size_t keep, double cell_m,
+                        std::optional<SlabCloud>& slab_cloud) {
+  if (thesis.grasps.empty()) {
+    thesis.status = PlanStatus::kNoGrasp;
+    return;
+  }
   const GripperModel& g = options.gripper;
-  SlabCloud cloud(points, cell_m);
+  if (!slab_cloud) slab_cloud.emplace(points, cell_m);
+  SlabCloud& cloud = *slab_cloud;
   const Candidate candidate(cloud, g, contact);
   std::vector<PlannedGrasp> kept;
   for (PlannedGrasp& planned : thesis.grasps) {
@@ -313,6 +322,8 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
   // The SlabCloud's cells, kCellSpacings of it on a side.
   const double cell_m = kCellSpacings * spacing;
 
+  std::optional<SlabCloud> slab_cloud;  // the cloud in cells, for either stage; made once, when first needed
+
   // ---- stage 1: the thesis planner, its grasps clear of the object by the housing ----
   PlanResult thesis;
   if (contact.thesis_first) {
@@ -320,7 +331,8 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
     PlannerOptions all = options;
     all.max_grasps = 1000000;  // the most ValidatePlannerOptions takes
     thesis = PlanGrasps(hull, all);
-    ClearThesisHousing(thesis, points, options, contact, static_cast<std::size_t>(options.max_grasps), cell_m);
+    ClearThesisHousing(thesis, points, options, contact, static_cast<std::size_t>(options.max_grasps), cell_m,
+                       slab_cloud);
     if (thesis.status == PlanStatus::kOk && !thesis.grasps.empty()) return thesis;
   }
 
@@ -352,7 +364,8 @@ PlanResult PlanContactGrasps(const ConvexHull& hull, const PlannerOptions& optio
 
   Rng rng(static_cast<std::uint64_t>(contact.seed));
   std::vector<Feasible> feasible;
-  SlabCloud local(points, cell_m);
+  if (!slab_cloud) slab_cloud.emplace(points, cell_m);
+  SlabCloud& local = *slab_cloud;
   const double slab = 0.5 * g.jaw_width_m + contact.clearance_m;
   const double far_back = 1.0;  // [m] a contact this far back along the approach does not bound the raise
   int accepted = 0;

@@ -35,17 +35,18 @@ SlabCloud::SlabCloud(const Eigen::Matrix3Xd& points, double cell_m) {
     if (dims.prod() <= max_cells) break;
     cell *= 1.25;
   }
-  const std::size_t ny = static_cast<std::size_t>(dims.y());
-  const std::size_t nz = static_cast<std::size_t>(dims.z());
-  std::vector<std::size_t> cell_of(n);
+  const std::int64_t last[3] = {static_cast<std::int64_t>(dims.x()) - 1, static_cast<std::int64_t>(dims.y()) - 1,
+                                static_cast<std::int64_t>(dims.z()) - 1};
+  const double inverse = 1.0 / cell;
+  std::vector<std::uint32_t> cell_of(n);  // at most 4n + 64 cells
   std::vector<std::size_t> count(static_cast<std::size_t>(dims.prod()) + 1, 0);
+  const double* xyz = points.data();
   for (std::size_t i = 0; i < n; ++i) {
-    std::size_t id[3];
-    for (int a = 0; a < 3; ++a) {
-      const double t = std::floor((points(a, static_cast<Eigen::Index>(i)) - lo[a]) / cell);
-      id[a] = static_cast<std::size_t>(std::clamp(t, 0.0, dims[a] - 1.0));
+    std::int64_t id[3];
+    for (int a = 0; a < 3; ++a) {  // p − lo ≥ 0: the truncation is the floor
+      id[a] = std::min(static_cast<std::int64_t>((xyz[3 * i + a] - lo[a]) * inverse), last[a]);
     }
-    cell_of[i] = (id[0] * ny + id[1]) * nz + id[2];
+    cell_of[i] = static_cast<std::uint32_t>((id[0] * (last[1] + 1) + id[1]) * (last[2] + 1) + id[2]);
     ++count[cell_of[i] + 1];
   }
   for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
@@ -53,9 +54,9 @@ SlabCloud::SlabCloud(const Eigen::Matrix3Xd& points, double cell_m) {
   std::vector<std::size_t> fill(count.begin(), count.end() - 1);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = fill[cell_of[i]]++;
-    px_[k] = points(0, static_cast<Eigen::Index>(i));
-    py_[k] = points(1, static_cast<Eigen::Index>(i));
-    pz_[k] = points(2, static_cast<Eigen::Index>(i));
+    px_[k] = xyz[3 * i];
+    py_[k] = xyz[3 * i + 1];
+    pz_[k] = xyz[3 * i + 2];
     index_[k] = static_cast<int>(i);
   }
   // The occupied cells, each with the box of its own points.

@@ -23,8 +23,9 @@ namespace grasp::internal {
 //
 // The cloud is kept in cells of a uniform grid, each with the bounding box of
 // its points: a cell whose box lies wholly outside the slab or below z_max is
-// skipped without projecting its points (on the bowl of docs/performance.md,
-// about two thirds of the cells from a candidate).
+// skipped without projecting its points (the bowl of docs/performance.md: 70
+// of its 173 cells projected per candidate on average, 2,341 of its 7,675
+// points in S).
 class SlabCloud {
  public:
   // The cloud, in cells of about `cell_m` (larger when the cloud's box would
