@@ -2,7 +2,6 @@ grasp_add_library(NAME planner
   SRCS
     antipodal_planner.cpp
     contact_planner.cpp
-    slab_cloud.cpp
     flat_face_planner.cpp
     normal_estimation.cpp
     point_grid.cpp
@@ -10,5 +9,6 @@ grasp_add_library(NAME planner
     grasp_pose.cpp
     planner_options.cpp
     support.cpp
+    slab_cloud.cpp
   PUBLIC_LINK_LIBS grasp::hull grasp::core
   PRIVATE_LINK_LIBS fmt::fmt)
