@@ -53,10 +53,10 @@ constexpr int kDrawFactor = 8;
 // Ranges of bins are widened by this, so that a point on a range's edge is
 // visited whatever the rounding of the bin's arithmetic. [m]
 constexpr double kSlack = 1e-9;
-// The edge of the SlabCloud's cells, in mean point spacings over the surface: about 36 surface points
-// a cell (the YCB clouds of docs/performance.md: 100 to 250 cells). Smaller cells skip more of the cloud
-// outside a candidate's slab but each costs a bounds test; 4 and 8 spacings measured within a few
-// per cent of 6 on the bowl.
+// The edge of the SlabCloud's cells, in mean point spacings over the surface: nominally 36 surface
+// points a cell (the four YCB clouds of docs/performance.md: 102 to 244 cells of 34 to 74 points).
+// Smaller cells skip more of the cloud outside a candidate's slab but each costs a bounds test; 4 and
+// 8 spacings measured within a few per cent of 6 on the bowl, 2.5 slower.
 constexpr double kCellSpacings = 6.0;
 // A contact's normal comes from a PCA of its neighbours; its sign does not
 // matter for a flat plate (the plate lies outside the cloud by construction),
