@@ -9,5 +9,6 @@ grasp_add_library(NAME planner
     grasp_pose.cpp
     planner_options.cpp
     support.cpp
+    slab_cloud.cpp
   PUBLIC_LINK_LIBS grasp::hull grasp::core
   PRIVATE_LINK_LIBS fmt::fmt)
