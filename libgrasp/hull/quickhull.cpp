@@ -216,62 +216,73 @@ class QuickHullBuilder {
 
   /// Assign for each point, in order, with the same result (the same outside
   /// lists in the same order, the same farthest points), computed face by
-  /// face over the points not yet assigned: the points above the face and
-  /// the rest split without a branch per point (whether a point is above a face is close to random,
-  /// so a branch per test would often be mispredicted). Needs one bound per
-  /// plane; otherwise one point at a time.
-  /// `points` is used as scratch (left with the points inside the new faces).
-  void AssignAll(std::vector<int>& points, const std::vector<std::pair<int, int>>& faces) {
+  /// face over the points not yet assigned: the distances in a loop without
+  /// branches, then the points above the face and the rest split without a
+  /// branch per point (whether a point is above a face is close to random,
+  /// so a branch per test would often be mispredicted). The points go in
+  /// chunks of kChunk, in order (each face's list still gets its points in
+  /// the input order), so the scratch is 16 KiB whatever the cloud: more
+  /// would push a 10k-point call past glibc's trim threshold, and every call
+  /// in a loop would pay page faults again. Needs one bound per plane;
+  /// otherwise one point at a time.
+  void AssignAll(const std::vector<int>& points, const std::vector<std::pair<int, int>>& faces) {
     if (!one_bound_per_plane_) {
       for (const int p : points) Assign(p, faces);
       return;
     }
-    std::size_t count = points.size();
-    std::vector<int>& pending = points;
-    if (hits_.size() < count) hits_.resize(count);
-    for (const auto& [key, f] : faces) {
-      if (count == 0) break;
-      Face& face = faces_[static_cast<std::size_t>(f)];
-      const double* a = P(face.v[0]);
-      const double ax = a[0], ay = a[1], az = a[2];
-      const double nx = face.normal.x(), ny = face.normal.y(), nz = face.normal.z();
-      const double bound = face.bound;
-      auto distance = [&](int point) {
-        const double* p = P(point);
-        return (p[0] - ax) * nx + (p[1] - ay) * ny + (p[2] - az) * nz;
-      };
-      // The points above go to hits_, the rest stay in `pending`, in order:
-      // both writes happen, the counters decide which one is kept. (No
-      // array of distances: 4 bytes of scratch per point, not 12, keep the
-      // call's memory below glibc's trim threshold at 10k points, where
-      // the freed memory would otherwise go back to the system and every
-      // call would pay page faults again.)
-      std::size_t kept = 0, hit_count = 0;
-      for (std::size_t k = 0; k < count; ++k) {
-        const int point = pending[k];
-        const double d = distance(point);
-        bool above = d > bound;
-        if (!(std::abs(d) > bound)) [[unlikely]] {
-          above = ExactOrientation(a, P(face.v[1]), P(face.v[2]), P(point)) > 0;
-        }
-        hits_[hit_count] = point;
-        hit_count += above ? 1 : 0;
-        pending[kept] = point;
-        kept += above ? 0 : 1;
-      }
-      count = kept;
-      pending.resize(count);
-      for (std::size_t h = 0; h < hit_count; ++h) {
-        const int point = hits_[h];
-        const double d = distance(point);  // the same operations: the same value
-        next_[static_cast<std::size_t>(point)] = face.outside;
-        face.outside = point;
-        if (face.farthest < 0 || d > face.farthest_distance) {
-          face.farthest = point;
-          face.farthest_distance = d;
-        }
+    constexpr std::size_t kChunk = 1024;
+    pending_.resize(kChunk);
+    distance_.resize(kChunk);
+    hits_.resize(kChunk);
+    for (std::size_t first = 0; first < points.size(); first += kChunk) {
+      std::size_t count = std::min(kChunk, points.size() - first);
+      std::copy_n(points.begin() + static_cast<std::ptrdiff_t>(first), count, pending_.begin());
+      for (const auto& [key, f] : faces) {
+        if (count == 0) break;
+        count = AssignToFace(f, count);
       }
     }
+  }
+
+  /// AssignAll's step for one face over pending_[0, count): the points above
+  /// it join its outside list; returns how many remain (compacted, in order).
+  std::size_t AssignToFace(int f, std::size_t count) {
+    Face& face = faces_[static_cast<std::size_t>(f)];
+    const double* a = P(face.v[0]);
+    const double ax = a[0], ay = a[1], az = a[2];
+    const double nx = face.normal.x(), ny = face.normal.y(), nz = face.normal.z();
+    const double bound = face.bound;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double* p = P(pending_[k]);
+      distance_[k] = (p[0] - ax) * nx + (p[1] - ay) * ny + (p[2] - az) * nz;
+    }
+    // The points above go to hits_ (their distances to the front of
+    // distance_, already read there), the rest stay in pending_, in order:
+    // both writes happen, the counters decide which one is kept.
+    std::size_t kept = 0, hit_count = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double d = distance_[k];
+      const int point = pending_[k];
+      bool above = d > bound;
+      if (!(std::abs(d) > bound)) [[unlikely]] {
+        above = ExactOrientation(a, P(face.v[1]), P(face.v[2]), P(point)) > 0;
+      }
+      hits_[hit_count] = point;
+      distance_[hit_count] = d;
+      hit_count += above ? 1 : 0;
+      pending_[kept] = point;
+      kept += above ? 0 : 1;
+    }
+    for (std::size_t h = 0; h < hit_count; ++h) {
+      const int point = hits_[h];
+      next_[static_cast<std::size_t>(point)] = face.outside;
+      face.outside = point;
+      if (face.farthest < 0 || distance_[h] > face.farthest_distance) {
+        face.farthest = point;
+        face.farthest_distance = distance_[h];
+      }
+    }
+    return kept;
   }
 
   // Four points that span 3-D, MeasureSpread's corners (so a cloud that
@@ -433,7 +444,11 @@ class QuickHullBuilder {
   std::vector<HorizonEdge> horizon_;
   std::vector<std::pair<int, int>> cone_;  ///< the new faces: (start vertex, face)
   std::vector<int> orphans_;  ///< the outside points of the removed faces
-  std::vector<int> hits_;  ///< AssignAll's scratch: the points above the current face
+  // AssignAll's scratch (one chunk): the points not yet assigned, their
+  // distances from the current face, and the ones above it.
+  std::vector<int> pending_;
+  std::vector<double> distance_;
+  std::vector<int> hits_;
   int epoch_ = 0;
 };
 
