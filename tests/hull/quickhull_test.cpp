@@ -61,40 +61,15 @@ void ExpectExactHullOf(const Eigen::Matrix3Xd& points, const internal::HullTrian
 }
 
 
-TEST(QuickHull, StrictlyAboveAgreesWithTheExactPredicateOnNearlyCoplanarPoints) {
+TEST(QuickHull, SideTestsAgreeWithTheExactPredicateOnNearlyCoplanarPoints) {
   // Points within a few ulps of the plane of a, b, c, where the double
-  // determinant's sign is wrong about as often as right: the filter must hand
-  // those to the exact predicate. Also points exactly on the plane (grid points).
+  // determinant's sign is wrong about as often as right: both filters must
+  // hand those to the exact predicate. StrictlyAbove bounds each test on its
+  // own; StrictlyAboveInBox (QuickHull's test on clouds of ordinary
+  // coordinates) has one bound per plane from a box that holds the points,
+  // here from just enclosing the four to a thousand times larger (a looser
+  // bound, more exact calls). Also points exactly on the plane (grid points).
   Rng rng(11);
-  const int trials = 20000;
-  int above = 0;
-  for (int trial = 0; trial < trials; ++trial) {
-    const Eigen::Vector3d a(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1));
-    const Eigen::Vector3d b(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1));
-    const Eigen::Vector3d c(rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1), rng.Uniform(-0.1, 0.1));
-    const double s = rng.Uniform(-2.0, 2.0), t = rng.Uniform(-2.0, 2.0);
-    Eigen::Vector3d p = a + s * (b - a) + t * (c - a);
-    const double nudge = trial % 3 == 0 ? 0.0 : std::ldexp(rng.Uniform(-4.0, 4.0), -52) * p.norm();
-    p += nudge * (b - a).cross(c - a).normalized();
-    const bool exact = internal::ExactOrientation(a.data(), b.data(), c.data(), p.data()) > 0;
-    EXPECT_EQ(internal::StrictlyAbove(a.data(), b.data(), c.data(), p.data()), exact) << "trial " << trial;
-    above += exact;
-  }
-  // Both answers occur (the test is not all one side).
-  EXPECT_GT(above, 2000);
-  EXPECT_LT(above, trials - 2000);
-  // Exactly coplanar grid points: never above.
-  const Eigen::Vector3d a(0.0, 0.0, 0.1), b(0.3, 0.0, 0.1), c(0.0, 0.7, 0.1), q(0.1, 0.9, 0.1);
-  EXPECT_FALSE(internal::StrictlyAbove(a.data(), b.data(), c.data(), q.data()));
-  EXPECT_FALSE(internal::StrictlyAbove(a.data(), c.data(), b.data(), q.data()));
-}
-
-TEST(QuickHull, OneBoundPerPlaneAgreesWithTheExactPredicate) {
-  // QuickHull's test on clouds of ordinary coordinates: one error bound per
-  // plane from the cloud's bounding box (StrictlyAboveInBox), on the same
-  // nearly coplanar configurations, in boxes from just enclosing the four
-  // points to a thousand times larger (a looser bound, more exact calls).
-  Rng rng(12);
   const int trials = 20000;
   int above = 0;
   for (int trial = 0; trial < trials; ++trial) {
@@ -110,11 +85,20 @@ TEST(QuickHull, OneBoundPerPlaneAgreesWithTheExactPredicate) {
     const Eigen::Vector3d extent =
         (four.rowwise().maxCoeff() - four.rowwise().minCoeff()) * (trial % 2 == 0 ? 1.0 : rng.Uniform(1.0, 1000.0));
     const bool exact = internal::ExactOrientation(a.data(), b.data(), c.data(), p.data()) > 0;
+    EXPECT_EQ(internal::StrictlyAbove(a.data(), b.data(), c.data(), p.data()), exact) << "trial " << trial;
     EXPECT_EQ(internal::StrictlyAboveInBox(a.data(), b.data(), c.data(), p.data(), extent), exact) << "trial " << trial;
     above += exact;
   }
+  // Both answers occur (the test is not all one side).
   EXPECT_GT(above, 2000);
   EXPECT_LT(above, trials - 2000);
+  // Exactly coplanar grid points: never above.
+  const Eigen::Vector3d a(0.0, 0.0, 0.1), b(0.3, 0.0, 0.1), c(0.0, 0.7, 0.1), q(0.1, 0.9, 0.1);
+  const Eigen::Vector3d box(0.3, 0.9, 0.0);
+  EXPECT_FALSE(internal::StrictlyAbove(a.data(), b.data(), c.data(), q.data()));
+  EXPECT_FALSE(internal::StrictlyAbove(a.data(), c.data(), b.data(), q.data()));
+  EXPECT_FALSE(internal::StrictlyAboveInBox(a.data(), b.data(), c.data(), q.data(), box));
+  EXPECT_FALSE(internal::StrictlyAboveInBox(a.data(), c.data(), b.data(), q.data(), box));
 }
 
 TEST(QuickHull, GivesCgalsTrianglesOnCloudsInGeneralPosition) {
